@@ -1,0 +1,56 @@
+cmake_minimum_required(VERSION 3.22)
+# C is enabled on purpose: PCL's CMake config pulls in VTK, whose MPI target needs MPI::MPI_C.
+project(primgrasp VERSION 0.1.0 LANGUAGES C CXX)
+
+set(CMAKE_CXX_STANDARD 17)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+option(PRIMGRASP_WERROR "Treat compiler warnings as errors" OFF)
+set(PRIMGRASP_SANITIZE "" CACHE STRING "Sanitizers to build with, e.g. address;undefined")
+option(PRIMGRASP_BUILD_TESTS "Build the tests" ON)
+option(PRIMGRASP_BUILD_BENCH "Build the benchmarks" ON)
+
+# Never -march=native: PCL and Eigen built with other SIMD flags crash on alignment.
+add_compile_options(-Wall -Wextra -Wpedantic)
+if(PRIMGRASP_WERROR)
+  add_compile_options(-Werror)
+endif()
+if(PRIMGRASP_SANITIZE)
+  string(REPLACE ";" "," _san "${PRIMGRASP_SANITIZE}")
+  add_compile_options(-fsanitize=${_san} -fno-omit-frame-pointer -fno-sanitize-recover=all)
+  add_link_options(-fsanitize=${_san})
+endif()
+
+set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})
+
+find_package(Eigen3 3.3 REQUIRED NO_MODULE)
+find_package(yaml-cpp REQUIRED)
+find_package(nlohmann_json 3 REQUIRED)
+find_package(CLI11 REQUIRED)
+find_package(Threads REQUIRED)
+
+# Headers of our own come from the top of the tree: #include "model/mesh.h".
+set(PRIMGRASP_SOURCE_ROOT ${CMAKE_CURRENT_SOURCE_DIR})
+add_compile_definitions(PRIMGRASP_VERSION="${PROJECT_VERSION}")
+
+add_subdirectory(model)
+add_subdirectory(hand)
+add_subdirectory(planning)
+add_subdirectory(perception)
+add_subdirectory(viz)
+add_subdirectory(app)
+
+if(PRIMGRASP_BUILD_TESTS)
+  enable_testing()
+  find_package(GTest REQUIRED)
+  add_subdirectory(tests)
+endif()
+if(PRIMGRASP_BUILD_BENCH)
+  find_package(benchmark REQUIRED)
+  add_subdirectory(bench)
+endif()

@@ -1,0 +1,11 @@
+# The command line: parses, runs the pipeline, prints, writes files. The only place that catches.
+add_library(primgrasp_app_commands STATIC
+  cmd_hand.cc
+  cmd_quality.cc
+)
+target_include_directories(primgrasp_app_commands PUBLIC ${PRIMGRASP_SOURCE_ROOT})
+target_link_libraries(primgrasp_app_commands PUBLIC CLI11::CLI11 primgrasp_model primgrasp_hand
+                      primgrasp_quality nlohmann_json::nlohmann_json)
+
+add_executable(primgrasp main.cc)
+target_link_libraries(primgrasp PRIVATE primgrasp_app_commands)

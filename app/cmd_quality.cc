@@ -1,0 +1,13 @@
+#include <stdexcept>
+
+#include "app/commands.h"
+
+namespace app {
+
+// Placeholder while the quality module is being written; replaced before it is committed.
+void AddQualityCommand(CLI::App& app, Runner* runner) {
+  auto* sub = app.add_subcommand("quality", "(being written)");
+  sub->callback([runner] { *runner = [] () -> int { throw std::runtime_error("not yet"); }; });
+}
+
+}  // namespace app

@@ -1,0 +1,10 @@
+# Value types every module shares: shapes, primitives, poses, meshes, the scene model format.
+# Includes no other module of the project.
+add_library(primgrasp_model
+  pose.cc
+  shapes.cc
+  mesh.cc
+  atomic_file.cc
+)
+target_include_directories(primgrasp_model PUBLIC ${PRIMGRASP_SOURCE_ROOT})
+target_link_libraries(primgrasp_model PUBLIC Eigen3::Eigen)

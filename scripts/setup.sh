@@ -1,0 +1,31 @@
+#!/usr/bin/env bash
+# Installs the Debian 12 packages primgrasp needs (skipping what is installed; `apt-get update`
+# only when something is missing), then configures and builds build/ in Release with -j2.
+#   PRIMGRASP_BUILD_DIR   build folder (default: build)
+#   PRIMGRASP_CMAKE_ARGS  extra CMake arguments, e.g. "-DPRIMGRASP_WERROR=ON"
+set -euo pipefail
+cd "$(dirname "$0")/.."
+
+packages=(
+  cmake make g++ pkg-config
+  libeigen3-dev libyaml-cpp-dev nlohmann-json3-dev libcli11-dev liburdfdom-dev
+  libfcl-dev liboctomap-dev libqhull-dev
+  libpcl-dev libopencv-dev
+  libgtest-dev libgmock-dev libbenchmark-dev
+)
+missing=()
+for p in "${packages[@]}"; do
+  dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
+done
+if [ ${#missing[@]} -gt 0 ]; then
+  sudo=""
+  [ "$(id -u)" -eq 0 ] || sudo="sudo"
+  echo "setup: installing ${missing[*]}" >&2
+  $sudo apt-get update
+  DEBIAN_FRONTEND=noninteractive $sudo apt-get install -y --no-install-recommends "${missing[@]}"
+fi
+
+build="${PRIMGRASP_BUILD_DIR:-build}"
+# shellcheck disable=SC2086  # PRIMGRASP_CMAKE_ARGS is a list of words on purpose
+cmake -S . -B "$build" -DCMAKE_BUILD_TYPE=Release ${PRIMGRASP_CMAKE_ARGS:-}
+cmake --build "$build" -j2

@@ -1,0 +1,27 @@
+include(GoogleTest)
+
+# Where tests find the project's data and the shared recorded clouds (skipped loudly if absent).
+set(PRIMGRASP_DATA_DIR ${PRIMGRASP_SOURCE_ROOT}/data)
+get_filename_component(PRIMGRASP_SHARED_DIR ${PRIMGRASP_SOURCE_ROOT}/../shared ABSOLUTE)
+
+add_library(primgrasp_test_common INTERFACE)
+target_include_directories(primgrasp_test_common INTERFACE ${PRIMGRASP_SOURCE_ROOT})
+target_link_libraries(primgrasp_test_common INTERFACE GTest::gtest GTest::gmock GTest::gtest_main
+                      Eigen3::Eigen)
+target_compile_definitions(primgrasp_test_common INTERFACE
+  PRIMGRASP_DATA_DIR="${PRIMGRASP_DATA_DIR}"
+  PRIMGRASP_SHARED_DIR="${PRIMGRASP_SHARED_DIR}"
+  PRIMGRASP_BINARY="$<TARGET_FILE:primgrasp>")
+
+# primgrasp_test(NAME SOURCES... LIBS libs...)
+function(primgrasp_test name)
+  cmake_parse_arguments(T "" "" "SOURCES;LIBS" ${ARGN})
+  add_executable(${name} ${T_SOURCES})
+  target_link_libraries(${name} PRIVATE primgrasp_test_common ${T_LIBS})
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
+endfunction()
+
+add_subdirectory(model)
+add_subdirectory(hand)
+add_subdirectory(planning)
+add_subdirectory(app)

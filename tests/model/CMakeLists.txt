@@ -1,0 +1,1 @@
+primgrasp_test(model_test SOURCES shapes_test.cc mesh_test.cc pose_test.cc LIBS primgrasp_model)
