@@ -2,8 +2,12 @@
 find_package(urdfdom REQUIRED)
 add_library(primgrasp_hand
   hand_model.cc
+  kinematics.cc
+  bundled_hand.cc
 )
 target_include_directories(primgrasp_hand PUBLIC ${PRIMGRASP_SOURCE_ROOT})
 target_link_libraries(primgrasp_hand PUBLIC primgrasp_model Eigen3::Eigen
                       PRIVATE ${urdfdom_LIBRARIES} yaml-cpp)
 target_include_directories(primgrasp_hand SYSTEM PRIVATE ${urdfdom_INCLUDE_DIRS})
+# BundledHandDir() falls back to the source tree's data/hands/barrett.
+target_compile_definitions(primgrasp_hand PRIVATE PRIMGRASP_SOURCE_ROOT="${PRIMGRASP_SOURCE_ROOT}")
