@@ -1,6 +1,7 @@
 #include "hand/hand_model.h"
 
 #include <console_bridge/console.h>
+#include <tinyxml.h>
 #include <urdf_model/model.h>
 #include <urdf_parser/urdf_parser.h>
 #include <yaml-cpp/yaml.h>
@@ -105,6 +106,15 @@ std::string ReadFile(const std::string& path) {
 
 urdf::ModelInterfaceSharedPtr ParseUrdf(const std::string& path) {
   const std::string xml = ReadFile(path);
+  {
+    // urdfdom reports XML errors without their line.
+    TiXmlDocument doc;
+    doc.Parse(xml.c_str());
+    if (doc.Error()) {
+      throw std::runtime_error(path + ":" + std::to_string(doc.ErrorRow()) +
+                               ": invalid XML: " + doc.ErrorDesc());
+    }
+  }
   CaptureHandler handler;
   urdf::ModelInterfaceSharedPtr model;
   std::string thrown;

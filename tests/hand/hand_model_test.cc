@@ -189,7 +189,7 @@ const BadCase kBadCases[] = {
      "  <link name=\"f3_proximal_link\">",
      "hand\\.urdf: joint 'f3_proximal': <limit> lower 3 > upper 2\\.51327"},
     {"UrdfNotXml", "hand.urdf", "<robot name=\"barrett_bh8\">",
-     "<robot name=\"barrett_bh8\"", "hand\\.urdf: invalid URDF"},
+     "<robot name=\"barrett_bh8\"", "hand\\.urdf:[0-9]+: invalid XML: Error reading Attributes"},
     {"UrdfMeshGeometry", "hand.urdf",
      "<geometry><cylinder radius=\"0.0445\" length=\"0.083\"/></geometry>",
      "<geometry><mesh filename=\"palm.stl\"/></geometry>",
