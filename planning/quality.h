@@ -1,0 +1,124 @@
+#pragma once
+/// @file
+/// Grasp quality after Ferrari and Canny: friction cones, the grasp wrench
+/// space and its epsilon and volume measures. The full definition, its
+/// conventions and the fast algorithm are in docs/quality.md; in short:
+/// - A contact i has a point p_i (m, world frame W), a unit normal n_i of the
+/// object's surface
+///   pointing INTO the object and a friction coefficient mu_i.
+/// - Its Coulomb cone is approximated by m edge forces f_ij = n_i + mu_i (cos
+/// th_j t1_i +
+///   sin th_j t2_i), th_j = 2 pi j / m, with t1_i = unit(n_i x a), a the world
+///   axis (x, y, z; the first on ties) of smallest |n_i . a|, and t2_i = n_i x
+///   t1_i (FrictionTangents()).
+/// - Wrenches w_ij = [f_ij ; (p_i - c) x f_ij / rho]: c the torque reference
+/// point (the object's
+///   centre of mass), rho the torque scale (m) that makes torque commensurate
+///   with force.
+/// - The grasp wrench space (GWS) is the convex hull of all w_ij. Force
+/// closure: the origin lies
+///   strictly inside it (farther than 1e-12 times the largest |w_ij| from its
+///   boundary). epsilon = the distance from the origin to the nearest facet;
+///   volume = the hull's 6-D volume; both are 0 without force closure. The
+///   weakest wrench direction is the unit outward normal of the nearest facet:
+///   the grasp resists every disturbance wrench of norm <= epsilon, and no more
+///   along it.
+///
+/// Degenerate input never throws: fewer than 2 contacts, a NaN or zero normal,
+/// a non-finite or negative friction, wrenches confined to a subspace, or a
+/// qhull failure give force_closure = false, epsilon = 0 and a `reason`. Only
+/// invalid QualityOptions throw.
+
+#include <Eigen/Core>
+#include <optional>
+#include <string>
+#include <vector>
+
+namespace planning {
+
+/// A wrench [force (N); torque / rho (N)], expressed in W.
+using Wrench = Eigen::Matrix<double, 6, 1>;
+
+/// A point contact with Coulomb friction, in the world frame W.
+struct Contact {
+  Eigen::Vector3d p_W{Eigen::Vector3d::Zero()};  ///< contact point (m)
+  Eigen::Vector3d nhat_W{
+      Eigen::Vector3d::UnitZ()};  ///< unit surface normal pointing INTO the
+                                  ///< object
+  double friction{0.0};           ///< Coulomb coefficient mu >= 0
+  /// "Contact(p=[..], n=[..], mu=..)" with enough digits to paste into a test.
+  std::string ToString() const;
+};
+
+/// How EvaluateQuality() builds and measures the grasp wrench space.
+struct QualityOptions {
+  /// Friction-cone edges per contact (m); must be in [3, 1024].
+  int edges = 8;
+  /// Torque reference point c in W (m): the object's centre of mass. Default:
+  /// the mean of the contact points (a planner should pass the object's centre
+  /// of mass).
+  std::optional<Eigen::Vector3d> center;
+  /// Torque scale rho (m), finite and > 0. Default: the largest distance from c
+  /// to a contact point (a planner should pass the largest distance from c to
+  /// the object's surface).
+  std::optional<double> torque_scale;
+  /// Compute the 6-D volume (a qhull hull, the expensive part of the fast
+  /// path).
+  bool compute_volume = true;
+  /// True when every field is valid; otherwise false with the reason in *error
+  /// (if not null).
+  bool IsValid(std::string* error) const;
+};
+
+/// The measures of one grasp, and how they were obtained.
+struct QualityResult {
+  bool force_closure = false;
+  /// Distance from the origin to the nearest facet of the GWS; 0 without force
+  /// closure.
+  double epsilon = 0.0;
+  /// 6-D volume of the GWS; 0 without force closure or when not asked for.
+  double volume = 0.0;
+  /// Unit outward normal of the nearest facet (force part, torque / rho part);
+  /// zero without force closure.
+  Wrench weakest = Wrench::Zero();
+  /// Why there is no force closure (empty when there is).
+  std::string reason;
+  /// How the result was computed, e.g. "fast: expanding polytope, 23 points,
+  /// 741 facets".
+  std::string method;
+  /// Multi-line summary with enough digits to paste into a test.
+  std::string ToString() const;
+};
+
+/// The tangents t1, t2 of the friction cone at a contact with unit normal
+/// `nhat` (see the file comment): t1 = unit(nhat x a) for the world axis a of
+/// smallest |nhat . a| (x before y before z on ties), t2 = nhat x t1. `nhat`
+/// must be unit length.
+void FrictionTangents(const Eigen::Vector3d& nhat, Eigen::Vector3d* t1,
+                      Eigen::Vector3d* t2);
+
+/// The m = `edges` wrenches of each contact, contact by contact and edge by
+/// edge (normals are normalised first). Throws std::invalid_argument for a
+/// contact with a non-finite or zero normal, a non-finite position, a negative
+/// or non-finite friction, for edges < 1 or for a non-finite c or a rho that is
+/// not finite and > 0.
+std::vector<Wrench> GraspWrenches(const std::vector<Contact>& contacts,
+                                  int edges, const Eigen::Vector3d& center,
+                                  double torque_scale);
+
+/// Epsilon and volume of the grasp, fast: contacts that coincide are merged,
+/// force closure is decided first by a minimum-norm-point search (no hull), and
+/// epsilon comes from an expanding polytope that builds only the part of the
+/// hull near the origin; it equals the exact hull's value to ~1e-12 relative
+/// (docs/quality.md). The volume, if asked for, needs the full hull (qhull).
+/// Throws std::invalid_argument only for invalid `options`.
+QualityResult EvaluateQuality(const std::vector<Contact>& contacts,
+                              const QualityOptions& options);
+
+/// The same measures from the plain qhull hull of all wrenches (the reference;
+/// 10-40 ms for 7 contacts). Throws std::invalid_argument only for invalid
+/// `options`.
+QualityResult EvaluateQualityReference(const std::vector<Contact>& contacts,
+                                       const QualityOptions& options);
+
+}  // namespace planning
