@@ -353,8 +353,15 @@ HandModel HandModel::Load(const std::string& dir) {
 
   HandModel hand;
   hand.dir_ = dir;
+  hand.ReadUrdf(urdf_path);
+  hand.ReadGraspYaml(yaml_path, urdf_path);
+  return hand;
+}
 
-  // --- hand.urdf: the tree, in depth-first order from the root.
+// The tree, in depth-first order from the root.
+void HandModel::ReadUrdf(const std::string& urdf_path) {
+  using internal::Num;
+  HandModel& hand = *this;
   const urdf::ModelInterfaceSharedPtr urdf = internal::ParseUrdf(urdf_path);
   const urdf::LinkConstSharedPtr root = urdf->getRoot();
   if (!root) throw std::runtime_error(urdf_path + ": no root link");
@@ -483,14 +490,17 @@ HandModel HandModel::Load(const std::string& dir) {
       }
     }
   }
+}
 
-  // --- grasp.yaml
+void HandModel::ReadGraspYaml(const std::string& yaml_path,
+                              const std::string& urdf_path) {
+  using internal::Num;
+  HandModel& hand = *this;
   internal::YamlReader yr(yaml_path);
-  internal::ReadFile(
-      yaml_path);  // a clear message for a missing or unreadable file
+  const std::string text = internal::ReadFile(yaml_path);
   YAML::Node doc;
   try {
-    doc = YAML::LoadFile(yaml_path);
+    doc = YAML::Load(text);
   } catch (const YAML::Exception& e) {
     throw std::runtime_error(yaml_path + ":" + std::to_string(e.mark.line + 1) +
                              ": invalid YAML: " + e.msg);
@@ -713,7 +723,6 @@ HandModel HandModel::Load(const std::string& dir) {
     throw std::runtime_error(yaml_path + ":" + std::to_string(e.mark.line + 1) +
                              ": " + e.msg);
   }
-  return hand;
 }
 
 }  // namespace hand

@@ -141,6 +141,9 @@ class HandModel {
 
  private:
   HandModel() = default;
+  void ReadUrdf(const std::string& urdf_path);
+  void ReadGraspYaml(const std::string& yaml_path,
+                     const std::string& urdf_path);
 
   std::string name_, dir_;
   std::vector<Link> links_;
