@@ -5,6 +5,8 @@ add_library(primgrasp_model
   shapes.cc
   mesh.cc
   atomic_file.cc
+  primitive.cc
+  scene.cc
 )
 target_include_directories(primgrasp_model PUBLIC ${PRIMGRASP_SOURCE_ROOT})
-target_link_libraries(primgrasp_model PUBLIC Eigen3::Eigen)
+target_link_libraries(primgrasp_model PUBLIC Eigen3::Eigen PRIVATE yaml-cpp)
