@@ -44,6 +44,7 @@ add_subdirectory(planning)
 add_subdirectory(perception)
 add_subdirectory(viz)
 add_subdirectory(app)
+add_subdirectory(tools)
 
 if(PRIMGRASP_BUILD_TESTS)
   enable_testing()

@@ -7,6 +7,8 @@ add_library(primgrasp_model
   atomic_file.cc
   primitive.cc
   scene.cc
+  mesh_properties.cc
+  object_meshes.cc
 )
 target_include_directories(primgrasp_model PUBLIC ${PRIMGRASP_SOURCE_ROOT})
 target_link_libraries(primgrasp_model PUBLIC Eigen3::Eigen PRIVATE yaml-cpp)
