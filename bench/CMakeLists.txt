@@ -2,3 +2,8 @@
 
 add_executable(viz_bench viz_bench.cc)
 target_link_libraries(viz_bench PRIVATE primgrasp_viz benchmark::benchmark)
+
+# Grasp quality: the fast path against the plain qhull hull, and the volume's cost.
+find_package(Qhull REQUIRED)
+add_executable(quality_bench quality_bench.cc)
+target_link_libraries(quality_bench PRIVATE primgrasp_quality Qhull::qhull_r benchmark::benchmark)

@@ -458,6 +458,39 @@ class ExpandingPolytope {
     return Fail("more steps than points");
   }
 
+  // After a converged Run(): adds every wrench still outside Q, so that Q is
+  // the whole hull, and returns its volume as the sum of the simplices that
+  // join inner_ to each facet. False (with failure()) when round-off breaks a
+  // horizon; then nothing is known about the volume.
+  bool CompleteHull(double* volume) {
+    const WrenchMatrix& W = *W_;
+    for (int p = 0; p < W.cols(); ++p) {
+      if (in_q_[p]) continue;
+      const auto w = W.col(p);
+      int start = -1;
+      double best = kVisibleTol * scale_;
+      for (int fi = 0; fi < static_cast<int>(facets_.size()); ++fi) {
+        const Facet& f = facets_[fi];
+        if (!f.alive) continue;
+        const double dist = f.n.dot(w) - f.d;
+        if (dist > best) {
+          best = dist;
+          start = fi;
+        }
+      }
+      if (start >= 0 && !AddPoint(p, start)) return false;
+    }
+    double sum = 0;
+    Eigen::Matrix<double, 6, 6> A;
+    for (const Facet& f : facets_) {
+      if (!f.alive) continue;
+      for (int k = 0; k < 6; ++k) A.col(k) = W.col(f.v[k]) - inner_;
+      sum += std::abs(A.determinant());
+    }
+    *volume = sum / 720.0;  // a 6-simplex is |det| / 6!
+    return true;
+  }
+
   const std::string& failure() const { return failure_; }
   int vertices() const { return vertices_; }
   int facets_made() const { return static_cast<int>(facets_.size()); }
@@ -853,13 +886,20 @@ QualityResult EvaluateQuality(const std::vector<Contact>& contacts,
   r.epsilon = epsilon;
   r.weakest = normal;
   if (options.compute_volume) {
-    const internal::HullOut hull = internal::VolumeHull(W);
-    if (hull.exitcode != 0) {
-      r.method += "; volume failed: " + hull.message;
+    double volume = 0;
+    if (polytope.CompleteHull(&volume)) {
+      r.volume = volume;
+      r.method += "; volume from the completed hull, " +
+                  std::to_string(polytope.vertices()) + " vertices";
     } else {
-      r.volume = hull.volume;
-      r.method +=
-          "; volume by qhull, " + std::to_string(hull.facets) + " facets";
+      const internal::HullOut hull = internal::VolumeHull(W);
+      if (hull.exitcode != 0) {
+        r.method += "; volume failed: " + hull.message;
+      } else {
+        r.volume = hull.volume;
+        r.method += "; volume by qhull (" + polytope.failure() + "), " +
+                    std::to_string(hull.facets) + " facets";
+      }
     }
   }
   return r;

@@ -1,28 +1,24 @@
 #pragma once
 /// @file
 /// Grasp quality after Ferrari and Canny: friction cones, the grasp wrench
-/// space and its epsilon and volume measures. The full definition, its
-/// conventions and the fast algorithm are in docs/quality.md; in short:
+/// space (GWS) and its epsilon and volume measures. The full definition, its
+/// conventions and the fast algorithm are in docs/quality.md. In short:
 /// - A contact i has a point p_i (m, world frame W), a unit normal n_i of the
-/// object's surface
-///   pointing INTO the object and a friction coefficient mu_i.
-/// - Its Coulomb cone is approximated by m edge forces f_ij = n_i + mu_i (cos
-/// th_j t1_i +
-///   sin th_j t2_i), th_j = 2 pi j / m, with t1_i = unit(n_i x a), a the world
-///   axis (x, y, z; the first on ties) of smallest |n_i . a|, and t2_i = n_i x
-///   t1_i (FrictionTangents()).
-/// - Wrenches w_ij = [f_ij ; (p_i - c) x f_ij / rho]: c the torque reference
-/// point (the object's
-///   centre of mass), rho the torque scale (m) that makes torque commensurate
-///   with force.
-/// - The grasp wrench space (GWS) is the convex hull of all w_ij. Force
-/// closure: the origin lies
+///   object's surface pointing INTO the object, and friction mu_i.
+/// - Its Coulomb cone is approximated by m edge forces
+///   f_ij = n_i + mu_i (cos th_j t1_i + sin th_j t2_i), th_j = 2 pi j / m,
+///   t1_i = unit(n_i x a) with a the world axis (x, y, z; the first on ties)
+///   of smallest |n_i . a|, and t2_i = n_i x t1_i (FrictionTangents()).
+/// - Wrenches w_ij = [f_ij ; (p_i - c) x f_ij / rho], c the torque reference
+///   point (the object's centre of mass), rho the torque scale (m) that makes
+///   torque commensurate with force.
+/// - The GWS is the convex hull of all w_ij. Force closure: the origin lies
 ///   strictly inside it (farther than 1e-12 times the largest |w_ij| from its
 ///   boundary). epsilon = the distance from the origin to the nearest facet;
 ///   volume = the hull's 6-D volume; both are 0 without force closure. The
-///   weakest wrench direction is the unit outward normal of the nearest facet:
-///   the grasp resists every disturbance wrench of norm <= epsilon, and no more
-///   along it.
+///   weakest wrench direction is the nearest facet's unit outward normal: the
+///   grasp resists every disturbance wrench of norm <= epsilon, and along that
+///   direction no more.
 ///
 /// Degenerate input never throws: fewer than 2 contacts, a NaN or zero normal,
 /// a non-finite or negative friction, wrenches confined to a subspace, or a
@@ -41,11 +37,12 @@ using Wrench = Eigen::Matrix<double, 6, 1>;
 
 /// A point contact with Coulomb friction, in the world frame W.
 struct Contact {
-  Eigen::Vector3d p_W{Eigen::Vector3d::Zero()};  ///< contact point (m)
-  Eigen::Vector3d nhat_W{
-      Eigen::Vector3d::UnitZ()};  ///< unit surface normal pointing INTO the
-                                  ///< object
-  double friction{0.0};           ///< Coulomb coefficient mu >= 0
+  /// Contact point (m).
+  Eigen::Vector3d p_W{Eigen::Vector3d::Zero()};
+  /// Unit surface normal pointing INTO the object (normalised if not unit).
+  Eigen::Vector3d nhat_W{Eigen::Vector3d::UnitZ()};
+  /// Coulomb coefficient mu >= 0.
+  double friction{0.0};
   /// "Contact(p=[..], n=[..], mu=..)" with enough digits to paste into a test.
   std::string ToString() const;
 };
@@ -62,8 +59,8 @@ struct QualityOptions {
   /// to a contact point (a planner should pass the largest distance from c to
   /// the object's surface).
   std::optional<double> torque_scale;
-  /// Compute the 6-D volume (a qhull hull, the expensive part of the fast
-  /// path).
+  /// Compute the 6-D volume: the whole hull, the expensive part of the fast
+  /// path (~3 ms for 7 contacts against ~0.1 ms for epsilon).
   bool compute_volume = true;
   /// True when every field is valid; otherwise false with the reason in *error
   /// (if not null).
@@ -83,8 +80,8 @@ struct QualityResult {
   Wrench weakest = Wrench::Zero();
   /// Why there is no force closure (empty when there is).
   std::string reason;
-  /// How the result was computed, e.g. "fast: expanding polytope, 23 points,
-  /// 741 facets".
+  /// How the result was computed, e.g. "fast: expanding polytope, 18 of 56
+  /// wrenches, 523 facets".
   std::string method;
   /// Multi-line summary with enough digits to paste into a test.
   std::string ToString() const;
@@ -106,18 +103,21 @@ std::vector<Wrench> GraspWrenches(const std::vector<Contact>& contacts,
                                   int edges, const Eigen::Vector3d& center,
                                   double torque_scale);
 
-/// Epsilon and volume of the grasp, fast: contacts that coincide are merged,
-/// force closure is decided first by a minimum-norm-point search (no hull), and
-/// epsilon comes from an expanding polytope that builds only the part of the
-/// hull near the origin; it equals the exact hull's value to ~1e-12 relative
-/// (docs/quality.md). The volume, if asked for, needs the full hull (qhull).
-/// Throws std::invalid_argument only for invalid `options`.
+/// Epsilon and volume of the grasp, fast (~0.1 ms for 7 contacts x 8 edges):
+/// contacts that coincide are merged, force closure is decided first by a
+/// minimum-norm-point search (no hull), and epsilon comes from an expanding
+/// polytope that builds only the part of the hull near the origin; it equals
+/// the exact hull's value to within 1e-13 (docs/quality.md). The volume, if
+/// asked for, completes that polytope to the whole hull (~3 ms; qhull if
+/// round-off defeats it). Should the polytope's bookkeeping ever fail, the
+/// reference is used and `method` says so. Thread-safe (scratch storage is
+/// per thread). Throws std::invalid_argument only for invalid `options`.
 QualityResult EvaluateQuality(const std::vector<Contact>& contacts,
                               const QualityOptions& options);
 
 /// The same measures from the plain qhull hull of all wrenches (the reference;
-/// 10-40 ms for 7 contacts). Throws std::invalid_argument only for invalid
-/// `options`.
+/// ~15 ms for 7 contacts x 8 edges). Throws std::invalid_argument only for
+/// invalid `options`.
 QualityResult EvaluateQualityReference(const std::vector<Contact>& contacts,
                                        const QualityOptions& options);
 
