@@ -433,6 +433,35 @@ TEST(QualityTest, EpsilonConvergesAsEdgesGrow) {
   EXPECT_GE(checked, 4);
 }
 
+TEST(QualityTest, CoincidentContactsMergeWithoutChangingTheHull) {
+  std::mt19937 rng(8);
+  int closures = 0;
+  for (int trial = 0; trial < 10; ++trial) {
+    const std::vector<Contact> cs = RandomGrasp(rng, 5 + trial % 3, 0.6);
+    std::vector<Contact> doubled = cs;
+    for (Contact c : cs) {
+      c.friction = 0.3;  // a weaker cone at the same place lies inside
+      doubled.push_back(c);
+    }
+    QualityOptions o;
+    o.center = Vector3d::Zero();
+    o.torque_scale = 0.05;
+    const QualityResult ref = EvaluateQualityReference(cs, o);
+    const QualityResult fast = EvaluateQuality(doubled, o);
+    ASSERT_EQ(fast.force_closure, ref.force_closure) << fast.ToString();
+    if (!ref.force_closure) continue;
+    ++closures;
+    EXPECT_NEAR(fast.epsilon, ref.epsilon, kFastVsReferenceRel * ref.epsilon);
+    EXPECT_NEAR(fast.volume, ref.volume, kFastVsReferenceRel * ref.volume);
+    // Only the original cones' wrenches were built.
+    EXPECT_NE(
+        fast.method.find(" of " + std::to_string(8 * cs.size()) + " wrenches"),
+        std::string::npos)
+        << fast.method;
+  }
+  EXPECT_GT(closures, 3);
+}
+
 TEST(QualityTest, FastPathMatchesReferenceOnRandomGrasps) {
   std::mt19937 rng(7);
   std::uniform_real_distribution<double> mu_dist(0.05, 1.2);
