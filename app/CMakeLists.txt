@@ -2,10 +2,15 @@
 add_library(primgrasp_app_commands STATIC
   cmd_hand.cc
   cmd_quality.cc
+  cmd_plan.cc
+  plan_common.cc
+  grasps_json.cc
+  pictures.cc
 )
 target_include_directories(primgrasp_app_commands PUBLIC ${PRIMGRASP_SOURCE_ROOT})
 target_link_libraries(primgrasp_app_commands PUBLIC CLI11::CLI11 primgrasp_model primgrasp_hand
-                      primgrasp_quality nlohmann_json::nlohmann_json)
+                      primgrasp_quality primgrasp_planning primgrasp_viz
+                      nlohmann_json::nlohmann_json)
 
 add_executable(primgrasp main.cc)
 target_link_libraries(primgrasp PRIVATE primgrasp_app_commands)

@@ -13,5 +13,6 @@ using Runner = std::function<int()>;
 
 void AddHandCommand(CLI::App& app, Runner* runner);
 void AddQualityCommand(CLI::App& app, Runner* runner);
+void AddPlanCommand(CLI::App& app, Runner* runner);
 
 }  // namespace app

@@ -14,6 +14,7 @@ int main(int argc, char** argv) {
   app::Runner runner;
   app::AddHandCommand(app, &runner);
   app::AddQualityCommand(app, &runner);
+  app::AddPlanCommand(app, &runner);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

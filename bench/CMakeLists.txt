@@ -1,5 +1,11 @@
 # Google Benchmark programs; not part of pass/fail. Run e.g. build/bench/quality_bench.
 
+find_package(fcl REQUIRED)
+add_executable(planner_bench planner_bench.cc)
+target_link_libraries(planner_bench PRIVATE primgrasp_planning primgrasp_model primgrasp_hand fcl
+                      benchmark::benchmark)
+target_compile_definitions(planner_bench PRIVATE PRIMGRASP_BENCH_DATA_DIR="${PRIMGRASP_SOURCE_ROOT}/data")
+
 add_executable(viz_bench viz_bench.cc)
 target_link_libraries(viz_bench PRIVATE primgrasp_viz benchmark::benchmark)
 

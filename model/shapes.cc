@@ -4,6 +4,8 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "model/overloaded.h"
+
 namespace model {
 namespace internal {
 namespace {
@@ -59,15 +61,6 @@ Box::Box(double size_x, double size_y, double size_z)
 std::string Box::ToString() const {
   return Format("Box", {{"x", size_.x()}, {"y", size_.y()}, {"z", size_.z()}});
 }
-
-namespace {
-template <class... Ts>
-struct Overloaded : Ts... {
-  using Ts::operator()...;
-};
-template <class... Ts>
-Overloaded(Ts...) -> Overloaded<Ts...>;
-}  // namespace
 
 std::string TypeName(const Shape& shape) {
   return std::visit(Overloaded{[](const Sphere&) { return "sphere"; },

@@ -6,3 +6,14 @@ add_library(primgrasp_quality
 )
 target_include_directories(primgrasp_quality PUBLIC ${PRIMGRASP_SOURCE_ROOT})
 target_link_libraries(primgrasp_quality PUBLIC Eigen3::Eigen PRIVATE Qhull::qhull_r)
+
+# The planner: the paper's grasp-generation rules, the grasp tester (FCL), ranking.
+find_package(fcl REQUIRED)
+add_library(primgrasp_planning
+  grasp_generation.cc
+  grasp_tester.cc
+  planner.cc
+)
+target_include_directories(primgrasp_planning PUBLIC ${PRIMGRASP_SOURCE_ROOT})
+target_link_libraries(primgrasp_planning PUBLIC primgrasp_model primgrasp_hand primgrasp_quality
+                      Threads::Threads PRIVATE fcl)

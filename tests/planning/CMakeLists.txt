@@ -4,3 +4,6 @@ primgrasp_test(quality_test SOURCES quality_test.cc friction_test.cc LIBS primgr
 primgrasp_test(quality_cli_test SOURCES quality_cli_test.cc LIBS nlohmann_json::nlohmann_json)
 add_dependencies(quality_cli_test primgrasp)
 
+# The planner: generation rules, the grasp tester, ranking.
+primgrasp_test(planner_test SOURCES grasp_generation_test.cc grasp_tester_test.cc
+               LIBS primgrasp_planning fcl)

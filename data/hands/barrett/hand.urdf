@@ -39,9 +39,10 @@
   </joint>
 
   <link name="f1_knuckle">
-    <!-- Spread link, 47 x 25 x 25 mm around the proximal joint line (partly inside the palm). -->
+    <!-- Spread link, 47 x 25 x 25 mm, its top 1 mm below the palm face (partly inside the palm),
+         so that the palm face, not the knuckle, is what an object meets first. -->
     <collision>
-      <origin xyz="0.030 0 -0.0075" rpy="0 0 0"/>
+      <origin xyz="0.030 0 -0.0125" rpy="0 0 0"/>
       <geometry><box size="0.047 0.025 0.025"/></geometry>
     </collision>
   </link>
@@ -115,7 +116,7 @@
 
   <link name="f2_knuckle">
     <collision>
-      <origin xyz="0.030 0 -0.0075" rpy="0 0 0"/>
+      <origin xyz="0.030 0 -0.0125" rpy="0 0 0"/>
       <geometry><box size="0.047 0.025 0.025"/></geometry>
     </collision>
   </link>
@@ -177,7 +178,7 @@
 
   <link name="f3_knuckle">
     <collision>
-      <origin xyz="0.030 0 -0.0075" rpy="0 0 0"/>
+      <origin xyz="0.030 0 -0.0125" rpy="0 0 0"/>
       <geometry><box size="0.047 0.025 0.025"/></geometry>
     </collision>
   </link>

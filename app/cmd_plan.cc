@@ -1,0 +1,49 @@
+// `primgrasp plan MODEL.yaml --out DIR`: the paper's planner on a hand-made primitive model.
+
+#include <unistd.h>
+
+#include <algorithm>
+#include <cstdio>
+#include <filesystem>
+#include <iomanip>
+#include <iostream>
+#include <mutex>
+#include <sstream>
+#include <thread>
+
+#include "app/commands.h"
+#include "app/grasps_json.h"
+#include "app/plan_common.h"
+#include "hand/hand_model.h"
+#include "model/atomic_file.h"
+#include "model/scene.h"
+#include "planning/planner.h"
+
+namespace app {
+namespace {
+
+struct PlanArgs {
+  std::string model_path;
+  PlanSettings settings;
+};
+
+int RunPlan(const PlanArgs& args) {
+  const model::Scene scene = model::LoadScene(args.model_path);
+  return PlanScene(scene, args.model_path, args.settings);
+}
+
+}  // namespace
+
+void AddPlanCommand(CLI::App& app, Runner* runner) {
+  auto args = std::make_shared<PlanArgs>();
+  auto* sub = app.add_subcommand(
+      "plan",
+      "Plan grasps of the objects of a primitive model (YAML, docs/model_format.md): generate "
+      "candidates by the paper's rules, test each against the object's mesh and the obstacles, "
+      "rank by epsilon. Writes DIR/grasps.json and pictures; prints a Table I style summary.");
+  sub->add_option("model", args->model_path, "Model file (YAML)")->required();
+  AddPlanSettings(sub, &args->settings);
+  sub->callback([args, runner] { *runner = [args] { return RunPlan(*args); }; });
+}
+
+}  // namespace app

@@ -1,0 +1,98 @@
+#include "app/grasps_json.h"
+
+#include <cmath>
+
+#include "model/pose.h"
+
+namespace app {
+namespace {
+
+
+// Rounds away the last bits of noise so that files are stable to read and diff (0.1 µm, 1e-12).
+double Clean(double v, double quantum) { return std::round(v / quantum) * quantum; }
+nlohmann::ordered_json CleanVec(const Eigen::Vector3d& v, double quantum) {
+  return {Clean(v.x(), quantum), Clean(v.y(), quantum), Clean(v.z(), quantum)};
+}
+
+}  // namespace
+
+nlohmann::ordered_json PoseJson(const Eigen::Isometry3d& X) {
+  const auto q = model::QuaternionXyzw(X.linear());
+  nlohmann::ordered_json j;
+  j["position"] = CleanVec(X.translation(), 1e-9);
+  j["orientation"] = {Clean(q[0], 1e-12), Clean(q[1], 1e-12), Clean(q[2], 1e-12), Clean(q[3], 1e-12)};
+  return j;
+}
+
+nlohmann::ordered_json GraspsJson(const GraspsFileInfo& info,
+                                  const std::vector<planning::ObjectPlan>& plans,
+                                  const hand::HandModel& hand) {
+  nlohmann::ordered_json root;
+  root["format"] = "primgrasp-grasps-1";
+  root["source"] = info.source;
+  root["hand"] = info.hand;
+  root["frame"] = info.frame;
+  root["seed"] = info.seed;
+  root["objects"] = nlohmann::ordered_json::array();
+  for (const auto& plan : plans) {
+    nlohmann::ordered_json o;
+    o["name"] = plan.object;
+    nlohmann::ordered_json stats;
+    stats["generated"] = plan.stats.generated;
+    stats["tested"] = plan.stats.tested;
+    stats["evaluated"] = plan.stats.evaluated;
+    stats["force_closure"] = plan.stats.force_closure;
+    stats["seconds"] = info.reproducible ? 0.0 : Clean(plan.stats.seconds, 1e-6);
+    nlohmann::ordered_json discarded;
+    // The contract's order first, then any reason a later stage adds.
+    for (const char* reason : {"collision_at_start", "no_contact", "blocked"}) {
+      const auto it = plan.stats.discarded.find(reason);
+      discarded[reason] = it == plan.stats.discarded.end() ? 0 : it->second;
+    }
+    for (const auto& [reason, count] : plan.stats.discarded) {
+      if (!discarded.contains(reason)) discarded[reason] = count;
+    }
+    stats["discarded"] = discarded;
+    o["stats"] = stats;
+    o["grasps"] = nlohmann::ordered_json::array();
+    int rank = 1;
+    for (const auto& g : plan.ranked) {
+      nlohmann::ordered_json j;
+      j["rank"] = rank++;
+      j["epsilon"] = Clean(g.quality.epsilon, 1e-12);
+      j["volume"] = Clean(g.quality.volume, 1e-15);
+      j["force_closure"] = g.quality.force_closure;
+      j["primitive"] = g.candidate.primitive;
+      j["rule"] = g.candidate.rule;
+      j["preshape"] = g.candidate.preshape;
+      j["start_pose"] = PoseJson(g.candidate.X_WH_start);
+      j["pose"] = PoseJson(g.X_WH);
+      nlohmann::ordered_json dofs = nlohmann::ordered_json::array();
+      for (int d = 0; d < g.dofs.size(); ++d) dofs.push_back(Clean(g.dofs[d], 1e-12));
+      j["dofs"] = dofs;
+      nlohmann::ordered_json joints;
+      for (size_t k = 0; k < hand.joints().size(); ++k) {
+        if (hand.joints()[k].type == hand::Joint::Type::kFixed) continue;
+        joints[hand.joints()[k].name] = Clean(g.closed.q[k], 1e-12);
+      }
+      j["joints"] = joints;
+      j["contacts"] = nlohmann::ordered_json::array();
+      for (const auto& c : g.contacts) {
+        nlohmann::ordered_json cj;
+        cj["link"] = c.link;
+        cj["position"] = CleanVec(c.contact.p_W, 1e-9);
+        cj["normal"] = CleanVec(c.contact.nhat_W, 1e-12);
+        cj["friction"] = c.contact.friction;
+        j["contacts"].push_back(cj);
+      }
+      j["weakest"] = nlohmann::ordered_json::array();
+      for (int k = 0; k < 6; ++k) j["weakest"].push_back(Clean(g.quality.weakest[k], 1e-12));
+      j["backoffs"] = g.backoffs;
+      o["grasps"].push_back(j);
+    }
+    root["objects"].push_back(o);
+  }
+  return root;
+}
+
+}  // namespace app

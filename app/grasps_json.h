@@ -1,0 +1,27 @@
+#pragma once
+// The grasps.json contract ("primgrasp-grasps-1", docs/file_formats.md): written by `plan`, read by
+// `evaluate`. Poses are the palm frame H in the scene frame; quaternions [x, y, z, w].
+
+#include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "planning/planner.h"
+
+namespace app {
+
+struct GraspsFileInfo {
+  std::string source;  ///< The model or cloud the plan came from, as the user named it.
+  std::string hand;    ///< The hand's name.
+  std::string frame;   ///< The frame every pose is in ("world", "sensor").
+  unsigned seed = 0;
+  bool reproducible = false;  ///< Write timings as 0 so that files are byte-identical.
+};
+
+nlohmann::ordered_json PoseJson(const Eigen::Isometry3d& X);
+nlohmann::ordered_json GraspsJson(const GraspsFileInfo& info,
+                                  const std::vector<planning::ObjectPlan>& plans,
+                                  const hand::HandModel& hand);
+
+}  // namespace app

@@ -1,0 +1,180 @@
+#include "app/plan_common.h"
+
+#include <unistd.h>
+
+#include <cstdio>
+#include <filesystem>
+#include <iomanip>
+#include <iostream>
+#include <mutex>
+#include <sstream>
+#include <stdexcept>
+#include <thread>
+
+#include "app/grasps_json.h"
+#include "app/pictures.h"
+#include "hand/hand_model.h"
+#include "model/atomic_file.h"
+
+namespace app {
+namespace {
+
+// The geometry grasps are tested on: the object's true mesh if it has one, else its primitives.
+model::TriangleMesh ObjectMesh(const model::SceneObject& object) {
+  if (!object.mesh_path.empty()) return model::ReadPly(object.mesh_path);
+  model::TriangleMesh mesh;
+  for (const auto& p : object.primitives) mesh.Append(model::Tessellate(p.shape, 48).Transformed(p.X_WP));
+  return mesh;
+}
+
+planning::GraspScene MakeGraspScene(const model::Scene& scene, const model::SceneObject& target) {
+  planning::GraspScene gs;
+  gs.object_W = ObjectMesh(target);
+  if (gs.object_W.empty()) {
+    throw std::runtime_error(scene.source_path + ": object '" + target.name + "' has no geometry");
+  }
+  gs.object_material = target.material;
+  gs.center_W = model::CenterOfMass(target);
+  gs.torque_scale = 0;
+  for (const auto& v : gs.object_W.vertices) {
+    gs.torque_scale = std::max(gs.torque_scale, (v - gs.center_W).norm());
+  }
+  for (const auto& o : scene.objects) {
+    if (o.name != target.name) gs.obstacles_W.push_back(ObjectMesh(o));
+  }
+  for (const auto& o : scene.obstacles) gs.obstacles_W.push_back(ObjectMesh(o));
+  return gs;
+}
+
+// A one-line progress bar on stderr, only when it is a terminal.
+class Progress {
+ public:
+  explicit Progress(std::string label) : label_(std::move(label)), tty_(::isatty(2) != 0) {}
+  void operator()(int done, int total) {
+    if (!tty_) return;
+    std::lock_guard<std::mutex> lock(mutex_);
+    const int width = 30, filled = total > 0 ? width * done / total : width;
+    std::cerr << "\r" << label_ << " [" << std::string(filled, '#') << std::string(width - filled, ' ')
+              << "] " << done << "/" << total << std::flush;
+    if (done == total) std::cerr << "\r" << std::string(label_.size() + width + 16, ' ') << "\r";
+  }
+
+ private:
+  std::string label_;
+  bool tty_;
+  std::mutex mutex_;
+};
+
+std::string Seconds(double s) {
+  std::ostringstream os;
+  os << std::fixed;
+  if (s >= 10) os << std::setprecision(1) << s << " s";
+  else if (s >= 0.1) os << std::setprecision(2) << s << " s";
+  else os << std::setprecision(1) << s * 1e3 << " ms";
+  return os.str();
+}
+
+}  // namespace
+
+void AddPlanSettings(CLI::App* sub, PlanSettings* s) {
+  sub->add_option("--object", s->object, "Plan this object only (default: all)");
+  sub->add_option("--hand", s->hand_dir, "Hand folder (default: the bundled Barrett hand)");
+  sub->add_option("--density", s->density, "Sampling density: coarse, default or fine")
+      ->check(CLI::IsMember({"coarse", "default", "fine"}));
+  sub->add_option("--parallel-planes", s->parallel_planes, "Override: parallel planes (odd)");
+  sub->add_option("--divisions", s->divisions, "Override: divisions of 360 degrees");
+  sub->add_option("--rotations", s->rotations, "Override: grasp rotations (not a multiple of 3)");
+  sub->add_option("--flips", s->flips, "Override: 180-degree rotations (1 or 2)");
+  sub->add_option("--hand-material", s->hand_material,
+                  "Material of the finger links, e.g. rubber (default: the hand file's)");
+  sub->add_option("--threads", s->threads, "Worker threads (default: all cores)")
+      ->check(CLI::NonNegativeNumber);
+  sub->add_option("--seed", s->seed, "Random seed (recorded in grasps.json)");
+  sub->add_option("--top", s->top, "Best grasps listed and drawn per object")->check(CLI::PositiveNumber);
+  sub->add_option("--out", s->out_dir, "Output folder (created if missing)")->required();
+  sub->add_flag("--reproducible", s->reproducible,
+                "Write timings as 0 so that grasps.json is byte-identical across runs");
+  sub->add_flag("!--no-pictures", s->pictures, "Do not render the PNG pictures");
+}
+
+int PlanScene(const model::Scene& scene, const std::string& source, const PlanSettings& s) {
+  hand::HandModel hand = hand::HandModel::Load(s.hand_dir.empty() ? hand::BundledHandDir() : s.hand_dir);
+  if (!s.hand_material.empty()) hand.SetLinkMaterial(s.hand_material);
+
+  planning::PlannerOptions options;
+  options.generation.density = planning::ParseDensity(s.density);
+  if (s.parallel_planes) options.generation.parallel_planes = s.parallel_planes;
+  if (s.divisions) options.generation.divisions = s.divisions;
+  if (s.rotations) options.generation.rotations = s.rotations;
+  if (s.flips) options.generation.flips = s.flips;
+  options.threads = s.threads > 0 ? s.threads : std::max(1u, std::thread::hardware_concurrency());
+  std::string error;
+  if (!options.IsValid(&error)) throw std::invalid_argument(error);
+
+  std::vector<const model::SceneObject*> targets;
+  for (const auto& o : scene.objects) {
+    if (s.object == "all" || o.name == s.object) targets.push_back(&o);
+  }
+  if (targets.empty()) {
+    std::string known;
+    for (const auto& o : scene.objects) known += (known.empty() ? "" : ", ") + o.name;
+    throw std::invalid_argument(source + ": no object named '" + s.object + "' (objects: " +
+                                (known.empty() ? "none" : known) + ")");
+  }
+  std::filesystem::create_directories(s.out_dir);
+
+  std::vector<planning::ObjectPlan> plans;
+  std::vector<planning::GraspScene> grasp_scenes;
+  for (const auto* o : targets) {
+    Progress progress("planning " + o->name);
+    grasp_scenes.push_back(MakeGraspScene(scene, *o));
+    plans.push_back(planning::PlanObject(o->name, o->primitives, hand, grasp_scenes.back(), options,
+                                         [&](int d, int n) { progress(d, n); }));
+  }
+
+  // The paper's Table I.
+  std::cout << std::left << std::setw(14) << "object" << std::right << std::setw(8) << "tested"
+            << std::setw(11) << "F-C found" << std::setw(11) << "time" << std::setw(14)
+            << "time / F-C" << "\n";
+  for (const auto& p : plans) {
+    std::cout << std::left << std::setw(14) << p.object << std::right << std::setw(8)
+              << p.stats.tested << std::setw(11) << p.stats.force_closure << std::setw(11)
+              << Seconds(p.stats.seconds) << std::setw(14)
+              << (p.stats.force_closure > 0 ? Seconds(p.stats.seconds / p.stats.force_closure) : "-")
+              << "\n";
+  }
+  for (const auto& p : plans) {
+    std::cout << "\n" << p.object << ": best " << std::min<int>(s.top, p.ranked.size()) << " of "
+              << p.ranked.size() << " evaluated grasps\n";
+    for (int i = 0; i < std::min<int>(s.top, p.ranked.size()); ++i) {
+      const auto& g = p.ranked[i];
+      std::cout << "  " << i + 1 << ". epsilon " << std::fixed << std::setprecision(4)
+                << g.quality.epsilon << "  volume " << std::scientific << std::setprecision(2)
+                << g.quality.volume << std::defaultfloat << "  " << g.candidate.rule << " on "
+                << g.candidate.primitive << " (" << g.candidate.preshape << "), "
+                << g.contacts.size() << " contacts\n";
+    }
+  }
+
+  GraspsFileInfo info;
+  info.source = source;
+  info.hand = hand.name();
+  info.frame = scene.frame;
+  info.seed = s.seed;
+  info.reproducible = s.reproducible;
+  const std::string json_path = (std::filesystem::path(s.out_dir) / "grasps.json").string();
+  const std::string text = GraspsJson(info, plans, hand).dump(1) + "\n";
+  model::WriteFileAtomically(json_path, [&](std::ostream& out) { out << text; });
+  std::cout << "\nwrote " << json_path << "\n";
+  if (s.pictures) {
+    for (size_t i = 0; i < plans.size(); ++i) {
+      for (const auto& path : WritePlanPictures(*targets[i], grasp_scenes[i], plans[i], hand, s.top,
+                                                s.out_dir)) {
+        std::cout << "wrote " << path << "\n";
+      }
+    }
+  }
+  return 0;
+}
+
+}  // namespace app

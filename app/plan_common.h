@@ -1,0 +1,33 @@
+#pragma once
+// What `plan` shares between models and clouds: its options, the run over a scene's objects, the
+// summary table, grasps.json and the pictures.
+
+#include <string>
+
+#include <CLI/CLI.hpp>
+
+#include "model/scene.h"
+#include "planning/planner.h"
+
+namespace app {
+
+struct PlanSettings {
+  std::string object = "all";  ///< "all" or one object's name.
+  std::string hand_dir;        ///< Empty: the bundled Barrett hand.
+  std::string density = "default";
+  int parallel_planes = 0, divisions = 0, rotations = 0, flips = 0;  ///< 0: automatic.
+  std::string hand_material;   ///< Empty: the hand file's materials.
+  int threads = 0;             ///< 0: all cores.
+  unsigned seed = 0;
+  int top = 5;                 ///< Grasps listed on the console and drawn in <object>_best.png.
+  std::string out_dir;
+  bool reproducible = false;
+  bool pictures = true;
+};
+
+void AddPlanSettings(CLI::App* sub, PlanSettings* settings);
+
+/// Plans every selected object of `scene` and writes the outputs. Returns the exit code.
+int PlanScene(const model::Scene& scene, const std::string& source, const PlanSettings& settings);
+
+}  // namespace app

@@ -1,0 +1,116 @@
+// The planner's speed: a whole plan of each bundled model on one thread, one grasp test, and one
+// FCL collision query of the whole hand against the object mesh, timed in the same run so that a
+// grasp test can be expressed in units of collision queries.
+//   build/planner_bench --benchmark_filter=.   (from the repo root)
+
+#include <benchmark/benchmark.h>
+
+#include <fcl/geometry/bvh/BVH_model.h>
+#include <fcl/math/bv/OBBRSS.h>
+#include <fcl/narrowphase/collision.h>
+
+#include "hand/hand_model.h"
+#include "model/scene.h"
+#include "planning/planner.h"
+
+namespace {
+
+const std::string kData = PRIMGRASP_BENCH_DATA_DIR;
+
+struct Fixture {
+  hand::HandModel hand = hand::HandModel::Load(kData + "/hands/barrett");
+  model::Scene scene;
+  planning::GraspScene grasp_scene;
+  explicit Fixture(const std::string& model) : scene(model::LoadScene(kData + "/models/" + model + ".yaml")) {
+    const auto& o = scene.objects.at(0);
+    grasp_scene.object_W = model::ReadPly(o.mesh_path);
+    grasp_scene.object_material = o.material;
+    grasp_scene.center_W = model::CenterOfMass(o);
+    for (const auto& v : grasp_scene.object_W.vertices) {
+      grasp_scene.torque_scale = std::max(grasp_scene.torque_scale, (v - grasp_scene.center_W).norm());
+    }
+  }
+};
+
+Fixture& Get(const std::string& model) {
+  static std::map<std::string, Fixture*> cache;
+  auto& f = cache[model];
+  if (!f) f = new Fixture(model);
+  return *f;
+}
+
+const char* kModels[] = {"mug", "phone", "flask", "airplane"};
+
+void BM_PlanModel(benchmark::State& state) {
+  Fixture& f = Get(kModels[state.range(0)]);
+  planning::PlannerOptions options;  // one thread
+  int tested = 0;
+  for (auto _ : state) {
+    const auto plan = planning::PlanObject(f.scene.objects[0].name, f.scene.objects[0].primitives,
+                                           f.hand, f.grasp_scene, options);
+    tested = plan.stats.tested;
+    benchmark::DoNotOptimize(plan.ranked.data());
+  }
+  state.SetLabel(std::string(kModels[state.range(0)]) + ", " + std::to_string(tested) + " grasps");
+  state.counters["grasp_tests_per_s"] =
+      benchmark::Counter(tested, benchmark::Counter::kIsIterationInvariantRate);
+}
+BENCHMARK(BM_PlanModel)->DenseRange(0, 3)->Unit(benchmark::kMillisecond);
+
+// One grasp test of the mug, averaged over all its candidates.
+void BM_GraspTest(benchmark::State& state) {
+  Fixture& f = Get("mug");
+  const planning::GraspTester tester(f.hand, f.grasp_scene, planning::TesterOptions{});
+  planning::GenerationOptions gen;
+  gen.standoff = tester.PreshapeReach("cylindrical") + 0.025;
+  std::vector<planning::GraspCandidate> candidates;
+  for (const auto& p : f.scene.objects[0].primitives) {
+    const auto c = planning::GenerateGrasps(p, gen);
+    candidates.insert(candidates.end(), c.begin(), c.end());
+  }
+  size_t i = 0;
+  for (auto _ : state) {
+    benchmark::DoNotOptimize(tester.Test(candidates[i++ % candidates.size()]));
+  }
+}
+BENCHMARK(BM_GraspTest)->Unit(benchmark::kMicrosecond);
+
+// One collision query of the whole open hand (every link) against the mug mesh, near the mug.
+void BM_HandObjectCollision(benchmark::State& state) {
+  Fixture& f = Get("mug");
+  using Bvh = fcl::BVHModel<fcl::OBBRSSd>;
+  auto make = [](const model::TriangleMesh& m) {
+    auto b = std::make_shared<Bvh>();
+    std::vector<fcl::Vector3d> v(m.vertices.begin(), m.vertices.end());
+    std::vector<fcl::Triangle> t;
+    for (const auto& tri : m.triangles) t.emplace_back(tri[0], tri[1], tri[2]);
+    b->beginModel();
+    b->addSubModel(v, t);
+    b->endModel();
+    return b;
+  };
+  const auto object = make(f.grasp_scene.object_W);
+  std::vector<std::shared_ptr<Bvh>> links;
+  for (const auto& l : f.hand.links()) links.push_back(l.collision_L.empty() ? nullptr : make(l.collision_L));
+  const auto state0 = hand::StateFromDofs(f.hand, f.hand.Preshape("cylindrical"));
+  const auto X_HL = hand::LinkPoses(f.hand, state0);
+  Eigen::Isometry3d X_WH = Eigen::Isometry3d::Identity();
+  X_WH.linear() = Eigen::AngleAxisd(-M_PI / 2, Eigen::Vector3d::UnitY()).toRotationMatrix();
+  X_WH.translation() = Eigen::Vector3d(0.1, 0, 0.05);  // palm 6 cm from the mug's side, facing it
+  for (auto _ : state) {
+    bool hit = false;
+    for (size_t l = 0; l < links.size(); ++l) {
+      if (!links[l]) continue;
+      fcl::CollisionResultd r;
+      fcl::collide(links[l].get(), X_WH * X_HL[l], object.get(), Eigen::Isometry3d::Identity(),
+                   fcl::CollisionRequestd(), r);
+      hit = hit || r.isCollision();
+    }
+    benchmark::DoNotOptimize(hit);
+  }
+}
+BENCHMARK(BM_HandObjectCollision)->Unit(benchmark::kMicrosecond);
+
+}  // namespace
+
+BENCHMARK_MAIN();

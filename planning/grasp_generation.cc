@@ -1,0 +1,264 @@
+#include "planning/grasp_generation.h"
+
+#include <algorithm>
+#include <cmath>
+#include <sstream>
+#include <stdexcept>
+
+#include "model/overloaded.h"
+#include "model/pose.h"
+
+namespace planning {
+namespace internal {
+namespace {
+
+// Grasps along one line are at least this far apart: closer ones would be near duplicates.
+constexpr double kMinPlaneSpacing = 0.02;
+// One parallel plane per this much length of the primitive, before the density adjustment.
+constexpr double kPlaneLength = 0.05;
+
+int OddAtLeastOne(int n) { return std::max(1, n % 2 == 0 ? n + 1 : n); }
+int OddAtMost(int n) { return std::max(1, n % 2 == 0 ? n - 1 : n); }
+
+// How many of `planes` fit along a line of `length` with kMinPlaneSpacing between them.
+int PlanesAlong(double length, int planes) {
+  return std::min(planes, OddAtMost(static_cast<int>(std::floor(length / kMinPlaneSpacing))));
+}
+
+// Offsets of n planes centred on a line of `length`: the middle of n equal cells.
+std::vector<double> PlaneOffsets(double length, int n) {
+  std::vector<double> out;
+  for (int m = 0; m < n; ++m) out.push_back((m - (n - 1) / 2.0) * length / n);
+  return out;
+}
+
+double LongestDimension(const model::Shape& shape) {
+  if (const auto* s = std::get_if<model::Sphere>(&shape)) return 2 * s->radius();
+  if (const auto* c = std::get_if<model::Cylinder>(&shape)) return c->height();
+  if (const auto* c = std::get_if<model::Cone>(&shape)) return std::hypot(c->radius(), c->height());
+  return std::get<model::Box>(shape).size().maxCoeff();
+}
+
+struct Builder {
+  const model::Primitive& primitive;
+  const GenerationOptions& options;
+  std::vector<GraspCandidate> out;
+
+  // A candidate whose approach z_P (in P) aims at p_P, thumb along x_P.
+  void Add(const std::string& rule, const std::string& preshape, const Eigen::Vector3d& p_P,
+           const Eigen::Vector3d& z_P, const Eigen::Vector3d& x_P) {
+    const Eigen::Isometry3d& X_WP = primitive.X_WP;
+    GraspCandidate c;
+    c.primitive = primitive.name;
+    c.rule = rule;
+    c.preshape = preshape;
+    c.p_W_target = X_WP * p_P;
+    Eigen::Isometry3d X_PH = Eigen::Isometry3d::Identity();
+    X_PH.linear() = model::RotationFromZX(z_P, x_P);
+    X_PH.translation() = p_P - options.standoff * X_PH.linear().col(2);
+    c.X_WH_start = X_WP * X_PH;
+    out.push_back(c);
+  }
+  // Rotations of the thumb about the approach z_P, starting from x0_P: `count` equal steps of 360°.
+  void AddRotations(const std::string& rule, const std::string& preshape, const Eigen::Vector3d& p_P,
+                    const Eigen::Vector3d& z_P, const Eigen::Vector3d& x0_P, int count) {
+    for (int k = 0; k < count; ++k) {
+      const double a = 2 * M_PI * k / count;
+      Add(rule, preshape, p_P, z_P, Eigen::AngleAxisd(a, z_P.normalized()) * x0_P);
+    }
+  }
+};
+
+void SphereGrasps(const model::Sphere& s, const SamplingParams& p, Builder* b) {
+  const double step = 2 * M_PI / p.divisions;
+  // Elevations from the south pole to the north pole in steps of 360°/divisions; each pole once.
+  for (double el = -M_PI / 2; el <= M_PI / 2 + 1e-9; el += step) {
+    const bool pole = std::abs(std::abs(el) - M_PI / 2) < 1e-9;
+    const int azimuths = pole ? 1 : p.divisions;
+    for (int i = 0; i < azimuths; ++i) {
+      const double az = step * i;
+      const Eigen::Vector3d n(std::cos(el) * std::cos(az), std::cos(el) * std::sin(az), std::sin(el));
+      const Eigen::Vector3d x0 = pole ? Eigen::Vector3d::UnitX()
+                                      : Eigen::Vector3d(-std::sin(az), std::cos(az), 0);
+      b->AddRotations("sphere", "spherical", s.radius() * n, -n, x0, p.rotations);
+    }
+  }
+}
+
+// Side grasps of a surface of revolution about z: at angle phi, a surface point on the line
+// p(t) = base + t * g (t in [0, 1]) with outward normal n(phi) in the plane of r̂ and z.
+void SideGrasps(const std::string& rule, double r_base, double r_top, double h,
+                const SamplingParams& p, Builder* b) {
+  const double slant = std::hypot(r_base - r_top, h);
+  const int planes = PlanesAlong(slant, p.parallel_planes);
+  for (int i = 0; i < p.divisions; ++i) {
+    const double phi = 2 * M_PI * i / p.divisions;
+    const Eigen::Vector3d r_hat(std::cos(phi), std::sin(phi), 0);
+    const Eigen::Vector3d a = Eigen::Vector3d::UnitZ();
+    // Generatrix from the base rim to the top rim, and the outward normal.
+    const Eigen::Vector3d g = ((r_top - r_base) * r_hat + h * a) / slant;
+    const Eigen::Vector3d n = (h * r_hat + (r_base - r_top) * a) / slant;
+    const Eigen::Vector3d mid = 0.5 * (r_base + r_top) * r_hat;
+    const Eigen::Vector3d tangent = a.cross(r_hat);
+    // Wrap: thumb perpendicular to the axis.
+    for (double t : PlaneOffsets(slant, planes)) {
+      for (int f = 0; f < p.flips; ++f) {
+        b->Add(rule, "cylindrical", mid + t * g, -n, f == 0 ? tangent : -tangent);
+      }
+    }
+    // Pinch the ends: thumb in the plane of the approach and the axis, one plane at mid length.
+    for (int f = 0; f < p.flips; ++f) b->Add(rule, "cylindrical", mid, -n, f == 0 ? g : -g);
+  }
+}
+
+void CylinderGrasps(const model::Cylinder& c, const SamplingParams& p, Builder* b) {
+  const double h = c.height();
+  SideGrasps("cylinder_side", c.radius(), c.radius(), h, p, b);
+  const Eigen::Vector3d z = Eigen::Vector3d::UnitZ();
+  b->AddRotations("cylinder_end", "spherical", Eigen::Vector3d(0, 0, h / 2), -z,
+                  Eigen::Vector3d::UnitX(), p.rotations);
+  b->AddRotations("cylinder_end", "spherical", Eigen::Vector3d(0, 0, -h / 2), z,
+                  Eigen::Vector3d::UnitX(), p.rotations);
+}
+
+void ConeGrasps(const model::Cone& c, const SamplingParams& p, Builder* b) {
+  const double h = c.height(), r = c.radius();
+  // The generatrix midpoint is at z = 0 in P (the cone is centred on its axis segment).
+  SideGrasps("cone_side", r, 0.0, h, p, b);
+  const Eigen::Vector3d z = Eigen::Vector3d::UnitZ();
+  b->AddRotations("cone_end", "spherical", Eigen::Vector3d(0, 0, -h / 2), z,
+                  Eigen::Vector3d::UnitX(), p.rotations);
+  // Rim: the approach along the bisector of the bottom face's and the side's outward normals.
+  const double slant = std::hypot(r, h);
+  for (int i = 0; i < p.divisions; ++i) {
+    const double phi = 2 * M_PI * i / p.divisions;
+    const Eigen::Vector3d r_hat(std::cos(phi), std::sin(phi), 0);
+    const Eigen::Vector3d n_side = (h * r_hat + r * z) / slant;
+    const Eigen::Vector3d bisector = (n_side - z).normalized();
+    const Eigen::Vector3d rim = r * r_hat - h / 2 * z;
+    const Eigen::Vector3d in_plane = bisector.cross(z.cross(r_hat)).normalized();
+    for (int f = 0; f < p.flips; ++f) {
+      b->Add("cone_rim", "cylindrical", rim, -bisector, f == 0 ? in_plane : -in_plane);
+    }
+  }
+}
+
+void BoxGrasps(const model::Box& box, const SamplingParams& p, Builder* b) {
+  const Eigen::Vector3d size = box.size();
+  for (int k = 0; k < 3; ++k) {          // the palm faces the face with normal ±e_k
+    for (int sign : {1, -1}) {
+      const Eigen::Vector3d n = sign * Eigen::Vector3d::Unit(k);
+      const Eigen::Vector3d centre = sign * size[k] / 2 * Eigen::Vector3d::Unit(k);
+      for (int i = 0; i < 3; ++i) {      // the thumb along ±e_i: it contacts the faces ⟂ e_i
+        if (i == k) continue;
+        const int j = 3 - i - k;         // the line of parallel planes, ⟂ thumb in the palm plane
+        const Eigen::Vector3d e_i = Eigen::Vector3d::Unit(i), e_j = Eigen::Vector3d::Unit(j);
+        for (double t : PlaneOffsets(size[j], PlanesAlong(size[j], p.parallel_planes))) {
+          for (int f = 0; f < p.flips; ++f) {
+            b->Add("box", "cylindrical", centre + t * e_j, -n, f == 0 ? e_i : -e_i);
+          }
+        }
+      }
+    }
+  }
+}
+
+}  // namespace
+}  // namespace internal
+
+bool SamplingParams::IsValid(std::string* error) const {
+  std::ostringstream os;
+  if (parallel_planes < 1 || parallel_planes % 2 == 0) {
+    os << "parallel_planes must be odd and >= 1; got " << parallel_planes;
+  } else if (divisions < 3) {
+    os << "divisions must be >= 3; got " << divisions;
+  } else if (rotations < 1 || rotations % 3 == 0) {
+    os << "rotations must be >= 1 and not a multiple of 3 (the spherical preshape's fingers are "
+          "120° apart); got "
+       << rotations;
+  } else if (flips != 1 && flips != 2) {
+    os << "flips (180° rotations) must be 1 or 2; got " << flips;
+  }
+  if (error) *error = os.str();
+  return os.str().empty();
+}
+
+std::string SamplingParams::ToString() const {
+  std::ostringstream os;
+  os << "SamplingParams(parallel_planes=" << parallel_planes << ", divisions=" << divisions
+     << ", rotations=" << rotations << ", flips=" << flips << ")";
+  return os.str();
+}
+
+Density ParseDensity(const std::string& name) {
+  if (name == "coarse") return Density::kCoarse;
+  if (name == "default") return Density::kDefault;
+  if (name == "fine") return Density::kFine;
+  throw std::invalid_argument("density must be coarse, default or fine; got '" + name + "'");
+}
+
+bool GenerationOptions::IsValid(std::string* error) const {
+  SamplingParams p;
+  if (parallel_planes) p.parallel_planes = *parallel_planes;
+  if (divisions) p.divisions = *divisions;
+  if (rotations) p.rotations = *rotations;
+  if (flips) p.flips = *flips;
+  if (!p.IsValid(error)) return false;
+  if (!(standoff > 0) || !std::isfinite(standoff)) {
+    if (error) *error = "standoff must be finite and > 0; got " + std::to_string(standoff);
+    return false;
+  }
+  return true;
+}
+
+SamplingParams ChooseSampling(const model::Shape& shape, Density density) {
+  using internal::OddAtLeastOne;
+  SamplingParams p;
+  const bool sphere = std::holds_alternative<model::Sphere>(shape);
+  const bool box = std::holds_alternative<model::Box>(shape);
+  p.parallel_planes = std::clamp(
+      OddAtLeastOne(static_cast<int>(std::ceil(internal::LongestDimension(shape) /
+                                               internal::kPlaneLength - 1e-9))),
+      1, 5);
+  p.divisions = sphere ? 6 : 8;
+  p.rotations = 4;
+  p.flips = box ? 2 : 1;
+  switch (density) {
+    case Density::kCoarse:
+      p.parallel_planes = std::max(1, p.parallel_planes - 2);
+      p.divisions = sphere ? 4 : 6;
+      p.rotations = 2;
+      p.flips = 1;
+      break;
+    case Density::kFine:
+      p.parallel_planes += 2;
+      p.divisions = sphere ? 8 : 12;
+      p.rotations = 5;
+      p.flips = 2;
+      break;
+    case Density::kDefault:
+      break;
+  }
+  return p;
+}
+
+std::vector<GraspCandidate> GenerateGrasps(const model::Primitive& primitive,
+                                           const GenerationOptions& options) {
+  std::string error;
+  if (!options.IsValid(&error)) throw std::invalid_argument("GenerateGrasps: " + error);
+  SamplingParams p = ChooseSampling(primitive.shape, options.density);
+  if (options.parallel_planes) p.parallel_planes = *options.parallel_planes;
+  if (options.divisions) p.divisions = *options.divisions;
+  if (options.rotations) p.rotations = *options.rotations;
+  if (options.flips) p.flips = *options.flips;
+  internal::Builder b{primitive, options, {}};
+  std::visit(model::Overloaded{
+                 [&](const model::Sphere& s) { internal::SphereGrasps(s, p, &b); },
+                 [&](const model::Cylinder& c) { internal::CylinderGrasps(c, p, &b); },
+                 [&](const model::Cone& c) { internal::ConeGrasps(c, p, &b); },
+                 [&](const model::Box& x) { internal::BoxGrasps(x, p, &b); }},
+             primitive.shape);
+  return std::move(b.out);
+}
+
+}  // namespace planning

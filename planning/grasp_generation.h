@@ -1,0 +1,73 @@
+#pragma once
+/// @file
+/// The paper's grasp-generation rules (Miller et al. 2003, Section IV, Fig. 4): each primitive gives
+/// a set of starting palm poses and preshapes.
+///
+/// The palm frame H: +z is the approach direction (out of the palm, toward the object), +x points
+/// toward the thumb. A candidate aims the approach at a point on the primitive's surface
+/// (`p_W_target`); its start pose stands off that point by `standoff` metres along -z_H.
+///
+/// Rules (each candidate is labelled with one):
+/// - `box`: cylindrical preshape; the palm faces a face that connects two opposite faces, the thumb
+///   perpendicular to the faces it will contact; parallel planes across the face.
+/// - `sphere`: spherical preshape; the approach passes through the centre; azimuth and elevation
+///   sampled in steps of 360°/divisions, rotations about the approach.
+/// - `cylinder_side`: cylindrical preshape; approach perpendicular to the side through the axis;
+///   thumb perpendicular to the axis (wrap; parallel planes along the axis) or along the axis
+///   (pinch the ends; one plane at mid height).
+/// - `cylinder_end`: spherical preshape; palm parallel to an end face, on the axis.
+/// - `cone_side`, `cone_end` (the base face) as the cylinder's, and `cone_rim`: around the bottom rim,
+///   approach along the bisector of the bottom face and the side, thumb in the plane of approach and
+///   axis, cylindrical preshape.
+/// Candidates are produced in a fixed order (deterministic).
+
+#include <optional>
+#include <string>
+#include <vector>
+
+#include <Eigen/Geometry>
+
+#include "model/primitive.h"
+
+namespace planning {
+
+/// The paper's four sampling parameters.
+struct SamplingParams {
+  int parallel_planes = 3;  ///< Odd, >= 1: grasps along the line in the palm plane ⟂ thumb.
+  int divisions = 8;        ///< >= 3: divisions of 360° (sphere: azimuth and elevation).
+  int rotations = 4;        ///< >= 1, not a multiple of 3: rotations about the approach.
+  int flips = 2;            ///< 1 or 2: whether a 180° rotation about the approach is added.
+  bool IsValid(std::string* error) const;
+  std::string ToString() const;
+};
+
+enum class Density { kCoarse, kDefault, kFine };
+/// "coarse", "default", "fine"; throws std::invalid_argument naming the bad value otherwise.
+Density ParseDensity(const std::string& name);
+
+struct GenerationOptions {
+  Density density = Density::kDefault;
+  /// Explicit values override the automatic choice from the primitive's dimensions.
+  std::optional<int> parallel_planes, divisions, rotations, flips;
+  /// Distance from the target surface point back to the start palm position, m (> 0).
+  double standoff = 0.08;
+  bool IsValid(std::string* error) const;
+};
+
+struct GraspCandidate {
+  std::string primitive;  ///< Name of the primitive it was generated from.
+  std::string rule;       ///< "box", "sphere", "cylinder_side", ...
+  std::string preshape;   ///< "cylindrical" or "spherical".
+  Eigen::Isometry3d X_WH_start = Eigen::Isometry3d::Identity();
+  Eigen::Vector3d p_W_target = Eigen::Vector3d::Zero();  ///< Surface point the approach aims at.
+};
+
+/// The sampling parameters the rules use for `shape` at `density` (before explicit overrides).
+SamplingParams ChooseSampling(const model::Shape& shape, Density density);
+
+/// All candidates for one primitive, in a fixed order. Throws std::invalid_argument if the options
+/// are not valid.
+std::vector<GraspCandidate> GenerateGrasps(const model::Primitive& primitive,
+                                           const GenerationOptions& options);
+
+}  // namespace planning

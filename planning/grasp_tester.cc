@@ -1,0 +1,367 @@
+#include "planning/grasp_tester.h"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <sstream>
+#include <stdexcept>
+
+#include <fcl/geometry/bvh/BVH_model.h>
+#include <fcl/geometry/shape/sphere.h>
+#include <fcl/math/bv/OBBRSS.h>
+#include <fcl/narrowphase/collision.h>
+#include <fcl/narrowphase/distance.h>
+
+#include "planning/friction.h"
+
+namespace planning {
+
+using Bvh = fcl::BVHModel<fcl::OBBRSSd>;
+
+namespace internal {
+namespace {
+
+std::shared_ptr<Bvh> MakeBvh(const model::TriangleMesh& m) {
+  if (m.triangles.empty()) return nullptr;
+  auto bvh = std::make_shared<Bvh>();
+  std::vector<fcl::Vector3d> v(m.vertices.begin(), m.vertices.end());
+  std::vector<fcl::Triangle> t;
+  t.reserve(m.triangles.size());
+  for (const auto& f : m.triangles) t.emplace_back(f[0], f[1], f[2]);
+  bvh->beginModel(static_cast<int>(t.size()), static_cast<int>(v.size()));
+  bvh->addSubModel(v, t);
+  bvh->endModel();
+  bvh->computeLocalAABB();
+  return bvh;
+}
+
+// Distance of the part of `p` orthogonal to the unit axis through the origin.
+double RadialDistance(const Eigen::Vector3d& p, const Eigen::Vector3d& axis) {
+  return (p - p.dot(axis) * axis).norm();
+}
+
+// What a link collides with at one configuration.
+struct Hit {
+  bool object = false;
+  bool obstacle = false;
+  bool any() const { return object || obstacle; }
+};
+
+}  // namespace
+}  // namespace internal
+
+bool TesterOptions::IsValid(std::string* error) const {
+  std::ostringstream os;
+  if (!(contact_tolerance > 0) || !std::isfinite(contact_tolerance)) {
+    os << "contact_tolerance must be finite and > 0; got " << contact_tolerance;
+  } else if (!(touch_distance >= contact_tolerance) || !std::isfinite(touch_distance)) {
+    os << "touch_distance must be finite and >= contact_tolerance; got " << touch_distance;
+  } else if (!(max_travel > 0) || !std::isfinite(max_travel)) {
+    os << "max_travel must be finite and > 0; got " << max_travel;
+  } else if (!(backoff_step > 0) || !std::isfinite(backoff_step)) {
+    os << "backoff_step must be finite and > 0; got " << backoff_step;
+  } else if (max_backoffs < 0) {
+    os << "max_backoffs must be >= 0; got " << max_backoffs;
+  } else if (!(max_step > contact_tolerance) || !std::isfinite(max_step)) {
+    os << "max_step must be finite and > contact_tolerance; got " << max_step;
+  } else if (friction_edges < 3) {
+    os << "friction_edges must be >= 3; got " << friction_edges;
+  }
+  if (error) *error = os.str();
+  return os.str().empty();
+}
+
+std::string OutcomeName(Outcome outcome) {
+  switch (outcome) {
+    case Outcome::kEvaluated: return "evaluated";
+    case Outcome::kCollisionAtStart: return "collision_at_start";
+    case Outcome::kNoContact: return "no_contact";
+    case Outcome::kBlocked: return "blocked";
+  }
+  return "unknown";
+}
+
+struct GraspTester::Impl {
+  struct FingerInfo {
+    int proximal_joint, distal_joint, proximal_link, distal_link;
+    double ratio;
+    double r_proximal;            // proximal link's reach from its axis
+    double r_distal;              // distal link's reach from its axis
+    double r_distal_from_proximal;  // bound on the distal link's reach from the proximal axis
+  };
+  std::vector<std::shared_ptr<Bvh>> links;  // per link; null where a link has no geometry
+  std::shared_ptr<Bvh> object;
+  Eigen::AlignedBox3d object_box;
+  std::vector<std::shared_ptr<Bvh>> obstacles;
+  std::vector<FingerInfo> fingers;
+  std::vector<double> link_friction;  // μ of each link on the object
+
+  internal::Hit LinkHit(int link, const Eigen::Isometry3d& X_WL) const {
+    internal::Hit h;
+    if (!links[link]) return h;
+    const fcl::CollisionRequestd request;
+    auto collides = [&](const Bvh& other) {
+      fcl::CollisionResultd result;
+      fcl::collide(links[link].get(), X_WL, &other, Eigen::Isometry3d::Identity(), request, result);
+      return result.isCollision();
+    };
+    h.object = collides(*object);
+    for (const auto& o : obstacles) {
+      if (h.obstacle) break;
+      h.obstacle = collides(*o);
+    }
+    return h;
+  }
+
+  // Whether the links `which` collide with anything with the hand at X_WH in state s.
+  internal::Hit HandHit(const hand::HandModel& hand, const Eigen::Isometry3d& X_WH,
+                        const hand::HandState& s, const std::vector<int>& which) const {
+    const auto X_HL = hand::LinkPoses(hand, s);
+    internal::Hit h;
+    for (int l : which) {
+      const internal::Hit hl = LinkHit(l, X_WH * X_HL[l]);
+      h.object = h.object || hl.object;
+      h.obstacle = h.obstacle || hl.obstacle;
+    }
+    return h;
+  }
+};
+
+GraspTester::GraspTester(const hand::HandModel& hand, GraspScene scene, TesterOptions options)
+    : hand_(hand), scene_(std::move(scene)), options_(options), impl_(std::make_unique<Impl>()) {
+  std::string error;
+  if (!options_.IsValid(&error)) throw std::invalid_argument("TesterOptions: " + error);
+  if (scene_.object_W.empty()) throw std::invalid_argument("GraspTester: the object mesh is empty");
+  scene_.object_W.Validate("GraspTester object mesh");
+  impl_->object = internal::MakeBvh(scene_.object_W);
+  impl_->object_box = scene_.object_W.Bounds();
+  for (const auto& o : scene_.obstacles_W) {
+    if (auto bvh = internal::MakeBvh(o)) impl_->obstacles.push_back(bvh);
+  }
+  for (const auto& link : hand_.links()) {
+    impl_->links.push_back(internal::MakeBvh(link.collision_L));
+    impl_->link_friction.push_back(FrictionCoefficient(link.material, scene_.object_material));
+  }
+  for (const auto& f : hand_.fingers()) {
+    Impl::FingerInfo info;
+    info.proximal_joint = f.proximal_joint;
+    info.distal_joint = f.distal_joint;
+    const auto& jp = hand_.joints()[f.proximal_joint];
+    const auto& jd = hand_.joints()[f.distal_joint];
+    info.proximal_link = hand_.LinkIndex(jp.child);
+    info.distal_link = hand_.LinkIndex(jd.child);
+    info.ratio = f.distal_ratio;
+    info.r_proximal = info.r_distal = 0;
+    double distal_norm = 0;
+    for (const auto& v : hand_.links()[info.proximal_link].collision_L.vertices) {
+      info.r_proximal = std::max(info.r_proximal, internal::RadialDistance(v, jp.axis_J.normalized()));
+    }
+    for (const auto& v : hand_.links()[info.distal_link].collision_L.vertices) {
+      info.r_distal = std::max(info.r_distal, internal::RadialDistance(v, jd.axis_J.normalized()));
+      distal_norm = std::max(distal_norm, v.norm());
+    }
+    info.r_distal_from_proximal = jd.X_PJ.translation().norm() + distal_norm;
+    impl_->fingers.push_back(info);
+  }
+}
+
+GraspTester::~GraspTester() = default;
+
+double GraspTester::PreshapeReach(const std::string& preshape) const {
+  const hand::HandState state = hand::StateFromDofs(hand_, hand_.Preshape(preshape));
+  const auto X_HL = hand::LinkPoses(hand_, state);
+  double reach = 0;
+  for (size_t l = 0; l < X_HL.size(); ++l) {
+    for (const auto& v : hand_.links()[l].collision_L.vertices) {
+      reach = std::max(reach, (X_HL[l] * v).z());
+    }
+  }
+  return reach;
+}
+
+GraspResult GraspTester::Test(const GraspCandidate& candidate) const {
+  const Impl& im = *impl_;
+  const double tol = options_.contact_tolerance;
+  GraspResult r;
+  r.candidate = candidate;
+  const Eigen::VectorXd preshape = hand_.Preshape(candidate.preshape);
+  const hand::HandState open = hand::StateFromDofs(hand_, preshape);
+  const int num_links = static_cast<int>(hand_.links().size());
+  Eigen::Isometry3d X_WH = candidate.X_WH_start;
+  const Eigen::Vector3d z_W = X_WH.linear().col(2);
+
+  auto finish = [&](Outcome o, const hand::HandState& s) {
+    r.outcome = o;
+    r.X_WH = X_WH;
+    r.closed = s;
+    r.dofs.resize(static_cast<int>(hand_.dofs().size()));
+    for (size_t d = 0; d < hand_.dofs().size(); ++d) r.dofs[d] = s.q[hand_.dofs()[d].joint];
+    return r;
+  };
+
+  std::vector<int> all_links;
+  for (int l = 0; l < num_links; ++l) all_links.push_back(l);
+
+  // 1. The start pose must be free.
+  if (im.HandHit(hand_, X_WH, open, all_links).any()) {
+    return finish(Outcome::kCollisionAtStart, open);
+  }
+  // 2. Approach along +z_H in steps no longer than max_step (shorter than any link is thick, so
+  //    nothing is jumped over), then bisect the first colliding step down to the tolerance.
+  {
+    auto at = [&](double s) {
+      Eigen::Isometry3d X = X_WH;
+      X.translation() += s * z_W;
+      return X;
+    };
+    double free = 0, hit = -1;
+    while (free < options_.max_travel) {
+      const double next = free + options_.max_step;
+      if (im.HandHit(hand_, at(next), open, all_links).any()) {
+        hit = next;
+        break;
+      }
+      free = next;
+    }
+    if (hit < 0) return finish(Outcome::kNoContact, open);
+    while (hit - free > tol) {
+      const double mid = 0.5 * (free + hit);
+      (im.HandHit(hand_, at(mid), open, all_links).any() ? hit : free) = mid;
+    }
+    X_WH = at(free);
+  }
+  // 3. Close the fingers; back off when obstacles block them before they reach the object.
+  for (int attempt = 0; attempt <= options_.max_backoffs; ++attempt) {
+    hand::HandState s = open;
+    bool blocked_by_obstacle = false;
+    for (const auto& f : im.fingers) {
+      const auto& jp = hand_.joints()[f.proximal_joint];
+      const auto& jd = hand_.joints()[f.distal_joint];
+      // Moves the finger from s by t of (dp, dd) in joint space: returns the state.
+      auto moved = [&](const hand::HandState& from, double dp, double dd) {
+        hand::HandState to = from;
+        to.q[f.proximal_joint] = std::min(jp.upper, from.q[f.proximal_joint] + dp);
+        to.q[f.distal_joint] = std::min(jd.upper, from.q[f.distal_joint] + dd);
+        return to;
+      };
+      // One phase of closing: joint velocities (vp, vd) in rad per unit of t, where one unit
+      // moves no point of the finger by more than 1 m. Steps of max_step, bisection of the first
+      // colliding step to the tolerance. Returns what stopped it (nothing: a joint limit).
+      auto close = [&](double vp, double vd, internal::Hit* proximal, internal::Hit* distal) {
+        const std::vector<int> links{f.proximal_link, f.distal_link};
+        while (true) {
+          const double room_p = vp > 0 ? (jp.upper - s.q[f.proximal_joint]) / vp : 1e9;
+          const double room_d = vd > 0 ? (jd.upper - s.q[f.distal_joint]) / vd : 1e9;
+          const double room = std::min(room_p, room_d);
+          if (room <= 1e-12) return;  // a joint limit stops this phase
+          const double step = std::min(options_.max_step, room);
+          const hand::HandState next = moved(s, vp * step, vd * step);
+          if (!im.HandHit(hand_, X_WH, next, links).any()) {
+            s = next;
+            continue;
+          }
+          double lo = 0, hi = step;
+          while (hi - lo > tol) {
+            const double mid = 0.5 * (lo + hi);
+            (im.HandHit(hand_, X_WH, moved(s, vp * mid, vd * mid), links).any() ? hi : lo) = mid;
+          }
+          const hand::HandState touching = moved(s, vp * hi, vd * hi);
+          const auto X_HL = hand::LinkPoses(hand_, touching);
+          *proximal = im.LinkHit(f.proximal_link, X_WH * X_HL[f.proximal_link]);
+          *distal = im.LinkHit(f.distal_link, X_WH * X_HL[f.distal_link]);
+          s = moved(s, vp * lo, vd * lo);
+          return;
+        }
+      };
+      // Coupled: the proximal joint at its rate, the distal one following at the ratio.
+      const double reach = f.r_distal_from_proximal + f.ratio * f.r_distal;
+      internal::Hit proximal, distal;
+      close(1.0 / std::max(reach, f.r_proximal), f.ratio / std::max(reach, f.r_proximal),
+            &proximal, &distal);
+      if (distal.any()) {  // a contact on the distal link stops the finger
+        blocked_by_obstacle = blocked_by_obstacle || (distal.obstacle && !distal.object);
+        continue;
+      }
+      if (proximal.any()) {
+        blocked_by_obstacle = blocked_by_obstacle || (proximal.obstacle && !proximal.object);
+        if (!hand_.breakaway()) continue;
+      }
+      // Breakaway (or the proximal joint at its limit): the distal joint closes alone.
+      internal::Hit unused;
+      distal = internal::Hit{};
+      close(0.0, 1.0 / f.r_distal, &unused, &distal);
+      blocked_by_obstacle = blocked_by_obstacle || (distal.obstacle && !distal.object);
+    }
+    // Contacts with the object.
+    const auto X_HL = hand::LinkPoses(hand_, s);
+    std::vector<GraspContact> contacts;
+    for (int l = 0; l < num_links; ++l) {
+      const auto& link = hand_.links()[l];
+      if (!link.can_contact || !im.links[l]) continue;
+      const Eigen::Isometry3d X_WL = X_WH * X_HL[l];
+      // Far links need no distance query (FCL's mesh distance is slow at range).
+      Eigen::AlignedBox3d box_W;
+      for (const auto& v : link.collision_L.vertices) box_W.extend(X_WL * v);
+      box_W.min().array() -= options_.touch_distance;
+      box_W.max().array() += options_.touch_distance;
+      if (!box_W.intersects(im.object_box)) continue;
+      fcl::DistanceRequestd request(true);
+      fcl::DistanceResultd result;
+      fcl::distance(im.links[l].get(), X_WL, im.object.get(), Eigen::Isometry3d::Identity(), request,
+                    result);
+      if (result.min_distance > options_.touch_distance) continue;
+      std::vector<Eigen::Vector3d> points{result.nearest_points[1]};
+      std::vector<int> faces{static_cast<int>(result.b2)};
+      // Further points where the link lies flat on the object: its vertices that touch too.
+      const auto probe = std::make_shared<fcl::Sphered>(1e-6);
+      for (const auto& v_L : link.collision_L.vertices) {
+        Eigen::Isometry3d X_WV = Eigen::Isometry3d::Identity();
+        X_WV.translation() = X_WL * v_L;
+        fcl::DistanceResultd vr;
+        // Mesh first: FCL 0.7's mesh-shape distance reports the mesh's triangle in b1 and its
+        // point, in W, in nearest_points[0] (whatever the order; the shape's point is local).
+        fcl::distance(im.object.get(), Eigen::Isometry3d::Identity(), probe.get(), X_WV, request, vr);
+        if (vr.min_distance > options_.touch_distance) continue;
+        const Eigen::Vector3d p = vr.nearest_points[0];
+        bool duplicate = false;
+        for (const auto& q : points) duplicate = duplicate || (q - p).norm() < 1e-3;
+        if (!duplicate) {
+          points.push_back(p);
+          faces.push_back(static_cast<int>(vr.b1));
+        }
+      }
+      for (size_t k = 0; k < points.size(); ++k) {
+        if (faces[k] < 0 || faces[k] >= static_cast<int>(scene_.object_W.triangles.size())) {
+          throw std::logic_error("GraspTester: FCL reported triangle " + std::to_string(faces[k]) +
+                                 " of a mesh of " +
+                                 std::to_string(scene_.object_W.triangles.size()));
+        }
+        GraspContact c;
+        c.link = link.name;
+        c.contact.p_W = points[k];
+        c.contact.nhat_W = -scene_.object_W.FaceNormal(faces[k]);
+        c.contact.friction = im.link_friction[l];
+        contacts.push_back(c);
+      }
+    }
+    if (!contacts.empty()) {
+      r.contacts = std::move(contacts);
+      QualityOptions q;
+      q.edges = options_.friction_edges;
+      q.center = scene_.center_W;
+      q.torque_scale = scene_.torque_scale;
+      q.compute_volume = options_.compute_volume;
+      std::vector<Contact> cs;
+      for (const auto& c : r.contacts) cs.push_back(c.contact);
+      r.quality = EvaluateQuality(cs, q);
+      r.backoffs = attempt;
+      return finish(Outcome::kEvaluated, s);
+    }
+    if (!blocked_by_obstacle) return finish(Outcome::kNoContact, s);
+    X_WH.translation() -= options_.backoff_step * z_W;
+    r.backoffs = attempt + 1;
+  }
+  return finish(Outcome::kBlocked, open);
+}
+
+}  // namespace planning

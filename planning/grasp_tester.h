@@ -1,0 +1,106 @@
+#pragma once
+/// @file
+/// Executes one grasp candidate (Miller et al. 2003, Section V) against an object mesh and
+/// obstacles with FCL: place the hand in its preshape at the start pose (discard on collision),
+/// move along the approach (+z_H) until a contact stops it, close the fingers (couplings,
+/// breakaway) until contacts or joint limits stop every link, back off along -z_H when the fingers
+/// were blocked by an obstacle before reaching the object, then find the contacts and score them
+/// with the Ferrari–Canny epsilon (planning/quality.h).
+///
+/// Motion is checked with FCL collision queries in steps that move no point of the hand by more
+/// than `max_step`, and the first colliding step is bisected until the gap is below
+/// `contact_tolerance`: the hand stops touching, never inside. (FCL's mesh distance queries are
+/// 10-100 times slower than collision queries at the ranges a grasp moves through, so distance is
+/// asked only for the contacts at the end.) Finger–finger and finger–palm contacts are not modelled.
+/// Frames: W is the scene frame of the object mesh and obstacles; H is the palm frame.
+
+#include <memory>
+#include <string>
+#include <vector>
+
+#include <Eigen/Geometry>
+
+#include "hand/hand_model.h"
+#include "model/mesh.h"
+#include "planning/grasp_generation.h"
+#include "planning/quality.h"
+
+namespace planning {
+
+struct TesterOptions {
+  double contact_tolerance = 5e-4;  ///< m: motions stop less than this from a contact.
+  double touch_distance = 1e-3;     ///< m: a link this close to the object is in contact with it.
+  double max_travel = 0.4;          ///< m: the approach gives up after moving this far.
+  double backoff_step = 4e-3;       ///< m: GraspIt's back-off step.
+  int max_backoffs = 20;            ///< GraspIt's limit.
+  /// m: the longest step of any point of the hand between collision checks; shorter than the
+  /// thinnest link (19 mm) so no step jumps over anything that thick or thicker.
+  double max_step = 5e-3;
+  int friction_edges = 8;           ///< Friction-cone edges for the quality measure.
+  bool compute_volume = true;       ///< Also the 6-D hull volume (used to break epsilon ties).
+  bool IsValid(std::string* error) const;
+};
+
+/// Why a grasp was not evaluated.
+enum class Outcome {
+  kEvaluated,         ///< At least one link touches the object: contacts were scored.
+  kCollisionAtStart,  ///< The preshaped hand collides at the start pose.
+  kNoContact,         ///< The hand closed without touching the object.
+  kBlocked,           ///< Obstacles blocked the fingers through every back-off step.
+};
+/// "evaluated", "collision_at_start", "no_contact", "blocked".
+std::string OutcomeName(Outcome outcome);
+
+/// What the grasp must touch, and what it must not.
+struct GraspScene {
+  model::TriangleMesh object_W;                 ///< The object's (true or reconstructed) mesh.
+  std::string object_material = "plastic";      ///< For the friction table.
+  Eigen::Vector3d center_W = Eigen::Vector3d::Zero();  ///< Torque reference point c.
+  double torque_scale = 0.1;                    ///< ρ, m: largest distance from c to the surface.
+  std::vector<model::TriangleMesh> obstacles_W;  ///< Never grasped; never to be passed through.
+};
+
+struct GraspContact {
+  std::string link;
+  Contact contact;  ///< p_W on the object, nhat_W into the object, friction μ.
+};
+
+struct GraspResult {
+  GraspCandidate candidate;
+  Outcome outcome = Outcome::kNoContact;
+  Eigen::Isometry3d X_WH = Eigen::Isometry3d::Identity();  ///< The palm at the final grasp.
+  hand::HandState closed;                                  ///< Joint values at the final grasp.
+  Eigen::VectorXd dofs;                                    ///< DOF values at the final grasp.
+  std::vector<GraspContact> contacts;
+  QualityResult quality;
+  int backoffs = 0;
+};
+
+/// Collision geometry of a scene and a hand, built once and shared (read-only) by every thread.
+/// FCL stays inside the .cc.
+class GraspTester {
+ public:
+  GraspTester(const hand::HandModel& hand, GraspScene scene, TesterOptions options);
+  ~GraspTester();
+  GraspTester(const GraspTester&) = delete;
+  GraspTester& operator=(const GraspTester&) = delete;
+
+  /// Runs one candidate. Thread-safe: concurrent calls share only read-only geometry.
+  GraspResult Test(const GraspCandidate& candidate) const;
+
+  /// The hand's largest extent along +z_H in `preshape` (open), m: how far in front of the palm the
+  /// open hand reaches, so a start pose that far (plus a margin) from the surface is clear of it.
+  double PreshapeReach(const std::string& preshape) const;
+
+  const hand::HandModel& hand() const { return hand_; }
+  const GraspScene& scene() const { return scene_; }
+
+ private:
+  struct Impl;
+  const hand::HandModel& hand_;
+  GraspScene scene_;
+  TesterOptions options_;
+  std::unique_ptr<Impl> impl_;
+};
+
+}  // namespace planning

@@ -1,0 +1,85 @@
+#include "planning/planner.h"
+
+#include <algorithm>
+#include <atomic>
+#include <chrono>
+#include <numeric>
+#include <sstream>
+#include <stdexcept>
+#include <thread>
+
+namespace planning {
+
+bool PlannerOptions::IsValid(std::string* error) const {
+  if (!generation.IsValid(error) || !tester.IsValid(error)) return false;
+  std::ostringstream os;
+  if (threads < 1) os << "threads must be >= 1; got " << threads;
+  if (!(standoff_margin >= 0) || !std::isfinite(standoff_margin)) {
+    os << "standoff_margin must be finite and >= 0; got " << standoff_margin;
+  }
+  if (error) *error = os.str();
+  return os.str().empty();
+}
+
+bool RanksBefore(const GraspResult& a, int index_a, const GraspResult& b, int index_b) {
+  if (a.quality.epsilon != b.quality.epsilon) return a.quality.epsilon > b.quality.epsilon;
+  if (a.quality.volume != b.quality.volume) return a.quality.volume > b.quality.volume;
+  return index_a < index_b;
+}
+
+ObjectPlan PlanObject(const std::string& name, const std::vector<model::Primitive>& primitives,
+                      const hand::HandModel& hand, GraspScene scene, const PlannerOptions& options,
+                      const std::function<void(int, int)>& progress) {
+  std::string error;
+  if (!options.IsValid(&error)) throw std::invalid_argument("PlannerOptions: " + error);
+  const auto t0 = std::chrono::steady_clock::now();
+  ObjectPlan plan;
+  plan.object = name;
+  const GraspTester tester(hand, std::move(scene), options.tester);
+  GenerationOptions gen = options.generation;
+  gen.standoff = std::max(tester.PreshapeReach("cylindrical"), tester.PreshapeReach("spherical")) +
+                 options.standoff_margin;
+  for (const auto& p : primitives) {
+    auto c = GenerateGrasps(p, gen);
+    plan.candidates.insert(plan.candidates.end(), c.begin(), c.end());
+  }
+  const int n = static_cast<int>(plan.candidates.size());
+  std::vector<GraspResult> results(n);
+  std::atomic<int> next{0}, done{0};
+  auto worker = [&] {
+    for (int i = next++; i < n; i = next++) {
+      results[i] = tester.Test(plan.candidates[i]);
+      const int d = ++done;
+      if (progress) progress(d, n);
+    }
+  };
+  const int threads = std::max(1, std::min(options.threads, n));
+  std::vector<std::thread> pool;
+  for (int t = 1; t < threads; ++t) pool.emplace_back(worker);
+  worker();
+  for (auto& t : pool) t.join();
+
+  plan.stats.generated = n;
+  plan.stats.tested = n;
+  for (Outcome o : {Outcome::kCollisionAtStart, Outcome::kNoContact, Outcome::kBlocked}) {
+    plan.stats.discarded[OutcomeName(o)] = 0;
+  }
+  std::vector<int> order;
+  for (int i = 0; i < n; ++i) {
+    if (results[i].outcome == Outcome::kEvaluated) {
+      order.push_back(i);
+      ++plan.stats.evaluated;
+      if (results[i].quality.force_closure) ++plan.stats.force_closure;
+    } else {
+      ++plan.stats.discarded[OutcomeName(results[i].outcome)];
+    }
+  }
+  std::sort(order.begin(), order.end(),
+            [&](int a, int b) { return RanksBefore(results[a], a, results[b], b); });
+  for (int i : order) plan.ranked.push_back(std::move(results[i]));
+  plan.stats.seconds =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  return plan;
+}
+
+}  // namespace planning

@@ -1,0 +1,52 @@
+#pragma once
+/// @file
+/// The primitive grasp planner: generate candidates from an object's primitives (the paper's rules),
+/// test each against the object's mesh and the obstacles, rank by epsilon, then volume.
+/// Results are identical whatever the number of threads: each candidate is tested independently,
+/// results are stored by candidate index, and ties are broken by that index.
+
+#include <map>
+#include <string>
+#include <vector>
+
+#include "hand/hand_model.h"
+#include "model/primitive.h"
+#include "planning/grasp_generation.h"
+#include "planning/grasp_tester.h"
+
+namespace planning {
+
+struct PlannerOptions {
+  GenerationOptions generation;  ///< `standoff` is replaced by the hand's reach + `standoff_margin`.
+  TesterOptions tester;
+  double standoff_margin = 0.025;  ///< m beyond the open hand's reach: the start is clear of it.
+  int threads = 1;                 ///< >= 1.
+  bool IsValid(std::string* error) const;
+};
+
+struct PlanStats {
+  int generated = 0;
+  int tested = 0;
+  int evaluated = 0;
+  int force_closure = 0;
+  double seconds = 0;
+  std::map<std::string, int> discarded;  ///< Outcome name -> count (every reason listed, 0 too).
+};
+
+struct ObjectPlan {
+  std::string object;
+  std::vector<GraspCandidate> candidates;  ///< Every generated start, in generation order.
+  std::vector<GraspResult> ranked;         ///< Evaluated grasps, best first.
+  PlanStats stats;
+};
+
+/// Plans one object. `primitives` generate the candidates; `scene` holds the mesh they are tested
+/// on and the obstacles. `progress`, if given, is called from worker threads with (done, total).
+ObjectPlan PlanObject(const std::string& name, const std::vector<model::Primitive>& primitives,
+                      const hand::HandModel& hand, GraspScene scene, const PlannerOptions& options,
+                      const std::function<void(int, int)>& progress = nullptr);
+
+/// Epsilon, then volume, descending; ties by generation order (the `index` of each result).
+bool RanksBefore(const GraspResult& a, int index_a, const GraspResult& b, int index_b);
+
+}  // namespace planning

@@ -1,0 +1,165 @@
+#include "planning/grasp_tester.h"
+
+#include <cmath>
+
+#include <fcl/geometry/bvh/BVH_model.h>
+#include <fcl/math/bv/OBBRSS.h>
+#include <fcl/narrowphase/collision.h>
+#include <gtest/gtest.h>
+
+#include "model/pose.h"
+#include "planning/planner.h"
+#include "tests/common/test_util.h"
+
+namespace planning {
+namespace {
+
+const hand::HandModel& Barrett() {
+  static const hand::HandModel* hand =
+      new hand::HandModel(hand::HandModel::Load(std::string(PRIMGRASP_DATA_DIR) + "/hands/barrett"));
+  return *hand;
+}
+
+GraspScene CylinderScene(double radius, double height) {
+  GraspScene s;
+  s.object_W = model::Tessellate(model::Cylinder(radius, height), 64);
+  s.object_material = "plastic";
+  s.center_W = Eigen::Vector3d::Zero();
+  s.torque_scale = std::hypot(radius, height / 2);
+  return s;
+}
+
+// A wrap grasp of an upright cylinder: approach along -x toward the axis, thumb along +y.
+GraspCandidate SideCandidate(double radius, double standoff) {
+  GraspCandidate c;
+  c.primitive = "body";
+  c.rule = "cylinder_side";
+  c.preshape = "cylindrical";
+  c.X_WH_start.linear() = model::RotationFromZX(Eigen::Vector3d(-1, 0, 0), Eigen::Vector3d(0, 1, 0));
+  c.p_W_target = Eigen::Vector3d(radius, 0, 0);
+  c.X_WH_start.translation() = c.p_W_target + Eigen::Vector3d(standoff, 0, 0);
+  return c;
+}
+
+bool Penetrates(const hand::HandModel& hand, const GraspResult& r, const model::TriangleMesh& mesh) {
+  auto make = [](const model::TriangleMesh& m) {
+    auto b = std::make_shared<fcl::BVHModel<fcl::OBBRSSd>>();
+    std::vector<fcl::Vector3d> v(m.vertices.begin(), m.vertices.end());
+    std::vector<fcl::Triangle> t;
+    for (const auto& f : m.triangles) t.emplace_back(f[0], f[1], f[2]);
+    b->beginModel();
+    b->addSubModel(v, t);
+    b->endModel();
+    return b;
+  };
+  const auto object = make(mesh);
+  const auto X_HL = hand::LinkPoses(hand, r.closed);
+  for (size_t l = 0; l < hand.links().size(); ++l) {
+    if (hand.links()[l].collision_L.empty()) continue;
+    const auto link = make(hand.links()[l].collision_L);
+    fcl::CollisionResultd res;
+    fcl::collide(link.get(), r.X_WH * X_HL[l], object.get(), Eigen::Isometry3d::Identity(),
+                 fcl::CollisionRequestd(), res);
+    if (res.isCollision()) return true;
+  }
+  return false;
+}
+
+TEST(GraspTesterTest, WrapGraspOfACylinderStopsAtContactAndHasForceClosure) {
+  constexpr double kRadius = 0.035, kHeight = 0.15;
+  const GraspTester tester(Barrett(), CylinderScene(kRadius, kHeight), TesterOptions{});
+  const GraspResult r = tester.Test(SideCandidate(kRadius, 0.09));
+  ASSERT_EQ(r.outcome, Outcome::kEvaluated);
+  EXPECT_TRUE(r.quality.force_closure) << r.quality.reason;
+  EXPECT_GT(r.quality.epsilon, 0.0);
+  // The approach stopped on first contact, within the contact tolerance of the surface: the palm
+  // (or a finger) touches; nothing passed through the object.
+  EXPECT_FALSE(Penetrates(Barrett(), r, tester.scene().object_W));
+  EXPECT_GE(r.contacts.size(), 3u);
+  bool thumb = false, finger = false;
+  for (const auto& c : r.contacts) {
+    thumb = thumb || c.link.rfind("f3", 0) == 0;
+    finger = finger || c.link.rfind("f1", 0) == 0 || c.link.rfind("f2", 0) == 0;
+    // Contacts lie on the cylinder, normals point into it (toward the axis).
+    const Eigen::Vector2d radial = c.contact.p_W.head<2>();
+    EXPECT_NEAR(radial.norm(), kRadius, 1e-3);  // tessellation: chord error 0.04 mm
+    EXPECT_LT(c.contact.nhat_W.head<2>().dot(radial), 0.0);
+    EXPECT_NEAR(c.contact.friction, 0.3, 1e-12);  // plastic on plastic
+  }
+  EXPECT_TRUE(thumb && finger);
+}
+
+TEST(GraspTesterTest, StartInsideTheObjectIsDiscarded) {
+  const GraspTester tester(Barrett(), CylinderScene(0.035, 0.15), TesterOptions{});
+  const GraspResult r = tester.Test(SideCandidate(0.035, 0.0));
+  EXPECT_EQ(r.outcome, Outcome::kCollisionAtStart);
+}
+
+TEST(GraspTesterTest, ApproachThatMissesTheObjectHasNoContact) {
+  const GraspTester tester(Barrett(), CylinderScene(0.035, 0.15), TesterOptions{});
+  GraspCandidate c = SideCandidate(0.035, 0.09);
+  c.X_WH_start.translation().z() += 0.5;  // far above the cylinder
+  EXPECT_EQ(tester.Test(c).outcome, Outcome::kNoContact);
+}
+
+TEST(GraspTesterTest, ObstacleBetweenFingersAndObjectBlocksTheGrasp) {
+  // A wall in front of the palm, with the object behind it: the hand stops on the wall, the fingers
+  // close on the wall side, backing off never lets them reach the object.
+  GraspScene s = CylinderScene(0.035, 0.15);
+  model::TriangleMesh wall = model::Tessellate(model::Box(0.01, 0.6, 0.6));
+  for (auto& v : wall.vertices) v.x() += 0.06;
+  s.obstacles_W.push_back(wall);
+  TesterOptions o;
+  o.max_backoffs = 3;
+  const GraspTester tester(Barrett(), s, o);
+  const GraspResult r = tester.Test(SideCandidate(0.035, 0.12));
+  EXPECT_EQ(r.outcome, Outcome::kBlocked);
+  EXPECT_EQ(r.backoffs, 4);
+}
+
+TEST(GraspTesterTest, RigidMotionOfObjectAndGraspChangesResultsOnlyWithinTheContactTolerance) {
+  constexpr double kRadius = 0.035, kHeight = 0.15;
+  Eigen::Isometry3d X = Eigen::Isometry3d::Identity();
+  X.linear() = Eigen::AngleAxisd(0.9, Eigen::Vector3d(1, -2, 0.5).normalized()).toRotationMatrix();
+  X.translation() = Eigen::Vector3d(0.4, 0.1, -0.3);
+  GraspScene moved = CylinderScene(kRadius, kHeight);
+  moved.object_W = moved.object_W.Transformed(X);
+  moved.center_W = X * moved.center_W;
+  const GraspTester a(Barrett(), CylinderScene(kRadius, kHeight), TesterOptions{});
+  const GraspTester b(Barrett(), moved, TesterOptions{});
+  GraspCandidate c = SideCandidate(kRadius, 0.09);
+  const GraspResult ra = a.Test(c);
+  c.X_WH_start = X * c.X_WH_start;
+  const GraspResult rb = b.Test(c);
+  ASSERT_EQ(ra.outcome, Outcome::kEvaluated);
+  ASSERT_EQ(rb.outcome, Outcome::kEvaluated);
+  // Bisection stops within the contact tolerance (0.5 mm), not at one exact place, and rounding in
+  // the two frames can decide the last bisection step differently: the closed grasps agree to
+  // that tolerance. Which link vertices lie within the 1 mm touch distance can differ with it, so
+  // epsilon agrees only to ~25% (the quality measure itself is invariant to 1e-9: quality_test).
+  EXPECT_TRUE(testing_util::IsometryNear(X * ra.X_WH, rb.X_WH, 1e-3, 1e-9));
+  EXPECT_EQ(ra.quality.force_closure, rb.quality.force_closure);
+  EXPECT_NEAR(ra.quality.epsilon, rb.quality.epsilon, 0.25 * ra.quality.epsilon);
+}
+
+TEST(PlannerTest, ResultsDoNotDependOnTheNumberOfThreads) {
+  const model::Primitive body{"body", model::Cylinder(0.035, 0.15), Eigen::Isometry3d::Identity(),
+                              std::nullopt, std::nullopt};
+  PlannerOptions one, four;
+  four.threads = 4;
+  const ObjectPlan a = PlanObject("can", {body}, Barrett(), CylinderScene(0.035, 0.15), one);
+  const ObjectPlan b = PlanObject("can", {body}, Barrett(), CylinderScene(0.035, 0.15), four);
+  ASSERT_EQ(a.ranked.size(), b.ranked.size());
+  EXPECT_GT(a.stats.force_closure, 0);
+  for (size_t i = 0; i < a.ranked.size(); ++i) {
+    EXPECT_EQ(a.ranked[i].quality.epsilon, b.ranked[i].quality.epsilon);
+    EXPECT_EQ(a.ranked[i].X_WH.matrix(), b.ranked[i].X_WH.matrix());
+  }
+  // Best first.
+  for (size_t i = 1; i < a.ranked.size(); ++i) {
+    EXPECT_GE(a.ranked[i - 1].quality.epsilon, a.ranked[i].quality.epsilon);
+  }
+}
+
+}  // namespace
+}  // namespace planning
