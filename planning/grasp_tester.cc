@@ -7,6 +7,7 @@
 #include <stdexcept>
 
 #include <fcl/geometry/bvh/BVH_model.h>
+#include <fcl/geometry/shape/box.h>
 #include <fcl/geometry/shape/sphere.h>
 #include <fcl/math/bv/OBBRSS.h>
 #include <fcl/narrowphase/collision.h>
@@ -91,7 +92,7 @@ struct GraspTester::Impl {
   };
   std::vector<std::shared_ptr<Bvh>> links;  // per link; null where a link has no geometry
   std::shared_ptr<Bvh> object;
-  Eigen::AlignedBox3d object_box;
+  std::vector<Eigen::AlignedBox3d> link_boxes_L;  // each link's bounds in its own frame
   std::vector<std::shared_ptr<Bvh>> obstacles;
   std::vector<FingerInfo> fingers;
   std::vector<double> link_friction;  // μ of each link on the object
@@ -134,12 +135,12 @@ GraspTester::GraspTester(const hand::HandModel& hand, GraspScene scene, TesterOp
   if (scene_.object_W.empty()) throw std::invalid_argument("GraspTester: the object mesh is empty");
   scene_.object_W.Validate("GraspTester object mesh");
   impl_->object = internal::MakeBvh(scene_.object_W);
-  impl_->object_box = scene_.object_W.Bounds();
   for (const auto& o : scene_.obstacles_W) {
     if (auto bvh = internal::MakeBvh(o)) impl_->obstacles.push_back(bvh);
   }
   for (const auto& link : hand_.links()) {
     impl_->links.push_back(internal::MakeBvh(link.collision_L));
+    impl_->link_boxes_L.push_back(link.collision_L.Bounds());
     impl_->link_friction.push_back(FrictionCoefficient(link.material, scene_.object_material));
   }
   for (const auto& f : hand_.fingers()) {
@@ -299,12 +300,18 @@ GraspResult GraspTester::Test(const GraspCandidate& candidate) const {
       const auto& link = hand_.links()[l];
       if (!link.can_contact || !im.links[l]) continue;
       const Eigen::Isometry3d X_WL = X_WH * X_HL[l];
-      // Far links need no distance query (FCL's mesh distance is slow at range).
-      Eigen::AlignedBox3d box_W;
-      for (const auto& v : link.collision_L.vertices) box_W.extend(X_WL * v);
-      box_W.min().array() -= options_.touch_distance;
-      box_W.max().array() += options_.touch_distance;
-      if (!box_W.intersects(im.object_box)) continue;
+      // Far links need no distance query (FCL's mesh distance is slow at range): the link's box
+      // in its own frame, grown by the touch distance, contains every point that near the link.
+      {
+        const Eigen::AlignedBox3d& b = im.link_boxes_L[l];
+        const fcl::Boxd grown(b.sizes() + Eigen::Vector3d::Constant(2 * options_.touch_distance));
+        Eigen::Isometry3d X_WB = X_WL;
+        X_WB.translation() = X_WL * b.center();
+        fcl::CollisionResultd near;
+        fcl::collide(&grown, X_WB, im.object.get(), Eigen::Isometry3d::Identity(),
+                     fcl::CollisionRequestd(), near);
+        if (!near.isCollision()) continue;
+      }
       fcl::DistanceRequestd request(true);
       fcl::DistanceResultd result;
       fcl::distance(im.links[l].get(), X_WL, im.object.get(), Eigen::Isometry3d::Identity(), request,
@@ -313,14 +320,19 @@ GraspResult GraspTester::Test(const GraspCandidate& candidate) const {
       std::vector<Eigen::Vector3d> points{result.nearest_points[1]};
       std::vector<int> faces{static_cast<int>(result.b2)};
       // Further points where the link lies flat on the object: its vertices that touch too.
-      const auto probe = std::make_shared<fcl::Sphered>(1e-6);
+      const fcl::Sphered probe(1e-6), shell(options_.touch_distance);
       for (const auto& v_L : link.collision_L.vertices) {
         Eigen::Isometry3d X_WV = Eigen::Isometry3d::Identity();
         X_WV.translation() = X_WL * v_L;
+        // A cheap collision test of the touch ball first: most vertices are far from the object.
+        fcl::CollisionResultd near;
+        fcl::collide(&shell, X_WV, im.object.get(), Eigen::Isometry3d::Identity(),
+                     fcl::CollisionRequestd(), near);
+        if (!near.isCollision()) continue;
         fcl::DistanceResultd vr;
         // Mesh first: FCL 0.7's mesh-shape distance reports the mesh's triangle in b1 and its
         // point, in W, in nearest_points[0] (whatever the order; the shape's point is local).
-        fcl::distance(im.object.get(), Eigen::Isometry3d::Identity(), probe.get(), X_WV, request, vr);
+        fcl::distance(im.object.get(), Eigen::Isometry3d::Identity(), &probe, X_WV, request, vr);
         if (vr.min_distance > options_.touch_distance) continue;
         const Eigen::Vector3d p = vr.nearest_points[0];
         bool duplicate = false;
