@@ -24,6 +24,8 @@ if(PRIMGRASP_SANITIZE)
   string(REPLACE ";" "," _san "${PRIMGRASP_SANITIZE}")
   add_compile_options(-fsanitize=${_san} -fno-omit-frame-pointer -fno-sanitize-recover=all)
   add_link_options(-fsanitize=${_san})
+  # GCC 12 with sanitizers warns "may be used uninitialized" inside libstdc++'s <regex>.
+  add_compile_options(-Wno-maybe-uninitialized)
 endif()
 
 set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})
