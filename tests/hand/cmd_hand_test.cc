@@ -14,6 +14,7 @@
 
 #include "hand/hand_model.h"
 #include "model/mesh.h"
+#include "tests/common/cli_runner.h"
 #include "tests/common/test_util.h"
 
 namespace {
@@ -22,45 +23,8 @@ namespace fs = std::filesystem;
 
 constexpr double kPrintedTol = 1e-12;  // JSON numbers round-trip doubles
 
-struct RunResult {
-  int exit_code = -1;
-  std::string out, err;
-};
-
-class CmdHandTest : public ::testing::Test {
- protected:
-  void SetUp() override {
-    const char* tmp = std::getenv("TEST_TMPDIR");
-    dir_ = fs::path(tmp ? tmp : fs::temp_directory_path().string()) /
-           ("primgrasp_cmd_hand_test_" + std::to_string(::getpid()) + "_" +
-            ::testing::UnitTest::GetInstance()->current_test_info()->name());
-    fs::remove_all(dir_);
-    fs::create_directories(dir_);
-  }
-  void TearDown() override { fs::remove_all(dir_); }
-
-  static std::string ReadText(const fs::path& p) {
-    std::ifstream in(p);
-    std::ostringstream s;
-    s << in.rdbuf();
-    return s.str();
-  }
-
-  // Runs the binary with `args` in the test's own folder.
-  RunResult Primgrasp(const std::string& args) const {
-    const std::string cmd = "cd '" + dir_.string() +
-                            "' && '" PRIMGRASP_BINARY "' " + args +
-                            " > stdout.txt 2> stderr.txt";
-    const int status = std::system(cmd.c_str());
-    RunResult r;
-    r.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-    r.out = ReadText(dir_ / "stdout.txt");
-    r.err = ReadText(dir_ / "stderr.txt");
-    return r;
-  }
-
-  fs::path dir_;
-};
+using RunResult = testing_util::CliRun;
+using CmdHandTest = testing_util::CliTest;
 
 TEST_F(CmdHandTest, JsonHasFourDofsAndEveryLinkPose) {
   const RunResult r = Primgrasp("hand --json");

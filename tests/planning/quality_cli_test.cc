@@ -13,6 +13,8 @@
 #include <sstream>
 #include <string>
 
+#include "tests/common/cli_runner.h"
+
 namespace {
 
 namespace fs = std::filesystem;
@@ -29,46 +31,10 @@ constexpr const char* kSphere = R"({"contacts": [
   {"position": [0, 0, -1], "normal": [0, 0, 1], "friction": 0.5}],
   "center": [0, 0, 0], "torque_scale": 1})";
 
-struct CliRun {
-  int exit_code = -1;
-  std::string out, err;
-};
+using testing_util::CliRun;
 
-class QualityCliTest : public ::testing::Test {
+class QualityCliTest : public testing_util::CliTest {
  protected:
-  void SetUp() override {
-    const char* tmp = std::getenv("TEST_TMPDIR");
-    dir_ = fs::path(tmp ? tmp : fs::temp_directory_path().string()) /
-           ("primgrasp_quality_cli_test_" + std::to_string(::getpid()) + "_" +
-            ::testing::UnitTest::GetInstance()->current_test_info()->name());
-    fs::remove_all(dir_);
-    fs::create_directories(dir_);
-  }
-  void TearDown() override { fs::remove_all(dir_); }
-
-  void Write(const std::string& name, const std::string& text) const {
-    std::ofstream(dir_ / name) << text;
-  }
-
-  static std::string ReadText(const fs::path& p) {
-    std::ifstream in(p);
-    std::ostringstream s;
-    s << in.rdbuf();
-    return s.str();
-  }
-
-  CliRun Primgrasp(const std::string& args) const {
-    const std::string cmd = "cd '" + dir_.string() +
-                            "' && '" PRIMGRASP_BINARY "' " + args +
-                            " > stdout.txt 2> stderr.txt";
-    const int status = std::system(cmd.c_str());
-    CliRun r;
-    r.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-    r.out = ReadText(dir_ / "stdout.txt");
-    r.err = ReadText(dir_ / "stderr.txt");
-    return r;
-  }
-
   // Expects a failure with no output and `message` on stderr.
   void ExpectError(const std::string& file_text,
                    const std::string& message) const {
@@ -79,8 +45,6 @@ class QualityCliTest : public ::testing::Test {
     EXPECT_NE(r.err.find(message), std::string::npos)
         << "stderr: " << r.err << "\nexpected: " << message;
   }
-
-  fs::path dir_;
 };
 
 TEST_F(QualityCliTest, PrintsSphereEpsilonAsText) {
