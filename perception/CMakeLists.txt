@@ -1,2 +1,11 @@
-# Perception (recorded clouds to primitive models, meshes and an obstacle octree) lands here with
-# its own issue; PCL, OpenCV and OctoMap stay inside this folder's .cc files.
+# Perception: recorded clouds to values the planner can use. PCL stays inside this folder's .cc files;
+# the public headers speak Eigen and model/ only.
+find_package(PCL 1.13 REQUIRED COMPONENTS common io filters kdtree search features)
+
+add_library(primgrasp_perception
+  load_cloud.cc
+)
+target_include_directories(primgrasp_perception PUBLIC ${PRIMGRASP_SOURCE_ROOT})
+target_link_libraries(primgrasp_perception PUBLIC primgrasp_model Eigen3::Eigen PRIVATE ${PCL_LIBRARIES})
+target_include_directories(primgrasp_perception SYSTEM PRIVATE ${PCL_INCLUDE_DIRS})
+target_compile_definitions(primgrasp_perception PRIVATE ${PCL_DEFINITIONS})

@@ -1,0 +1,67 @@
+#pragma once
+/// @file
+/// Stage 1 of perception: read a recorded cloud (PCD or PLY) into a PointCloud in metres.
+
+#include <cstddef>
+#include <string>
+
+#include "perception/point_cloud.h"
+
+namespace perception {
+
+/// How LoadCloud treats the file's length unit.
+struct LoadOptions {
+  /// "m": the file is in metres; "mm": in millimetres (scaled by 1e-3); "auto" (default): decided
+  /// from the data (see DetectUnits).
+  std::string units = "auto";
+
+  /// False (with a reason in `error`, if not null) unless `units` is "m", "mm" or "auto".
+  bool IsValid(std::string* error) const;
+};
+
+/// What LoadCloud read and what it did to it.
+struct LoadResult {
+  /// The finite points, in metres, in the frame the file was recorded in (the sensor frame C for
+  /// camera clouds; a PCD VIEWPOINT is reported nowhere and never applied).
+  PointCloud cloud;
+  /// "m" or "mm": the unit the file was read as (given, or detected when units == "auto").
+  std::string units_detected;
+  /// Points in the file (PCD: width * height; PLY: vertices), finite or not.
+  size_t points_read = 0;
+  /// Points with a NaN or Inf coordinate, dropped.
+  size_t non_finite_dropped = 0;
+  /// True when the file is an organized (image-shaped, height > 1) PCD.
+  bool organized = false;
+  /// The file's width and height (PLY: vertices x 1).
+  int width = 0;
+  int height = 0;
+  /// One line for people: file, format, counts, units and why.
+  std::string message;
+};
+
+/// Reads a cloud from `path`:
+/// - `.pcd` (ascii, binary, binary_compressed; organized or not; fields in any order, with extra
+///   fields such as `label` or `rgba` ignored; x/y/z as float or double) through PCL;
+/// - `.ply` (ascii or binary_little_endian; a point cloud, or a mesh whose vertices are taken)
+///   through model::ReadPly.
+/// Points with a non-finite coordinate are dropped and counted. Units: see DetectUnits.
+/// Throws std::invalid_argument for invalid options and std::runtime_error naming the file and
+/// the fault when it is missing, unreadable, empty, truncated, garbled, has no x/y/z, or holds no
+/// finite point.
+LoadResult LoadCloud(const std::string& path, const LoadOptions& options = {});
+
+/// The "auto" units rule, in the file's own units: the cloud is millimetres iff its bounding-box
+/// diagonal exceeds kMmMinDiagonal (20) AND the median nearest-neighbour spacing exceeds
+/// kMmMinSpacing (0.05); otherwise metres. A tabletop depth-camera cloud in metres spans < 10 with
+/// ~0.001 spacing; the same in millimetres spans hundreds to thousands with ~1 spacing. Clouds the
+/// rule misreads (a > 20 m scene with > 5 cm spacing, a < 20 mm object) need explicit units.
+/// The spacing is the median over up to 1000 evenly strided points of the distance to the nearest
+/// other point (coincident duplicates skipped). Returns "m" for fewer than 2 points.
+/// Also reports the two statistics when the pointers are not null.
+std::string DetectUnits(const PointCloud& cloud, double* diagonal = nullptr,
+                        double* median_spacing = nullptr);
+
+inline constexpr double kMmMinDiagonal = 20.0;
+inline constexpr double kMmMinSpacing = 0.05;
+
+}  // namespace perception

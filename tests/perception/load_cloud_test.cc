@@ -1,0 +1,386 @@
+#include "perception/load_cloud.h"
+
+#include <gtest/gtest.h>
+#include <pcl/PCLPointCloud2.h>
+#include <pcl/io/pcd_io.h>
+#include <pcl/point_types.h>
+
+#include <cmath>
+#include <cstdint>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <limits>
+#include <random>
+#include <string>
+#include <vector>
+
+#include "tests/common/test_util.h"
+
+namespace perception {
+namespace {
+
+constexpr double kFloatTol = 1e-6;  // metres; ascii PCD keeps 8 significant digits of a float
+
+std::string TempPath(const std::string& name) { return ::testing::TempDir() + "/" + name; }
+
+// A 20 x 15 organized patch of a tilted tabletop 0.8 m in front of the sensor, 5 mm spacing with
+// 0.5 mm noise: diagonal ~0.13, spacing ~0.005 in metres (~130 and ~5 in millimetres).
+pcl::PointCloud<pcl::PointXYZ> Patch(double scale = 1.0) {
+  std::mt19937 rng(7);
+  std::normal_distribution<float> noise(0.f, 0.0005f);
+  pcl::PointCloud<pcl::PointXYZ> c(20, 15);
+  for (int v = 0; v < 15; ++v) {
+    for (int u = 0; u < 20; ++u) {
+      const float x = -0.05f + 0.005f * u + noise(rng);
+      const float y = -0.035f + 0.005f * v + noise(rng);
+      const float z = 0.8f + 0.3f * y + noise(rng);
+      c.at(u, v) = pcl::PointXYZ(static_cast<float>(x * scale), static_cast<float>(y * scale),
+                                 static_cast<float>(z * scale));
+    }
+  }
+  return c;
+}
+
+::testing::AssertionResult SamePoints(const PointCloud& got,
+                                      const pcl::PointCloud<pcl::PointXYZ>& want, double tol) {
+  if (got.size() != want.size()) {
+    return ::testing::AssertionFailure() << got.size() << " points, expected " << want.size();
+  }
+  for (size_t i = 0; i < got.size(); ++i) {
+    const double err = (got.points[i] - want[i].getVector3fMap()).cast<double>().norm();
+    if (err > tol) return ::testing::AssertionFailure() << "point " << i << " off by " << err;
+  }
+  return ::testing::AssertionSuccess();
+}
+
+void WriteText(const std::string& path, const std::string& text) {
+  std::ofstream f(path, std::ios::binary);
+  f << text;
+}
+
+TEST(LoadCloudTest, EveryPcdEncodingLoadsTheSamePoints) {
+  const auto patch = Patch();
+  const std::string ascii = TempPath("patch_ascii.pcd");
+  const std::string binary = TempPath("patch_binary.pcd");
+  const std::string compressed = TempPath("patch_compressed.pcd");
+  ASSERT_EQ(pcl::io::savePCDFileASCII(ascii, patch), 0);
+  ASSERT_EQ(pcl::io::savePCDFileBinary(binary, patch), 0);
+  ASSERT_EQ(pcl::io::savePCDFileBinaryCompressed(compressed, patch), 0);
+  for (const std::string& path : {ascii, binary, compressed}) {
+    SCOPED_TRACE(path);
+    const LoadResult r = LoadCloud(path);
+    EXPECT_TRUE(SamePoints(r.cloud, patch, kFloatTol));
+    EXPECT_EQ(r.units_detected, "m") << r.message;
+    EXPECT_EQ(r.points_read, 300u);
+    EXPECT_EQ(r.non_finite_dropped, 0u);
+    EXPECT_TRUE(r.organized);
+    EXPECT_EQ(r.width, 20);
+    EXPECT_EQ(r.height, 15);
+    EXPECT_FALSE(r.cloud.has_normals());
+  }
+}
+
+TEST(LoadCloudTest, UnorganizedCloudIsReportedAsSuch) {
+  auto patch = Patch();
+  patch.width = static_cast<std::uint32_t>(patch.size());
+  patch.height = 1;
+  const std::string path = TempPath("patch_flat.pcd");
+  ASSERT_EQ(pcl::io::savePCDFileBinary(path, patch), 0);
+  const LoadResult r = LoadCloud(path);
+  EXPECT_FALSE(r.organized);
+  EXPECT_EQ(r.width, 300);
+  EXPECT_EQ(r.height, 1);
+  EXPECT_TRUE(SamePoints(r.cloud, patch, 0.0));  // binary: bit-exact
+}
+
+// label (uint32) before x y z and an rgba after them, as in the mOSD files.
+pcl::PCLPointCloud2 LabelledCloud(const pcl::PointCloud<pcl::PointXYZ>& xyz) {
+  pcl::PCLPointCloud2 c;
+  const char* names[] = {"label", "x", "y", "z", "rgba"};
+  const std::uint8_t types[] = {pcl::PCLPointField::UINT32, pcl::PCLPointField::FLOAT32,
+                                pcl::PCLPointField::FLOAT32, pcl::PCLPointField::FLOAT32,
+                                pcl::PCLPointField::UINT32};
+  for (int k = 0; k < 5; ++k) {
+    pcl::PCLPointField f;
+    f.name = names[k];
+    f.offset = 4 * k;
+    f.datatype = types[k];
+    f.count = 1;
+    c.fields.push_back(f);
+  }
+  c.width = xyz.width;
+  c.height = xyz.height;
+  c.point_step = 20;
+  c.row_step = c.point_step * c.width;
+  c.is_dense = true;
+  c.data.resize(static_cast<size_t>(c.row_step) * c.height);
+  for (size_t i = 0; i < xyz.size(); ++i) {
+    const std::uint32_t label = 20 + static_cast<std::uint32_t>(i % 7), rgba = 0xff8040ffu;
+    std::uint8_t* p = c.data.data() + 20 * i;
+    std::memcpy(p, &label, 4);
+    std::memcpy(p + 4, xyz[i].data, 12);
+    std::memcpy(p + 16, &rgba, 4);
+  }
+  return c;
+}
+
+TEST(LoadCloudTest, LabelFirstAndRgbaFieldsAreIgnored) {
+  const auto patch = Patch();
+  const pcl::PCLPointCloud2 labelled = LabelledCloud(patch);
+  pcl::PCDWriter writer;
+  const std::string compressed = TempPath("labelled_compressed.pcd");
+  const std::string ascii = TempPath("labelled_ascii.pcd");
+  ASSERT_EQ(writer.writeBinaryCompressed(compressed, labelled), 0);
+  ASSERT_EQ(writer.writeASCII(ascii, labelled), 0);
+  for (const std::string& path : {compressed, ascii}) {
+    SCOPED_TRACE(path);
+    const LoadResult r = LoadCloud(path);
+    EXPECT_TRUE(SamePoints(r.cloud, patch, kFloatTol));
+  }
+}
+
+TEST(LoadCloudTest, DoubleCoordinatesAreRead) {
+  const auto patch = Patch();
+  std::string text =
+      "VERSION .7\nFIELDS x y z\nSIZE 8 8 8\nTYPE F F F\nCOUNT 1 1 1\nWIDTH 300\nHEIGHT 1\n"
+      "VIEWPOINT 0 0 0 1 0 0 0\nPOINTS 300\nDATA ascii\n";
+  char line[128];
+  for (const auto& p : patch) {
+    std::snprintf(line, sizeof(line), "%.9g %.9g %.9g\n", p.x, p.y, p.z);
+    text += line;
+  }
+  const std::string path = TempPath("double.pcd");
+  WriteText(path, text);
+  EXPECT_TRUE(SamePoints(LoadCloud(path).cloud, patch, kFloatTol));
+}
+
+TEST(LoadCloudTest, NonFinitePointsAreDroppedAndCounted) {
+  auto patch = Patch();
+  const float nan = std::numeric_limits<float>::quiet_NaN();
+  const float inf = std::numeric_limits<float>::infinity();
+  patch[3].x = nan;
+  patch[10].y = inf;
+  patch[11].z = -inf;
+  patch[299] = pcl::PointXYZ(nan, nan, nan);
+  pcl::PointCloud<pcl::PointXYZ> finite;
+  for (size_t i = 0; i < patch.size(); ++i) {
+    if (i != 3 && i != 10 && i != 11 && i != 299) finite.push_back(patch[i]);
+  }
+  const std::string binary = TempPath("holes_binary.pcd");
+  const std::string ascii = TempPath("holes_ascii.pcd");
+  ASSERT_EQ(pcl::io::savePCDFileBinary(binary, patch), 0);
+  ASSERT_EQ(pcl::io::savePCDFileASCII(ascii, patch), 0);
+  for (const std::string& path : {binary, ascii}) {
+    SCOPED_TRACE(path);
+    const LoadResult r = LoadCloud(path);
+    EXPECT_EQ(r.points_read, 300u);
+    EXPECT_EQ(r.non_finite_dropped, 4u);
+    EXPECT_TRUE(SamePoints(r.cloud, finite, kFloatTol));
+  }
+}
+
+TEST(LoadCloudTest, MillimetreCloudIsDetectedAndConverted) {
+  const auto metres = Patch();
+  const std::string path = TempPath("patch_mm.pcd");
+  ASSERT_EQ(pcl::io::savePCDFileBinary(path, Patch(1000.0)), 0);
+  const LoadResult r = LoadCloud(path);
+  EXPECT_EQ(r.units_detected, "mm") << r.message;
+  EXPECT_TRUE(SamePoints(r.cloud, metres, kFloatTol));
+
+  LoadOptions mm;
+  mm.units = "mm";
+  EXPECT_TRUE(SamePoints(LoadCloud(path, mm).cloud, metres, kFloatTol));
+}
+
+TEST(LoadCloudTest, ExplicitMetresKeepsAMillimetreLookingCloud) {
+  const auto big = Patch(1000.0);
+  const std::string path = TempPath("patch_mm_as_m.pcd");
+  ASSERT_EQ(pcl::io::savePCDFileBinary(path, big), 0);
+  LoadOptions m;
+  m.units = "m";
+  const LoadResult r = LoadCloud(path, m);
+  EXPECT_EQ(r.units_detected, "m");
+  EXPECT_TRUE(SamePoints(r.cloud, big, 0.0));
+}
+
+TEST(LoadCloudTest, DetectUnitsFollowsTheDocumentedThresholds) {
+  // A line of points: diagonal and spacing are known exactly.
+  auto line = [](int n, double step) {
+    PointCloud c;
+    for (int i = 0; i < n; ++i) c.points.emplace_back(static_cast<float>(i * step), 0.f, 1.f);
+    return c;
+  };
+  double diag = 0, spacing = 0;
+  EXPECT_EQ(DetectUnits(line(100, 1.0), &diag, &spacing), "mm");  // 99 long, spacing 1
+  EXPECT_NEAR(diag, 99.0, 1e-4);
+  EXPECT_NEAR(spacing, 1.0, 1e-5);
+  EXPECT_EQ(DetectUnits(line(100, 0.001)), "m");     // 0.099 m long, 1 mm spacing
+  EXPECT_EQ(DetectUnits(line(100, 0.1)), "m");       // 9.9 long: metres even with coarse spacing
+  EXPECT_EQ(DetectUnits(line(100000, 0.001)), "m");  // 100 long but 0.001 spacing: metres
+  EXPECT_EQ(DetectUnits(PointCloud{}), "m");
+}
+
+TEST(LoadCloudTest, ViewpointRotationIsNotApplied) {
+  auto patch = Patch();
+  patch.sensor_origin_ = Eigen::Vector4f(0.1f, 0.2f, 0.3f, 0.f);
+  patch.sensor_orientation_ = Eigen::Quaternionf(0.f, 1.f, 0.f, 0.f);  // 180 deg about x
+  const std::string path = TempPath("viewpoint.pcd");
+  ASSERT_EQ(pcl::io::savePCDFileBinary(path, patch), 0);
+  {
+    std::ifstream f(path);
+    std::string header((std::istreambuf_iterator<char>(f)), {});
+    ASSERT_NE(header.find("VIEWPOINT 0.1 0.2 0.3 0 1 0 0"), std::string::npos);
+  }
+  EXPECT_TRUE(SamePoints(LoadCloud(path).cloud, patch, 0.0));
+}
+
+TEST(LoadCloudTest, PlyPointsAndMeshVerticesLoad) {
+  const std::string points = TempPath("points.ply");
+  WriteText(points,
+            "ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\nproperty float y\n"
+            "property float z\nend_header\n0.1 0.2 0.3\n-0.1 0 0.5\n0 0.05 0.7\n");
+  const std::string mesh = TempPath("mesh.ply");
+  WriteText(mesh,
+            "ply\nformat ascii 1.0\nelement vertex 4\nproperty float x\nproperty float y\n"
+            "property float z\nelement face 2\nproperty list uchar int vertex_indices\n"
+            "end_header\n0 0 0\n0.1 0 0\n0 0.1 0\n0 0 0.1\n3 0 1 2\n3 0 2 3\n");
+  const LoadResult p = LoadCloud(points);
+  ASSERT_EQ(p.cloud.size(), 3u);
+  EXPECT_TRUE(testing_util::CompareMatrices(p.cloud.points[1].cast<double>(),
+                                            Eigen::Vector3d(-0.1, 0, 0.5), kFloatTol));
+  const LoadResult m = LoadCloud(mesh);
+  ASSERT_EQ(m.cloud.size(), 4u);
+  EXPECT_TRUE(testing_util::CompareMatrices(m.cloud.points[3].cast<double>(),
+                                            Eigen::Vector3d(0, 0, 0.1), kFloatTol));
+  EXPECT_FALSE(m.organized);
+}
+
+TEST(LoadCloudTest, BadFilesThrowNamingTheFile) {
+  const auto patch = Patch();
+  // Binary and compressed bodies cut short.
+  for (const std::string name : {"cut_binary.pcd", "cut_compressed.pcd"}) {
+    const std::string path = TempPath(name);
+    if (name == "cut_binary.pcd") {
+      ASSERT_EQ(pcl::io::savePCDFileBinary(path, patch), 0);
+    } else {
+      ASSERT_EQ(pcl::io::savePCDFileBinaryCompressed(path, patch), 0);
+    }
+    std::filesystem::resize_file(path, std::filesystem::file_size(path) - 100);
+    EXPECT_THROW_MESSAGE(LoadCloud(path), name);
+  }
+  // Ascii body with lines missing.
+  const std::string cut_ascii = TempPath("cut_ascii.pcd");
+  WriteText(cut_ascii,
+            "VERSION .7\nFIELDS x y z\nSIZE 4 4 4\nTYPE F F F\nCOUNT 1 1 1\nWIDTH 5\nHEIGHT 1\n"
+            "VIEWPOINT 0 0 0 1 0 0 0\nPOINTS 5\nDATA ascii\n0 0 1\n0.1 0 1\n");
+  EXPECT_THROW_MESSAGE(LoadCloud(cut_ascii), "cut_ascii.pcd: .*truncated");
+  // Garbled header: SIZE and TYPE disagree with FIELDS.
+  const std::string garbled = TempPath("garbled.pcd");
+  WriteText(garbled,
+            "VERSION .7\nFIELDS x y z\nSIZE 4 4\nTYPE F\nCOUNT 1 1 1\nWIDTH 2\nHEIGHT 1\n"
+            "POINTS 2\nDATA ascii\n0 0 1\n0 0 2\n");
+  EXPECT_THROW_MESSAGE(LoadCloud(garbled), "garbled.pcd: .*header");
+  const std::string noise = TempPath("noise.pcd");
+  WriteText(noise, "this is not a point cloud\n\x01\x02\x03");
+  EXPECT_THROW_MESSAGE(LoadCloud(noise), "noise.pcd: ");
+  const std::string no_xyz = TempPath("no_xyz.pcd");
+  WriteText(no_xyz,
+            "VERSION .7\nFIELDS a b c\nSIZE 4 4 4\nTYPE F F F\nCOUNT 1 1 1\nWIDTH 1\nHEIGHT 1\n"
+            "POINTS 1\nDATA ascii\n0 0 1\n");
+  EXPECT_THROW_MESSAGE(LoadCloud(no_xyz), "no_xyz.pcd: no 'x' field");
+
+  const std::string empty = TempPath("empty.pcd");
+  WriteText(empty, "");
+  EXPECT_THROW_MESSAGE(LoadCloud(empty), "empty.pcd: empty file");
+  EXPECT_THROW_MESSAGE(LoadCloud(TempPath("missing.pcd")), "missing.pcd: no such file");
+
+  pcl::PointCloud<pcl::PointXYZ> nans(4, 1);
+  for (auto& p : nans) p.x = p.y = p.z = std::numeric_limits<float>::quiet_NaN();
+  nans.is_dense = false;
+  const std::string all_nan = TempPath("all_nan.pcd");
+  ASSERT_EQ(pcl::io::savePCDFileBinary(all_nan, nans), 0);
+  EXPECT_THROW_MESSAGE(LoadCloud(all_nan), "all_nan.pcd: no finite points");
+
+  const std::string cut_ply = TempPath("cut.ply");
+  WriteText(cut_ply,
+            "ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\nproperty float y\n"
+            "property float z\nend_header\n0.1 0.2 0.3\n");
+  EXPECT_THROW_MESSAGE(LoadCloud(cut_ply), "cut.ply: ");
+  const std::string txt = TempPath("cloud.xyz");
+  WriteText(txt, "0 0 1\n");
+  EXPECT_THROW_MESSAGE(LoadCloud(txt), "cloud.xyz: unknown cloud format");
+}
+
+TEST(LoadCloudTest, InvalidUnitsOptionIsRejected) {
+  LoadOptions o;
+  o.units = "cm";
+  std::string error;
+  EXPECT_FALSE(o.IsValid(&error));
+  EXPECT_NE(error.find("'cm'"), std::string::npos) << error;
+  EXPECT_THROW(LoadCloud(TempPath("whatever.pcd"), o), std::invalid_argument);
+}
+
+// The recorded clouds in ../shared/data/clouds; every one is in metres (PROVENANCE.md).
+std::string CloudsDir() { return std::string(PRIMGRASP_SHARED_DIR) + "/data/clouds"; }
+
+struct RecordedCloud {
+  const char* file;
+  size_t points_read;
+  size_t finite;
+  bool organized;
+};
+
+TEST(LoadCloudRecordedTest, SharedCloudsLoadInMetresWithTheirKnownSizes) {
+  if (!std::filesystem::is_directory(CloudsDir())) {
+    GTEST_SKIP() << "shared clouds folder " << CloudsDir() << " is absent";
+  }
+  // Counts from PROVENANCE.md; all files are metres (mug: stereo camera, 0.76 m away;
+  // mOSD: Kinect tabletop; krylon: 1.6 mm spaced object cloud; YCB box mesh: 45x96x177 mm).
+  const RecordedCloud table[] = {
+      {"pcl_table_scene_mug_stereo_textured.pcd", 307200, 209280, true},
+      {"mosd_learn33_cylinders.pcd", 307200, 179131, true},
+      {"mosd_learn10_boxes.pcd", 307200, 208763, true},
+      {"gpd_krylon_spray_can.pcd", 4467, 4467, false},
+      {"ycb_004_sugar_box_mesh.ply", 8194, 8194, false},
+  };
+  for (const auto& c : table) {
+    SCOPED_TRACE(c.file);
+    const LoadResult r = LoadCloud(CloudsDir() + "/" + c.file);
+    EXPECT_EQ(r.units_detected, "m") << r.message;
+    EXPECT_EQ(r.points_read, c.points_read);
+    EXPECT_EQ(r.cloud.size(), c.finite);
+    EXPECT_EQ(r.non_finite_dropped, c.points_read - c.finite);
+    EXPECT_EQ(r.organized, c.organized);
+    Eigen::AlignedBox3f box;
+    for (const auto& p : r.cloud.points) box.extend(p);
+    EXPECT_LT(box.diagonal().norm(), 5.f);  // tabletop scenes and objects: metres, not mm
+  }
+}
+
+TEST(LoadCloudRecordedTest, SugarBoxMeshVerticesSpanTheMeasuredBox) {
+  const std::string path = CloudsDir() + "/ycb_004_sugar_box_mesh.ply";
+  if (!std::filesystem::exists(path)) GTEST_SKIP() << path << " is absent";
+  const LoadResult r = LoadCloud(path);
+  Eigen::AlignedBox3f box;
+  for (const auto& p : r.cloud.points) box.extend(p);
+  constexpr float kExtentTol = 0.005f;  // 5 mm: the scan's rough base and top
+  EXPECT_NEAR(box.min().z(), 0.f, kExtentTol);
+  EXPECT_NEAR(box.max().z(), 0.177f, kExtentTol);  // measured long axis (PROVENANCE.md)
+}
+
+TEST(LoadCloudRecordedTest, MugScenePutsTheMugWhereProvenanceSays) {
+  const std::string path = CloudsDir() + "/pcl_table_scene_mug_stereo_textured.pcd";
+  if (!std::filesystem::exists(path)) GTEST_SKIP() << path << " is absent";
+  const LoadResult r = LoadCloud(path);
+  // The points are in the optical frame (+z forward), not rotated by VIEWPOINT's 180 deg about x.
+  size_t near_mug = 0;
+  for (const auto& p : r.cloud.points) {
+    if ((p - Eigen::Vector3f(0.06f, 0.06f, 0.76f)).norm() < 0.05f) ++near_mug;
+  }
+  EXPECT_GT(near_mug, 1000u);
+  for (const auto& p : r.cloud.points) ASSERT_GT(p.z(), 0.f);
+}
+
+}  // namespace
+}  // namespace perception
