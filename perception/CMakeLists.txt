@@ -4,6 +4,7 @@ find_package(PCL 1.13 REQUIRED COMPONENTS common io filters kdtree search featur
 
 add_library(primgrasp_perception
   load_cloud.cc
+  clean_cloud.cc
 )
 target_include_directories(primgrasp_perception PUBLIC ${PRIMGRASP_SOURCE_ROOT})
 target_link_libraries(primgrasp_perception PUBLIC primgrasp_model Eigen3::Eigen PRIVATE ${PCL_LIBRARIES})
