@@ -13,3 +13,9 @@ target_link_libraries(viz_bench PRIVATE primgrasp_viz benchmark::benchmark)
 find_package(Qhull REQUIRED)
 add_executable(quality_bench quality_bench.cc)
 target_link_libraries(quality_bench PRIVATE primgrasp_quality Qhull::qhull_r benchmark::benchmark)
+
+# Perception: load and clean the PCL mug scene from ../shared/data/clouds.
+add_executable(perception_bench perception_bench.cc)
+target_link_libraries(perception_bench PRIVATE primgrasp_perception benchmark::benchmark)
+get_filename_component(_perception_shared ${PRIMGRASP_SOURCE_ROOT}/../shared ABSOLUTE)
+target_compile_definitions(perception_bench PRIVATE PRIMGRASP_BENCH_SHARED_DIR="${_perception_shared}")
