@@ -132,7 +132,8 @@ void ReadPcd(const std::string& path, LoadResult* r) {
     Fail(path, "not a readable PCD header (garbled, or WIDTH x HEIGHT != POINTS)");
   }
   const size_t expected = static_cast<size_t>(header.width) * header.height;
-  if (expected == 0) Fail(path, "the PCD header declares no points");
+  if (header.fields.empty()) Fail(path, "not a PCD file: the header has no FIELDS line");
+  if (expected == 0) Fail(path, "the PCD header declares no points (WIDTH x HEIGHT = 0)");
   // The VIEWPOINT (origin, orientation) is deliberately not applied: files are in the sensor frame.
   pcl::PCLPointCloud2 cloud;
   if (reader.read(path, cloud, origin, orientation, version) < 0) {

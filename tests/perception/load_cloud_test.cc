@@ -283,7 +283,12 @@ TEST(LoadCloudTest, BadFilesThrowNamingTheFile) {
   EXPECT_THROW_MESSAGE(LoadCloud(garbled), "garbled.pcd: .*header");
   const std::string noise = TempPath("noise.pcd");
   WriteText(noise, "this is not a point cloud\n\x01\x02\x03");
-  EXPECT_THROW_MESSAGE(LoadCloud(noise), "noise.pcd: ");
+  EXPECT_THROW_MESSAGE(LoadCloud(noise), "noise.pcd: not a PCD file");
+  const std::string no_points = TempPath("no_points.pcd");
+  WriteText(no_points,
+            "VERSION .7\nFIELDS x y z\nSIZE 4 4 4\nTYPE F F F\nCOUNT 1 1 1\nWIDTH 0\nHEIGHT 1\n"
+            "POINTS 0\nDATA ascii\n");
+  EXPECT_THROW_MESSAGE(LoadCloud(no_points), "no_points.pcd: .*no points");
   const std::string no_xyz = TempPath("no_xyz.pcd");
   WriteText(no_xyz,
             "VERSION .7\nFIELDS a b c\nSIZE 4 4 4\nTYPE F F F\nCOUNT 1 1 1\nWIDTH 1\nHEIGHT 1\n"
