@@ -147,7 +147,8 @@ Eigen::Isometry3d ToIsometry(const urdf::Pose& pose) {
 
 model::TriangleMesh CollisionPiece(const std::string& path,
                                    const std::string& link, size_t index,
-                                   const urdf::Collision& collision) {
+                                   const urdf::Collision& collision,
+                                   std::vector<Link::Piece>* pieces) {
   const std::string where = path + ": link '" + link + "' <collision> " +
                             std::to_string(index + 1) + ": ";
   if (!collision.geometry)
@@ -161,17 +162,20 @@ model::TriangleMesh CollisionPiece(const std::string& path,
     switch (g.type) {
       case urdf::Geometry::BOX: {
         const auto& b = static_cast<const urdf::Box&>(g);
+        pieces->push_back({model::Box(b.dim.x, b.dim.y, b.dim.z), X_LG});
         mesh = model::Tessellate(model::Box(b.dim.x, b.dim.y, b.dim.z));
         break;
       }
       case urdf::Geometry::CYLINDER: {
         const auto& c = static_cast<const urdf::Cylinder&>(g);
+        pieces->push_back({model::Cylinder(c.radius, c.length), X_LG});
         mesh = model::Tessellate(model::Cylinder(c.radius, c.length),
                                  SegmentsFor(c.radius));
         break;
       }
       case urdf::Geometry::SPHERE: {
         const auto& s = static_cast<const urdf::Sphere&>(g);
+        pieces->push_back({model::Sphere(s.radius), X_LG});
         mesh =
             model::Tessellate(model::Sphere(s.radius), SegmentsFor(s.radius));
         break;
@@ -401,7 +405,7 @@ void HandModel::ReadUrdf(const std::string& urdf_path) {
     for (size_t c = 0; c < order[i]->collision_array.size(); ++c) {
       if (!order[i]->collision_array[c]) continue;
       link.convex_pieces_L.push_back(internal::CollisionPiece(
-          urdf_path, link.name, c, *order[i]->collision_array[c]));
+          urdf_path, link.name, c, *order[i]->collision_array[c], &link.pieces_L));
       link.collision_L.Append(link.convex_pieces_L.back());
     }
     link.parent_joint = i == 0 ? -1 : static_cast<int>(i) - 1;

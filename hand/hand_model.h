@@ -25,6 +25,7 @@
 #include <vector>
 
 #include "model/mesh.h"
+#include "model/shapes.h"
 
 namespace hand {
 
@@ -37,6 +38,13 @@ struct Link {
   /// The same surface as closed convex pieces, one per URDF `<collision>`, for
   /// convex-convex collision checkers (e.g. fcl::Convex).
   std::vector<model::TriangleMesh> convex_pieces_L;
+  /// The same pieces as the URDF's primitives: shape (centred, axis +z, in its frame G) and X_LG,
+  /// for collision checkers with exact primitive tests (e.g. fcl::Box, fcl::Cylinder).
+  struct Piece {
+    model::Shape shape;
+    Eigen::Isometry3d X_LG;
+  };
+  std::vector<Piece> pieces_L;
   /// Material name for friction lookups, e.g. "plastic" or "rubber".
   std::string material;
   /// Whether a contact on this link counts toward the grasp (a touch by another

@@ -9,9 +9,11 @@
 ///
 /// Motion is checked with FCL collision queries in steps that move no point of the hand by more
 /// than `max_step`, and the first colliding step is bisected until the gap is below
-/// `contact_tolerance`: the hand stops touching, never inside. (FCL's mesh distance queries are
-/// 10-100 times slower than collision queries at the ranges a grasp moves through, so distance is
-/// asked only for the contacts at the end.) Finger–finger and finger–palm contacts are not modelled.
+/// `contact_tolerance`: the hand stops touching, never inside. The queries test each link's URDF
+/// primitives (fcl::Box, fcl::Cylinder, fcl::Sphere) against an OBB tree of the object mesh: near a
+/// face that is about 100 times faster than FCL's mesh-versus-mesh test, and FCL's mesh distance
+/// is slower still at range, so distance is asked only for the contacts at the end.
+/// Finger–finger and finger–palm contacts are not modelled.
 /// Frames: W is the scene frame of the object mesh and obstacles; H is the palm frame.
 
 #include <memory>
