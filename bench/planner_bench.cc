@@ -6,6 +6,9 @@
 #include <benchmark/benchmark.h>
 
 #include <fcl/geometry/bvh/BVH_model.h>
+#include <fcl/geometry/shape/box.h>
+#include <fcl/geometry/shape/cylinder.h>
+#include <fcl/math/bv/OBB.h>
 #include <fcl/math/bv/OBBRSS.h>
 #include <fcl/narrowphase/collision.h>
 
@@ -75,39 +78,48 @@ void BM_GraspTest(benchmark::State& state) {
 }
 BENCHMARK(BM_GraspTest)->Unit(benchmark::kMicrosecond);
 
-// One collision query of the whole open hand (every link) against the mug mesh, near the mug.
+// One collision query of the whole open hand (every link's URDF primitives, as the tester checks
+// them) against an OBB tree of the mug mesh, with the palm 6 cm from the mug, facing it.
 void BM_HandObjectCollision(benchmark::State& state) {
   Fixture& f = Get("mug");
-  using Bvh = fcl::BVHModel<fcl::OBBRSSd>;
-  auto make = [](const model::TriangleMesh& m) {
-    auto b = std::make_shared<Bvh>();
+  using ObbBvh = fcl::BVHModel<fcl::OBBd>;
+  auto object = std::make_shared<ObbBvh>();
+  {
+    const auto& m = f.grasp_scene.object_W;
     std::vector<fcl::Vector3d> v(m.vertices.begin(), m.vertices.end());
     std::vector<fcl::Triangle> t;
     for (const auto& tri : m.triangles) t.emplace_back(tri[0], tri[1], tri[2]);
-    b->beginModel();
-    b->addSubModel(v, t);
-    b->endModel();
-    return b;
-  };
-  const auto object = make(f.grasp_scene.object_W);
-  std::vector<std::shared_ptr<Bvh>> links;
-  for (const auto& l : f.hand.links()) links.push_back(l.collision_L.empty() ? nullptr : make(l.collision_L));
+    object->beginModel();
+    object->addSubModel(v, t);
+    object->endModel();
+  }
+  std::vector<std::pair<std::shared_ptr<fcl::CollisionGeometryd>, Eigen::Isometry3d>> shapes;
   const auto state0 = hand::StateFromDofs(f.hand, f.hand.Preshape("cylindrical"));
   const auto X_HL = hand::LinkPoses(f.hand, state0);
   Eigen::Isometry3d X_WH = Eigen::Isometry3d::Identity();
   X_WH.linear() = Eigen::AngleAxisd(-M_PI / 2, Eigen::Vector3d::UnitY()).toRotationMatrix();
-  X_WH.translation() = Eigen::Vector3d(0.1, 0, 0.05);  // palm 6 cm from the mug's side, facing it
+  X_WH.translation() = Eigen::Vector3d(0.1, 0, 0.05);
+  for (size_t l = 0; l < f.hand.links().size(); ++l) {
+    for (const auto& piece : f.hand.links()[l].pieces_L) {
+      std::shared_ptr<fcl::CollisionGeometryd> g;
+      if (const auto* b = std::get_if<model::Box>(&piece.shape)) g = std::make_shared<fcl::Boxd>(b->size());
+      if (const auto* c = std::get_if<model::Cylinder>(&piece.shape)) {
+        g = std::make_shared<fcl::Cylinderd>(c->radius(), c->height());
+      }
+      if (g) shapes.emplace_back(g, X_WH * X_HL[l] * piece.X_LG);
+    }
+  }
   for (auto _ : state) {
     bool hit = false;
-    for (size_t l = 0; l < links.size(); ++l) {
-      if (!links[l]) continue;
+    for (const auto& [g, X_WG] : shapes) {
       fcl::CollisionResultd r;
-      fcl::collide(links[l].get(), X_WH * X_HL[l], object.get(), Eigen::Isometry3d::Identity(),
+      fcl::collide(g.get(), X_WG, object.get(), Eigen::Isometry3d::Identity(),
                    fcl::CollisionRequestd(), r);
       hit = hit || r.isCollision();
     }
     benchmark::DoNotOptimize(hit);
   }
+  state.SetLabel(std::to_string(shapes.size()) + " primitives");
 }
 BENCHMARK(BM_HandObjectCollision)->Unit(benchmark::kMicrosecond);
 
