@@ -95,6 +95,9 @@ void AddPlanSettings(CLI::App* sub, PlanSettings* s) {
   sub->add_flag("--reproducible", s->reproducible,
                 "Write timings as 0 so that grasps.json is byte-identical across runs");
   sub->add_flag("!--no-pictures", s->pictures, "Do not render the PNG pictures");
+  sub->add_flag("!--no-volume", s->volume,
+                "Skip the 6-D wrench-hull volume (most of the plan's time); grasps.json then has "
+                "volume 0 and ties in epsilon keep generation order");
 }
 
 int PlanScene(const model::Scene& scene, const std::string& source, const PlanSettings& s) {
@@ -107,6 +110,7 @@ int PlanScene(const model::Scene& scene, const std::string& source, const PlanSe
   if (s.divisions) options.generation.divisions = s.divisions;
   if (s.rotations) options.generation.rotations = s.rotations;
   if (s.flips) options.generation.flips = s.flips;
+  options.tester.compute_volume = s.volume;
   options.threads = s.threads > 0 ? s.threads : std::max(1u, std::thread::hardware_concurrency());
   std::string error;
   if (!options.IsValid(&error)) throw std::invalid_argument(error);

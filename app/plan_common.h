@@ -23,6 +23,7 @@ struct PlanSettings {
   std::string out_dir;
   bool reproducible = false;
   bool pictures = true;
+  bool volume = true;          ///< Compute the 6-D hull volume of every force-closure grasp.
 };
 
 void AddPlanSettings(CLI::App* sub, PlanSettings* settings);

@@ -2,6 +2,7 @@
 
 #include <filesystem>
 #include <string>
+#include <vector>
 
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
@@ -56,6 +57,26 @@ TEST_F(PlanCliTest, ReproducibleOutputIsByteIdenticalWhateverTheThreads) {
   const std::string a = ReadText(dir_ / "a/grasps.json"), b = ReadText(dir_ / "b/grasps.json");
   EXPECT_FALSE(a.empty());
   EXPECT_EQ(a, b);
+}
+
+TEST_F(PlanCliTest, NoVolumeKeepsEveryEpsilonAndWritesVolumeZero) {
+  ASSERT_EQ(Primgrasp("plan '" + kModels + "flask.yaml' --out a --no-pictures").exit_code, 0);
+  ASSERT_EQ(Primgrasp("plan '" + kModels + "flask.yaml' --out b --no-pictures --no-volume").exit_code,
+            0);
+  const auto a = nlohmann::json::parse(ReadText(dir_ / "a/grasps.json"))["objects"][0]["grasps"];
+  const auto b = nlohmann::json::parse(ReadText(dir_ / "b/grasps.json"))["objects"][0]["grasps"];
+  ASSERT_EQ(a.size(), b.size());
+  std::vector<double> ea, eb;
+  for (size_t i = 0; i < a.size(); ++i) {
+    ea.push_back(a[i]["epsilon"]);
+    eb.push_back(b[i]["epsilon"]);
+    EXPECT_EQ(b[i]["volume"].get<double>(), 0.0);
+  }
+  // The volume only breaks ties in epsilon: the epsilons, best first, are the same list.
+  EXPECT_EQ(ea, eb);
+  bool some_volume = false;
+  for (const auto& g : a) some_volume = some_volume || g["volume"].get<double>() > 0;
+  EXPECT_TRUE(some_volume);
 }
 
 TEST_F(PlanCliTest, BadInputFailsWithTheFileNamedAndWritesNothing) {
