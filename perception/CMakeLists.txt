@@ -1,10 +1,12 @@
 # Perception: recorded clouds to values the planner can use. PCL stays inside this folder's .cc files;
 # the public headers speak Eigen and model/ only.
-find_package(PCL 1.13 REQUIRED COMPONENTS common io filters kdtree search features)
+find_package(PCL 1.13 REQUIRED COMPONENTS common io filters kdtree search features sample_consensus segmentation)
 
 add_library(primgrasp_perception
   load_cloud.cc
   clean_cloud.cc
+  support_plane.cc
+  clusters.cc
 )
 target_include_directories(primgrasp_perception PUBLIC ${PRIMGRASP_SOURCE_ROOT})
 target_link_libraries(primgrasp_perception PUBLIC primgrasp_model Eigen3::Eigen PRIVATE ${PCL_LIBRARIES})

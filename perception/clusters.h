@@ -1,0 +1,47 @@
+#pragma once
+/// @file
+/// Stage 4 of perception: split the points above the support into objects and obstacles.
+
+#include <cstddef>
+#include <string>
+#include <vector>
+
+#include "perception/point_cloud.h"
+
+namespace perception {
+
+/// Settings of ClusterObjects. Lengths in metres, in the cloud's frame.
+struct ClusterOptions {
+  /// Points closer than this are in one cluster (pcl::EuclideanClusterExtraction).
+  double tolerance = 0.01;
+  /// Clusters with fewer points are noise and dropped (counted in the message).
+  int min_size = 100;
+  /// Clusters with more points become obstacles (too many points to be one graspable object).
+  int max_size = 100000;
+  /// Clusters whose extent (the longest edge of their principal-axes bounding box) exceeds this
+  /// are too large to grasp and become obstacles.
+  double max_object_extent = 0.35;
+
+  /// False (with the field and the bad value in `error`, if not null) unless tolerance and
+  /// max_object_extent are finite and > 0 and 1 <= min_size <= max_size.
+  bool IsValid(std::string* error) const;
+};
+
+/// The clusters, split by size.
+struct ClusterResult {
+  /// Graspable clusters: points (and normals, when the input has them) in input order.
+  std::vector<PointCloud> objects;
+  /// Clusters too large to grasp; obstacle_reasons[i] says why obstacles[i] is one.
+  std::vector<PointCloud> obstacles;
+  std::vector<std::string> obstacle_reasons;
+  /// One line for people: counts of objects, obstacles and dropped noise points.
+  std::string message;
+};
+
+/// Euclidean clustering of `above` (e.g. SupportResult::above). Objects and obstacles are each
+/// ordered by point count, largest first; ties by centroid x ascending, then by the first point's
+/// input index. Deterministic. An empty input or nothing above min_size gives no clusters (not an
+/// error). Throws std::invalid_argument for invalid options or normals not one per point.
+ClusterResult ClusterObjects(const PointCloud& above, const ClusterOptions& options = {});
+
+}  // namespace perception

@@ -1,0 +1,175 @@
+#include "perception/support_plane.h"
+
+#include <pcl/ModelCoefficients.h>
+#include <pcl/PointIndices.h>
+#include <pcl/point_types.h>
+#include <pcl/sample_consensus/method_types.h>
+#include <pcl/sample_consensus/model_types.h>
+#include <pcl/segmentation/sac_segmentation.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdint>
+#include <stdexcept>
+#include <string>
+
+namespace perception {
+namespace internal {
+namespace {
+
+std::string Bad(const std::string& field, double value, const std::string& rule) {
+  return "SupportOptions: " + field + " must be " + rule + "; got " + std::to_string(value);
+}
+
+struct Candidate {
+  Eigen::Vector4d plane;
+  std::vector<int> inliers;  // indices into the input cloud
+  double tilt = 0;
+  size_t above = 0;
+  bool qualifies = false;
+};
+
+double Height(const Eigen::Vector4d& plane, const Eigen::Vector3f& p) {
+  return plane.head<3>().dot(p.cast<double>()) + plane[3];
+}
+
+}  // namespace
+}  // namespace internal
+
+bool SupportOptions::IsValid(std::string* error) const {
+  using internal::Bad;
+  std::string e;
+  if (!std::isfinite(distance_threshold) || distance_threshold <= 0) {
+    e = Bad("distance_threshold", distance_threshold, "finite and > 0");
+  } else if (!(normal_distance_weight >= 0 && normal_distance_weight <= 1)) {
+    e = Bad("normal_distance_weight", normal_distance_weight, "in [0, 1]");
+  } else if (max_iterations < 1) {
+    e = Bad("max_iterations", max_iterations, ">= 1");
+  } else if (max_planes < 1) {
+    e = Bad("max_planes", max_planes, ">= 1");
+  } else if (!(min_inlier_fraction > 0 && min_inlier_fraction <= 1)) {
+    e = Bad("min_inlier_fraction", min_inlier_fraction, "in (0, 1]");
+  } else if (!(max_tilt >= 0 && max_tilt <= M_PI / 2)) {
+    e = Bad("max_tilt", max_tilt, "in [0, pi/2] rad");
+  } else if (!up_C.allFinite() || up_C.norm() < 1e-12) {
+    e = "SupportOptions: up_C must be finite and non-zero; got [" + std::to_string(up_C.x()) +
+        ", " + std::to_string(up_C.y()) + ", " + std::to_string(up_C.z()) + "]";
+  } else if (!std::isfinite(min_height) || min_height < 0) {
+    e = Bad("min_height", min_height, "finite and >= 0");
+  } else if (!std::isfinite(max_height) || max_height <= min_height) {
+    e = Bad("max_height", max_height,
+            "finite and > min_height (" + std::to_string(min_height) + ")");
+  }
+  if (e.empty()) return true;
+  if (error != nullptr) *error = e;
+  return false;
+}
+
+SupportResult FindSupport(const PointCloud& cloud, const SupportOptions& options) {
+  std::string error;
+  if (!options.IsValid(&error)) throw std::invalid_argument(error);
+  if (!cloud.empty() && cloud.normals.size() != cloud.size()) {
+    throw std::invalid_argument("FindSupport: the cloud needs one normal per point; got " +
+                                std::to_string(cloud.normals.size()) + " normals for " +
+                                std::to_string(cloud.size()) + " points");
+  }
+  SupportResult r;
+  const size_t n = cloud.size();
+  const Eigen::Vector3d up = options.up_C.normalized();
+  const size_t min_inliers =
+      static_cast<size_t>(std::ceil(options.min_inlier_fraction * static_cast<double>(n)));
+
+  auto points = std::make_shared<pcl::PointCloud<pcl::PointXYZ>>();
+  auto normals = std::make_shared<pcl::PointCloud<pcl::Normal>>();
+  points->resize(n);
+  normals->resize(n);
+  for (size_t i = 0; i < n; ++i) {
+    (*points)[i].getVector3fMap() = cloud.points[i];
+    (*normals)[i].getNormalVector3fMap() = cloud.normals[i];
+  }
+
+  std::vector<internal::Candidate> tried;
+  auto remaining = std::make_shared<pcl::Indices>(n);
+  for (size_t i = 0; i < n; ++i) (*remaining)[i] = static_cast<int>(i);
+  for (int k = 0; k < options.max_planes && remaining->size() >= std::max<size_t>(3, min_inliers);
+       ++k) {
+    pcl::SACSegmentationFromNormals<pcl::PointXYZ, pcl::Normal> seg;  // random = false: seed 12345
+    seg.setOptimizeCoefficients(true);
+    seg.setModelType(pcl::SACMODEL_NORMAL_PLANE);
+    seg.setMethodType(pcl::SAC_RANSAC);
+    seg.setNormalDistanceWeight(options.normal_distance_weight);
+    seg.setDistanceThreshold(options.distance_threshold);
+    seg.setMaxIterations(options.max_iterations);
+    seg.setInputCloud(points);
+    seg.setInputNormals(normals);
+    seg.setIndices(remaining);
+    pcl::PointIndices found;
+    pcl::ModelCoefficients coefficients;
+    seg.segment(found, coefficients);
+    if (found.indices.size() < min_inliers || coefficients.values.size() != 4) break;
+
+    internal::Candidate c;
+    for (int j = 0; j < 4; ++j) c.plane[j] = coefficients.values[j];
+    const double norm = c.plane.head<3>().norm();
+    if (!(norm > 0) || !c.plane.allFinite()) break;
+    c.plane /= norm;
+    if (c.plane[3] < 0) c.plane = -c.plane;  // the sensor origin on the positive side
+    c.inliers.assign(found.indices.begin(), found.indices.end());
+    std::sort(c.inliers.begin(), c.inliers.end());
+    c.tilt = std::acos(std::clamp(c.plane.head<3>().dot(up), -1.0, 1.0));
+    c.qualifies = c.tilt <= options.max_tilt;
+    if (c.qualifies) {
+      for (const auto& p : cloud.points) {
+        const double h = internal::Height(c.plane, p);
+        if (h > options.min_height && h <= options.max_height) ++c.above;
+      }
+    }
+    // Remove this plane's inliers from the points the next plane is searched in.
+    auto next = std::make_shared<pcl::Indices>();
+    std::set_difference(remaining->begin(), remaining->end(), c.inliers.begin(), c.inliers.end(),
+                        std::back_inserter(*next));
+    remaining = next;
+    tried.push_back(std::move(c));
+  }
+
+  std::string summary;
+  const internal::Candidate* best = nullptr;
+  for (size_t k = 0; k < tried.size(); ++k) {
+    const auto& c = tried[k];
+    summary += (k == 0 ? "" : "; ") + std::string("plane ") + std::to_string(k) + ": " +
+               std::to_string(c.inliers.size()) + " inliers, tilt " +
+               std::to_string(c.tilt * 180.0 / M_PI) + " deg" +
+               (c.qualifies ? ", " + std::to_string(c.above) + " points above" : " (too tilted)");
+    if (!c.qualifies) continue;
+    if (best == nullptr || c.above > best->above ||
+        (c.above == best->above && c.inliers.size() > best->inliers.size())) {
+      best = &c;
+    }
+  }
+
+  if (best == nullptr) {
+    r.above = cloud;
+    r.message = "no supporting plane among " + std::to_string(n) +
+                " points (need >= " + std::to_string(min_inliers) +
+                " inliers and tilt <= " + std::to_string(options.max_tilt * 180.0 / M_PI) +
+                " deg)" + (summary.empty() ? "" : ": " + summary) + "; all points kept as above";
+    return r;
+  }
+  r.found = true;
+  r.plane = best->plane;
+  r.inliers = best->inliers;
+  r.above.points.reserve(best->above);
+  r.above.normals.reserve(best->above);
+  for (size_t i = 0; i < n; ++i) {
+    const double h = internal::Height(r.plane, cloud.points[i]);
+    if (h > options.min_height && h <= options.max_height) {
+      r.above.points.push_back(cloud.points[i]);
+      r.above.normals.push_back(cloud.normals[i]);
+    }
+  }
+  r.message = "support plane " + std::to_string(best - tried.data()) + " (most points above) of " +
+              std::to_string(tried.size()) + ": " + summary;
+  return r;
+}
+
+}  // namespace perception

@@ -1,0 +1,71 @@
+#pragma once
+/// @file
+/// Stage 3 of perception: the plane the objects stand on (a table), and the points above it.
+
+#include <Eigen/Core>
+#include <string>
+#include <vector>
+
+#include "perception/point_cloud.h"
+
+namespace perception {
+
+/// Settings of FindSupport. Lengths in metres, angles in radians, in the sensor frame C.
+struct SupportOptions {
+  /// RANSAC inlier distance to the plane.
+  double distance_threshold = 0.01;
+  /// Weight of the normal's angle (rad) against the point's distance (m) in the inlier test of
+  /// pcl::SACSegmentationFromNormals (SACMODEL_NORMAL_PLANE): a point is an inlier when
+  /// w·angle + (1 − w)·distance < distance_threshold. Curved surfaces then give no plane.
+  double normal_distance_weight = 0.1;
+  /// RANSAC iterations per plane (PCL also stops early at 99% confidence).
+  int max_iterations = 1000;
+  /// Planes tried, each on the points the previous planes left.
+  int max_planes = 3;
+  /// A plane qualifies only with at least this fraction of all input points as inliers ...
+  double min_inlier_fraction = 0.1;
+  /// ... and with its normal within max_tilt of up_C.
+  double max_tilt = 45.0 * 3.14159265358979323846 / 180.0;
+  /// The rough "up" direction in C (need not be unit; normalized before use). The default is the
+  /// optical frame's −y (y points down in the image) for a camera looking at a table.
+  Eigen::Vector3d up_C{0.0, -1.0, 0.0};
+  /// `above` holds the points with min_height < n·p + d <= max_height.
+  double min_height = 0.005;
+  double max_height = 0.5;
+
+  /// False (with the field and the bad value in `error`, if not null) unless distance_threshold
+  /// > 0, 0 <= normal_distance_weight <= 1, max_iterations >= 1, max_planes >= 1,
+  /// 0 < min_inlier_fraction <= 1, 0 <= max_tilt <= pi/2, up_C finite and non-zero,
+  /// 0 <= min_height < max_height, all finite.
+  bool IsValid(std::string* error) const;
+};
+
+/// The supporting plane and what stands on it.
+struct SupportResult {
+  bool found = false;
+  /// (nhat_C, d) with nhat_C · p_CQ + d = 0 on the plane, |nhat_C| = 1, oriented toward the
+  /// sensor side: d > 0 (the sensor origin is above the plane). Zero when not found.
+  Eigen::Vector4d plane = Eigen::Vector4d::Zero();
+  /// Indices into the input cloud of the plane's inliers, ascending.
+  std::vector<int> inliers;
+  /// Input points (with their normals) at height in (min_height, max_height] above the plane,
+  /// in input order. All input points when no plane is found.
+  PointCloud above;
+  /// One line for people: the planes tried and why the chosen one won, or why none qualified.
+  std::string message;
+};
+
+/// Finds the dominant plane that supports objects in `cloud` (points p_CQ with normals, e.g. from
+/// CleanCloud). Up to max_planes planes are extracted by RANSAC (each on the points the previous
+/// ones left); a plane qualifies with enough inliers and a normal near up_C. Among qualifying
+/// planes the one with the most points above it (within (min_height, max_height]) wins, as the
+/// objects stand on it: a table beats a wall (points behind or beside it) and a floor more than
+/// max_height below the table. Ties: more inliers, then the plane found first.
+/// Deterministic: PCL's sample-consensus models seed their boost::mt19937 with the fixed 12345
+/// (SACSegmentation's `random` flag is left false); std::rand is not used, so no seed option.
+/// No qualifying plane (e.g. one object alone, or an empty cloud) is not an error: found = false,
+/// above = the whole input, and message says so. Throws std::invalid_argument for invalid options
+/// or a non-empty cloud without one normal per point.
+SupportResult FindSupport(const PointCloud& cloud, const SupportOptions& options = {});
+
+}  // namespace perception

@@ -1,0 +1,133 @@
+#include "perception/clusters.h"
+
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <random>
+#include <string>
+
+#include "perception/clean_cloud.h"
+#include "perception/load_cloud.h"
+#include "perception/support_plane.h"
+#include "tests/common/test_util.h"
+
+namespace perception {
+namespace {
+
+// An nx x ny x nz block of points every `step` metres from `corner`, with 1 mm noise.
+void AddBlock(const Eigen::Vector3f& corner, int nx, int ny, int nz, float step, std::mt19937* rng,
+              PointCloud* c) {
+  std::normal_distribution<float> noise(0.f, 0.001f);
+  for (int i = 0; i < nx; ++i)
+    for (int j = 0; j < ny; ++j)
+      for (int k = 0; k < nz; ++k)
+        c->points.push_back(corner + step * Eigen::Vector3f(i, j, k) +
+                            Eigen::Vector3f(noise(*rng), noise(*rng), noise(*rng)));
+}
+
+TEST(ClusterObjectsTest, TwoSeparatedObjectsGiveTwoClustersLargestFirst) {
+  std::mt19937 rng(21);
+  PointCloud c;
+  // 5 mm spacing (+-1 mm noise) stays within the 1 cm tolerance; the 10 cm gap does not.
+  AddBlock({0.1f, 0.f, 0.8f}, 6, 6, 10, 0.005f, &rng, &c);   // 360 points, right
+  AddBlock({-0.1f, 0.f, 0.8f}, 8, 8, 10, 0.005f, &rng, &c);  // 640 points, left
+  AddBlock({0.f, 0.2f, 0.8f}, 3, 3, 3, 0.005f, &rng, &c);    // 27 points: noise
+  const ClusterResult r = ClusterObjects(c);
+  ASSERT_EQ(r.objects.size(), 2u) << r.message;
+  EXPECT_EQ(r.objects[0].size(), 640u);
+  EXPECT_EQ(r.objects[1].size(), 360u);
+  EXPECT_LT(r.objects[0].points[0].x(), 0.f);
+  EXPECT_TRUE(r.obstacles.empty());
+  EXPECT_NE(r.message.find("27 points"), std::string::npos) << r.message;
+}
+
+TEST(ClusterObjectsTest, EqualSizesAreOrderedByCentroidX) {
+  std::mt19937 rng(22);
+  PointCloud c;
+  AddBlock({0.2f, 0.f, 0.8f}, 5, 5, 5, 0.005f, &rng, &c);
+  AddBlock({-0.2f, 0.f, 0.8f}, 5, 5, 5, 0.005f, &rng, &c);
+  AddBlock({0.f, 0.f, 0.8f}, 5, 5, 5, 0.005f, &rng, &c);
+  const ClusterResult r = ClusterObjects(c);
+  ASSERT_EQ(r.objects.size(), 3u) << r.message;
+  EXPECT_LT(r.objects[0].points[0].x(), -0.1f);
+  EXPECT_LT(std::abs(r.objects[1].points[0].x()), 0.05f);
+  EXPECT_GT(r.objects[2].points[0].x(), 0.1f);
+}
+
+TEST(ClusterObjectsTest, ClusterTooLargeToGraspIsAnObstacleWithItsReason) {
+  std::mt19937 rng(23);
+  PointCloud c;
+  AddBlock({-0.3f, 0.f, 0.8f}, 100, 4, 1, 0.005f, &rng, &c);  // a 0.5 m bar: 400 points
+  AddBlock({0.f, 0.1f, 0.8f}, 5, 5, 5, 0.005f, &rng, &c);     // a 2 cm cube: 125 points
+  const ClusterResult r = ClusterObjects(c);
+  ASSERT_EQ(r.objects.size(), 1u) << r.message;
+  EXPECT_EQ(r.objects[0].size(), 125u);
+  ASSERT_EQ(r.obstacles.size(), 1u) << r.message;
+  EXPECT_EQ(r.obstacles[0].size(), 400u);
+  ASSERT_EQ(r.obstacle_reasons.size(), 1u);
+  EXPECT_NE(r.obstacle_reasons[0].find("max_object_extent"), std::string::npos)
+      << r.obstacle_reasons[0];
+
+  ClusterOptions few;
+  few.max_size = 200;  // the cube stays an object; the bar is now too many points as well
+  const ClusterResult f = ClusterObjects(c, few);
+  ASSERT_EQ(f.obstacles.size(), 1u);
+  EXPECT_NE(f.obstacle_reasons[0].find("max_size"), std::string::npos) << f.obstacle_reasons[0];
+  EXPECT_EQ(f.objects.size(), 1u);
+}
+
+TEST(ClusterObjectsTest, NormalsFollowTheirPointsAndEmptyInputGivesNothing) {
+  PointCloud c;
+  for (int i = 0; i < 150; ++i) {
+    c.points.emplace_back(0.002f * i, 0.f, 1.f);
+    c.normals.emplace_back(0.f, static_cast<float>(i) / 150.f, -1.f);
+  }
+  const ClusterResult r = ClusterObjects(c);
+  ASSERT_EQ(r.objects.size(), 1u);
+  ASSERT_EQ(r.objects[0].normals.size(), 150u);
+  for (size_t i = 0; i < 150; ++i) {
+    const size_t src = static_cast<size_t>(std::lround(r.objects[0].points[i].x() / 0.002f));
+    EXPECT_EQ(r.objects[0].normals[i], c.normals[src]);
+  }
+  EXPECT_TRUE(ClusterObjects(PointCloud{}).objects.empty());
+}
+
+TEST(ClusterObjectsTest, InvalidOptionsNameTheField) {
+  struct Case {
+    const char* field;
+    ClusterOptions options;
+  };
+  std::vector<Case> cases(4);
+  cases[0] = {"tolerance", {}};
+  cases[0].options.tolerance = -1;
+  cases[1] = {"min_size", {}};
+  cases[1].options.min_size = 0;
+  cases[2] = {"max_size", {}};
+  cases[2].options.max_size = 50;
+  cases[3] = {"max_object_extent", {}};
+  cases[3].options.max_object_extent = std::nan("");
+  EXPECT_TRUE(ClusterOptions{}.IsValid(nullptr));
+  for (const auto& c : cases) {
+    std::string error;
+    EXPECT_FALSE(c.options.IsValid(&error)) << c.field;
+    EXPECT_NE(error.find(c.field), std::string::npos) << error;
+    EXPECT_THROW_MESSAGE(ClusterObjects(PointCloud{}, c.options), c.field);
+  }
+}
+
+TEST(ClusterObjectsRecordedTest, Learn33HasAtLeastTwoObjects) {
+  const std::string path =
+      std::string(PRIMGRASP_SHARED_DIR) + "/data/clouds/mosd_learn33_cylinders.pcd";
+  if (!std::filesystem::exists(path)) GTEST_SKIP() << path << " is absent (shared clouds)";
+  const CleanResult clean = CleanCloud(LoadCloud(path).cloud);
+  const SupportResult support = FindSupport(clean.cloud);
+  ASSERT_TRUE(support.found) << support.message;
+  const ClusterResult r = ClusterObjects(support.above);
+  // PROVENANCE.md: five objects (a tin, a container, a bowl, two mugs); a naive 15 mm pass gives
+  // six clusters because the bowl splits.
+  EXPECT_GE(r.objects.size(), 2u) << r.message;
+  for (const auto& o : r.objects) EXPECT_GE(o.size(), 100u);
+}
+
+}  // namespace
+}  // namespace perception
