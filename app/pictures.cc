@@ -24,14 +24,6 @@ viz::Color RuleColor(const std::string& rule) {
   return it == colors.end() ? viz::Color{90, 90, 90} : it->second;
 }
 
-model::TriangleMesh PrimitivesMesh(const model::SceneObject& object) {
-  model::TriangleMesh mesh;
-  for (const auto& p : object.primitives) {
-    mesh.Append(model::Tessellate(p.shape, 48).Transformed(p.X_WP));
-  }
-  return mesh;
-}
-
 // A view from above and to the side of the scene, with the world's +z up.
 Eigen::Vector3d ObliqueView() { return Eigen::Vector3d(-0.55, -0.75, -0.45).normalized(); }
 
@@ -46,7 +38,7 @@ std::string Fixed(double v, int digits) {
 }
 
 viz::Image CandidatesPicture(const model::SceneObject& object, const planning::ObjectPlan& plan) {
-  const model::TriangleMesh prims = PrimitivesMesh(object);
+  const model::TriangleMesh prims = model::PrimitivesMesh(object);
   Eigen::AlignedBox3d bounds = prims.Bounds();
   for (const auto& c : plan.candidates) bounds.extend(c.X_WH_start.translation());
   const viz::Camera camera =

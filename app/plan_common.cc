@@ -22,9 +22,7 @@ namespace {
 // The geometry grasps are tested on: the object's true mesh if it has one, else its primitives.
 model::TriangleMesh ObjectMesh(const model::SceneObject& object) {
   if (!object.mesh_path.empty()) return model::ReadPly(object.mesh_path);
-  model::TriangleMesh mesh;
-  for (const auto& p : object.primitives) mesh.Append(model::Tessellate(p.shape, 48).Transformed(p.X_WP));
-  return mesh;
+  return model::PrimitivesMesh(object);
 }
 
 planning::GraspScene MakeGraspScene(const model::Scene& scene, const model::SceneObject& target) {

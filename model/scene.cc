@@ -612,4 +612,12 @@ std::string ToString(const SceneObject& object) {
   return os.str();
 }
 
+TriangleMesh PrimitivesMesh(const SceneObject& object, int segments) {
+  TriangleMesh mesh;
+  for (const auto& p : object.primitives) {
+    mesh.Append(Tessellate(p.shape, segments).Transformed(p.X_WP));
+  }
+  return mesh;
+}
+
 }  // namespace model

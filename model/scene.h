@@ -15,6 +15,7 @@
 #include <string>
 #include <vector>
 
+#include "model/mesh.h"
 #include "model/primitive.h"
 
 namespace model {
@@ -76,6 +77,10 @@ void WriteScene(const Scene& scene, const std::string& path);
 /// primitives count their common volume twice). Throws std::invalid_argument if
 /// the object has no primitives.
 Eigen::Vector3d VolumeCentroid(const SceneObject& object);
+
+/// The union of the object's primitives, tessellated (`segments` around curved surfaces) and posed
+/// in W; overlapping primitives overlap in the mesh. Empty for an object without primitives.
+TriangleMesh PrimitivesMesh(const SceneObject& object, int segments = 48);
 
 /// center_of_mass_W when given, otherwise VolumeCentroid(object).
 Eigen::Vector3d CenterOfMass(const SceneObject& object);
