@@ -1,12 +1,7 @@
 #include "planning/grasp_tester.h"
 
-#include <algorithm>
-#include <cmath>
-#include <limits>
-#include <sstream>
-#include <stdexcept>
-
 #include <fcl/geometry/bvh/BVH_model.h>
+#include <fcl/geometry/octree/octree.h>
 #include <fcl/geometry/shape/box.h>
 #include <fcl/geometry/shape/cylinder.h>
 #include <fcl/geometry/shape/sphere.h>
@@ -14,6 +9,13 @@
 #include <fcl/math/bv/OBBRSS.h>
 #include <fcl/narrowphase/collision.h>
 #include <fcl/narrowphase/distance.h>
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <optional>
+#include <sstream>
+#include <stdexcept>
 
 #include "planning/friction.h"
 
@@ -44,7 +46,8 @@ std::shared_ptr<BvhT> MakeBvh(const model::TriangleMesh& m) {
 }
 
 std::shared_ptr<fcl::CollisionGeometryd> MakeShape(const model::Shape& shape) {
-  if (const auto* b = std::get_if<model::Box>(&shape)) return std::make_shared<fcl::Boxd>(b->size());
+  if (const auto* b = std::get_if<model::Box>(&shape))
+    return std::make_shared<fcl::Boxd>(b->size());
   if (const auto* c = std::get_if<model::Cylinder>(&shape)) {
     return std::make_shared<fcl::Cylinderd>(c->radius(), c->height());
   }
@@ -93,10 +96,16 @@ bool TesterOptions::IsValid(std::string* error) const {
 
 std::string OutcomeName(Outcome outcome) {
   switch (outcome) {
-    case Outcome::kEvaluated: return "evaluated";
-    case Outcome::kCollisionAtStart: return "collision_at_start";
-    case Outcome::kNoContact: return "no_contact";
-    case Outcome::kBlocked: return "blocked";
+    case Outcome::kEvaluated:
+      return "evaluated";
+    case Outcome::kCollisionAtStart:
+      return "collision_at_start";
+    case Outcome::kNoContact:
+      return "no_contact";
+    case Outcome::kBlocked:
+      return "blocked";
+    case Outcome::kUnreachable:
+      return "unreachable";
   }
   return "unknown";
 }
@@ -105,18 +114,19 @@ struct GraspTester::Impl {
   struct FingerInfo {
     int proximal_joint, distal_joint, proximal_link, distal_link;
     double ratio;
-    double r_proximal;            // proximal link's reach from its axis
-    double r_distal;              // distal link's reach from its axis
+    double r_proximal;              // proximal link's reach from its axis
+    double r_distal;                // distal link's reach from its axis
     double r_distal_from_proximal;  // bound on the distal link's reach from the proximal axis
   };
   std::vector<std::shared_ptr<Bvh>> links;  // per link; null where a link has no geometry
-  std::shared_ptr<Bvh> object;         // for distances
-  std::shared_ptr<ObbBvh> object_obb;  // for collision tests
+  std::shared_ptr<Bvh> object;              // for distances
+  std::shared_ptr<ObbBvh> object_obb;       // for collision tests
   // Per link: its URDF primitives as FCL shapes with their poses X_LG.
   std::vector<std::vector<std::pair<std::shared_ptr<fcl::CollisionGeometryd>, Eigen::Isometry3d>>>
       link_shapes;
   std::vector<Eigen::AlignedBox3d> link_boxes_L;  // each link's bounds in its own frame
   std::vector<std::shared_ptr<ObbBvh>> obstacles;
+  std::shared_ptr<fcl::OcTreed> voxels;  // null when the scene has no obstacle voxels
   std::vector<FingerInfo> fingers;
   std::vector<double> link_friction;  // μ of each link on the object
 
@@ -139,6 +149,17 @@ struct GraspTester::Impl {
     for (const auto& o : obstacles) {
       if (h.obstacle) break;
       h.obstacle = collides(*o);
+    }
+    if (!h.obstacle && voxels) {
+      for (const auto& [shape, X_LG] : link_shapes[link]) {
+        fcl::CollisionResultd result;
+        fcl::collide(shape.get(), X_WL * X_LG, voxels.get(), Eigen::Isometry3d::Identity(), request,
+                     result);
+        if (result.isCollision()) {
+          h.obstacle = true;
+          break;
+        }
+      }
     }
     return h;
   }
@@ -168,6 +189,22 @@ GraspTester::GraspTester(const hand::HandModel& hand, GraspScene scene, TesterOp
   for (const auto& o : scene_.obstacles_W) {
     if (auto bvh = internal::MakeBvh<ObbBvh>(o)) impl_->obstacles.push_back(bvh);
   }
+  if (!scene_.obstacle_voxels_W.empty()) {
+    const double res = scene_.obstacle_voxels_W.resolution;
+    if (!(res > 0) || !std::isfinite(res)) {
+      throw std::invalid_argument(
+          "GraspTester: obstacle_voxels_W.resolution must be finite and > 0; got " +
+          std::to_string(res));
+    }
+    auto tree = std::make_shared<octomap::OcTree>(res);
+    for (const auto& c : scene_.obstacle_voxels_W.centers_W) {
+      if (!c.allFinite()) throw std::invalid_argument("GraspTester: a non-finite obstacle voxel");
+      tree->updateNode(octomap::point3d(static_cast<float>(c.x()), static_cast<float>(c.y()),
+                                        static_cast<float>(c.z())),
+                       true);
+    }
+    impl_->voxels = std::make_shared<fcl::OcTreed>(std::shared_ptr<const octomap::OcTree>(tree));
+  }
   for (const auto& link : hand_.links()) {
     impl_->links.push_back(internal::MakeBvh(link.collision_L));
     impl_->link_boxes_L.push_back(link.collision_L.Bounds());
@@ -189,7 +226,8 @@ GraspTester::GraspTester(const hand::HandModel& hand, GraspScene scene, TesterOp
     info.r_proximal = info.r_distal = 0;
     double distal_norm = 0;
     for (const auto& v : hand_.links()[info.proximal_link].collision_L.vertices) {
-      info.r_proximal = std::max(info.r_proximal, internal::RadialDistance(v, jp.axis_J.normalized()));
+      info.r_proximal =
+          std::max(info.r_proximal, internal::RadialDistance(v, jp.axis_J.normalized()));
     }
     for (const auto& v : hand_.links()[info.distal_link].collision_L.vertices) {
       info.r_distal = std::max(info.r_distal, internal::RadialDistance(v, jd.axis_J.normalized()));
@@ -241,6 +279,16 @@ GraspResult GraspTester::Test(const GraspCandidate& candidate) const {
   if (im.HandHit(hand_, X_WH, open, all_links).any()) {
     return finish(Outcome::kCollisionAtStart, open);
   }
+  // With an arm, every palm pose must be reachable; each answer seeds the next (continuity).
+  std::optional<Eigen::VectorXd> q_arm;
+  auto reachable = [&](const Eigen::Isometry3d& X) {
+    if (!scene_.arm) return true;
+    std::optional<Eigen::VectorXd> q = scene_.arm->Reach(X, q_arm ? &*q_arm : nullptr);
+    if (!q) return false;
+    q_arm = std::move(q);
+    return true;
+  };
+  if (!reachable(X_WH)) return finish(Outcome::kUnreachable, open);
   // 2. Approach along +z_H in steps no longer than max_step (shorter than any link is thick, so
   //    nothing is jumped over), then bisect the first colliding step down to the tolerance.
   {
@@ -262,6 +310,12 @@ GraspResult GraspTester::Test(const GraspCandidate& candidate) const {
     while (hit - free > tol) {
       const double mid = 0.5 * (free + hit);
       (im.HandHit(hand_, at(mid), open, all_links).any() ? hit : free) = mid;
+    }
+    // The arm follows the approach in the same steps.
+    if (scene_.arm) {
+      for (double t = options_.max_step; t < free + options_.max_step; t += options_.max_step) {
+        if (!reachable(at(std::min(t, free)))) return finish(Outcome::kUnreachable, open);
+      }
     }
     X_WH = at(free);
   }
@@ -311,8 +365,8 @@ GraspResult GraspTester::Test(const GraspCandidate& candidate) const {
       // Coupled: the proximal joint at its rate, the distal one following at the ratio.
       const double reach = f.r_distal_from_proximal + f.ratio * f.r_distal;
       internal::Hit proximal, distal;
-      close(1.0 / std::max(reach, f.r_proximal), f.ratio / std::max(reach, f.r_proximal),
-            &proximal, &distal);
+      close(1.0 / std::max(reach, f.r_proximal), f.ratio / std::max(reach, f.r_proximal), &proximal,
+            &distal);
       if (distal.any()) {  // a contact on the distal link stops the finger
         blocked_by_obstacle = blocked_by_obstacle || (distal.obstacle && !distal.object);
         continue;
@@ -348,8 +402,8 @@ GraspResult GraspTester::Test(const GraspCandidate& candidate) const {
       }
       fcl::DistanceRequestd request(true);
       fcl::DistanceResultd result;
-      fcl::distance(im.links[l].get(), X_WL, im.object.get(), Eigen::Isometry3d::Identity(), request,
-                    result);
+      fcl::distance(im.links[l].get(), X_WL, im.object.get(), Eigen::Isometry3d::Identity(),
+                    request, result);
       if (result.min_distance > options_.touch_distance) continue;
       std::vector<Eigen::Vector3d> points{result.nearest_points[1]};
       std::vector<int> faces{static_cast<int>(result.b2)};
@@ -391,6 +445,9 @@ GraspResult GraspTester::Test(const GraspCandidate& candidate) const {
       }
     }
     if (!contacts.empty()) {
+      r.backoffs = attempt;
+      if (!reachable(X_WH)) return finish(Outcome::kUnreachable, s);
+      if (q_arm) r.arm_joints = *q_arm;
       r.contacts = std::move(contacts);
       QualityOptions q;
       q.edges = options_.friction_edges;
@@ -400,7 +457,6 @@ GraspResult GraspTester::Test(const GraspCandidate& candidate) const {
       std::vector<Contact> cs;
       for (const auto& c : r.contacts) cs.push_back(c.contact);
       r.quality = EvaluateQuality(cs, q);
-      r.backoffs = attempt;
       return finish(Outcome::kEvaluated, s);
     }
     if (!blocked_by_obstacle) return finish(Outcome::kNoContact, s);

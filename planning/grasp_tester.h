@@ -16,16 +16,17 @@
 /// Finger–finger and finger–palm contacts are not modelled.
 /// Frames: W is the scene frame of the object mesh and obstacles; H is the palm frame.
 
+#include <Eigen/Geometry>
 #include <memory>
 #include <string>
 #include <vector>
 
-#include <Eigen/Geometry>
-
 #include "hand/hand_model.h"
 #include "model/mesh.h"
+#include "model/voxels.h"
 #include "planning/grasp_generation.h"
 #include "planning/quality.h"
+#include "planning/reach.h"
 
 namespace planning {
 
@@ -38,8 +39,8 @@ struct TesterOptions {
   /// m: the longest step of any point of the hand between collision checks; shorter than the
   /// thinnest link (19 mm) so no step jumps over anything that thick or thicker.
   double max_step = 5e-3;
-  int friction_edges = 8;           ///< Friction-cone edges for the quality measure.
-  bool compute_volume = true;       ///< Also the 6-D hull volume (used to break epsilon ties).
+  int friction_edges = 8;      ///< Friction-cone edges for the quality measure.
+  bool compute_volume = true;  ///< Also the 6-D hull volume (used to break epsilon ties).
   bool IsValid(std::string* error) const;
 };
 
@@ -49,17 +50,23 @@ enum class Outcome {
   kCollisionAtStart,  ///< The preshaped hand collides at the start pose.
   kNoContact,         ///< The hand closed without touching the object.
   kBlocked,           ///< Obstacles blocked the fingers through every back-off step.
+  kUnreachable,  ///< The arm cannot hold the hand at the start, along the approach or at the end.
 };
-/// "evaluated", "collision_at_start", "no_contact", "blocked".
+/// "evaluated", "collision_at_start", "no_contact", "blocked", "unreachable".
 std::string OutcomeName(Outcome outcome);
 
 /// What the grasp must touch, and what it must not.
 struct GraspScene {
-  model::TriangleMesh object_W;                 ///< The object's (true or reconstructed) mesh.
-  std::string object_material = "plastic";      ///< For the friction table.
+  model::TriangleMesh object_W;             ///< The object's (true or reconstructed) mesh.
+  std::string object_material = "plastic";  ///< For the friction table.
   Eigen::Vector3d center_W = Eigen::Vector3d::Zero();  ///< Torque reference point c.
-  double torque_scale = 0.1;                    ///< ρ, m: largest distance from c to the surface.
+  double torque_scale = 0.1;                     ///< ρ, m: largest distance from c to the surface.
   std::vector<model::TriangleMesh> obstacles_W;  ///< Never grasped; never to be passed through.
+  /// Occupied cells (e.g. an OctoMap of a cloud's other objects and table, with the unknown space
+  /// behind them), collided with like obstacles. Empty: none.
+  model::OccupiedVoxels obstacle_voxels_W;
+  /// When set, every pose of the palm must be reachable by this arm (see planning/reach.h).
+  std::shared_ptr<const ReachChecker> arm;
 };
 
 struct GraspContact {
@@ -76,6 +83,9 @@ struct GraspResult {
   std::vector<GraspContact> contacts;
   QualityResult quality;
   int backoffs = 0;
+  /// The arm's joint values (rad) holding the hand at X_WH; empty without an arm or when the
+  /// outcome is not kEvaluated.
+  Eigen::VectorXd arm_joints;
 };
 
 /// Collision geometry of a scene and a hand, built once and shared (read-only) by every thread.

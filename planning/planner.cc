@@ -64,6 +64,7 @@ ObjectPlan PlanObject(const std::string& name, const std::vector<model::Primitiv
   for (Outcome o : {Outcome::kCollisionAtStart, Outcome::kNoContact, Outcome::kBlocked}) {
     plan.stats.discarded[OutcomeName(o)] = 0;
   }
+  if (tester.scene().arm) plan.stats.discarded[OutcomeName(Outcome::kUnreachable)] = 0;
   std::vector<int> order;
   for (int i = 0; i < n; ++i) {
     if (results[i].outcome == Outcome::kEvaluated) {

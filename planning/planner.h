@@ -30,7 +30,8 @@ struct PlanStats {
   int evaluated = 0;
   int force_closure = 0;
   double seconds = 0;
-  std::map<std::string, int> discarded;  ///< Outcome name -> count (every reason listed, 0 too).
+  /// Outcome name -> count (every reason listed, 0 too; "unreachable" only when there is an arm).
+  std::map<std::string, int> discarded;
 };
 
 struct ObjectPlan {

@@ -1,11 +1,13 @@
 #include "planning/grasp_tester.h"
 
-#include <cmath>
-
 #include <fcl/geometry/bvh/BVH_model.h>
 #include <fcl/math/bv/OBBRSS.h>
 #include <fcl/narrowphase/collision.h>
 #include <gtest/gtest.h>
+
+#include <atomic>
+#include <cmath>
+#include <optional>
 
 #include "model/pose.h"
 #include "planning/planner.h"
@@ -15,8 +17,8 @@ namespace planning {
 namespace {
 
 const hand::HandModel& Barrett() {
-  static const hand::HandModel* hand =
-      new hand::HandModel(hand::HandModel::Load(std::string(PRIMGRASP_DATA_DIR) + "/hands/barrett"));
+  static const hand::HandModel* hand = new hand::HandModel(
+      hand::HandModel::Load(std::string(PRIMGRASP_DATA_DIR) + "/hands/barrett"));
   return *hand;
 }
 
@@ -35,13 +37,15 @@ GraspCandidate SideCandidate(double radius, double standoff) {
   c.primitive = "body";
   c.rule = "cylinder_side";
   c.preshape = "cylindrical";
-  c.X_WH_start.linear() = model::RotationFromZX(Eigen::Vector3d(-1, 0, 0), Eigen::Vector3d(0, 1, 0));
+  c.X_WH_start.linear() =
+      model::RotationFromZX(Eigen::Vector3d(-1, 0, 0), Eigen::Vector3d(0, 1, 0));
   c.p_W_target = Eigen::Vector3d(radius, 0, 0);
   c.X_WH_start.translation() = c.p_W_target + Eigen::Vector3d(standoff, 0, 0);
   return c;
 }
 
-bool Penetrates(const hand::HandModel& hand, const GraspResult& r, const model::TriangleMesh& mesh) {
+bool Penetrates(const hand::HandModel& hand, const GraspResult& r,
+                const model::TriangleMesh& mesh) {
   auto make = [](const model::TriangleMesh& m) {
     auto b = std::make_shared<fcl::BVHModel<fcl::OBBRSSd>>();
     std::vector<fcl::Vector3d> v(m.vertices.begin(), m.vertices.end());
@@ -102,6 +106,16 @@ TEST(GraspTesterTest, ApproachThatMissesTheObjectHasNoContact) {
   EXPECT_EQ(tester.Test(c).outcome, Outcome::kNoContact);
 }
 
+// A side grasp from 12 cm in `s` with at most 3 back-offs ends blocked after using all of them.
+void ExpectBlockedThroughThreeBackoffs(const GraspScene& s) {
+  TesterOptions o;
+  o.max_backoffs = 3;
+  const GraspTester tester(Barrett(), s, o);
+  const GraspResult r = tester.Test(SideCandidate(0.035, 0.12));
+  EXPECT_EQ(r.outcome, Outcome::kBlocked);
+  EXPECT_EQ(r.backoffs, 4);
+}
+
 TEST(GraspTesterTest, ObstacleBetweenFingersAndObjectBlocksTheGrasp) {
   // A wall in front of the palm, with the object behind it: the hand stops on the wall, the fingers
   // close on the wall side, backing off never lets them reach the object.
@@ -109,12 +123,7 @@ TEST(GraspTesterTest, ObstacleBetweenFingersAndObjectBlocksTheGrasp) {
   model::TriangleMesh wall = model::Tessellate(model::Box(0.01, 0.6, 0.6));
   for (auto& v : wall.vertices) v.x() += 0.06;
   s.obstacles_W.push_back(wall);
-  TesterOptions o;
-  o.max_backoffs = 3;
-  const GraspTester tester(Barrett(), s, o);
-  const GraspResult r = tester.Test(SideCandidate(0.035, 0.12));
-  EXPECT_EQ(r.outcome, Outcome::kBlocked);
-  EXPECT_EQ(r.backoffs, 4);
+  ExpectBlockedThroughThreeBackoffs(s);
 }
 
 TEST(GraspTesterTest, RigidMotionOfObjectAndGraspChangesResultsOnlyWithinTheContactTolerance) {
@@ -159,6 +168,105 @@ TEST(PlannerTest, ResultsDoNotDependOnTheNumberOfThreads) {
   for (size_t i = 1; i < a.ranked.size(); ++i) {
     EXPECT_GE(a.ranked[i - 1].quality.epsilon, a.ranked[i].quality.epsilon);
   }
+}
+
+// Occupied voxels on the grid of `resolution` filling the axis-aligned box [lo, hi].
+model::OccupiedVoxels VoxelBlock(const Eigen::Vector3d& lo, const Eigen::Vector3d& hi,
+                                 double resolution) {
+  model::OccupiedVoxels v;
+  v.resolution = resolution;
+  const Eigen::Array3i n = ((hi - lo) / resolution).array().ceil().cast<int>();
+  for (int i = 0; i < n.x(); ++i) {
+    for (int j = 0; j < n.y(); ++j) {
+      for (int k = 0; k < n.z(); ++k) {
+        v.centers_W.push_back(lo + resolution * Eigen::Vector3d(i + 0.5, j + 0.5, k + 0.5));
+      }
+    }
+  }
+  return v;
+}
+
+TEST(GraspTesterTest, ObstacleVoxelsBlockLikeAnObstacleMesh) {
+  // The wall of ObstacleBetweenFingersAndObjectBlocksTheGrasp, as 5 mm occupancy cells.
+  GraspScene s = CylinderScene(0.035, 0.15);
+  s.obstacle_voxels_W = VoxelBlock({0.055, -0.3, -0.3}, {0.065, 0.3, 0.3}, 0.005);
+  ExpectBlockedThroughThreeBackoffs(s);
+}
+
+TEST(GraspTesterTest, FarObstacleVoxelsChangeNothing) {
+  GraspScene s = CylinderScene(0.035, 0.15);
+  const GraspTester plain(Barrett(), s, TesterOptions{});
+  s.obstacle_voxels_W =
+      VoxelBlock({-0.5, -0.5, -0.6}, {0.5, 0.5, -0.5}, 0.01);  // a floor far below
+  const GraspTester with_voxels(Barrett(), s, TesterOptions{});
+  const GraspResult a = plain.Test(SideCandidate(0.035, 0.09));
+  const GraspResult b = with_voxels.Test(SideCandidate(0.035, 0.09));
+  ASSERT_EQ(a.outcome, Outcome::kEvaluated);
+  ASSERT_EQ(b.outcome, Outcome::kEvaluated);
+  EXPECT_EQ(a.quality.epsilon, b.quality.epsilon);
+  EXPECT_TRUE(testing_util::IsometryNear(a.X_WH, b.X_WH, 0.0, 0.0));
+}
+
+TEST(GraspTesterTest, VoxelsWithABadResolutionAreRejected) {
+  GraspScene s = CylinderScene(0.035, 0.15);
+  s.obstacle_voxels_W = VoxelBlock({0.1, 0, 0}, {0.11, 0.01, 0.01}, 0.005);
+  s.obstacle_voxels_W.resolution = -1;
+  EXPECT_THROW_MESSAGE(GraspTester(Barrett(), s, TesterOptions{}),
+                       "resolution must be finite and > 0; got -1");
+}
+
+// An arm stand-in: reaches every palm pose whose origin has x below `max_x`, answering with
+// [call count, x, y, z] and recording whether it was given the previous answer.
+class FakeArm : public planning::ReachChecker {
+ public:
+  explicit FakeArm(double max_x) : max_x_(max_x) {}
+  std::optional<Eigen::VectorXd> Reach(const Eigen::Isometry3d& X_WH,
+                                       const Eigen::VectorXd* q_previous) const override {
+    const int call = ++calls_;
+    if (call > 1 && q_previous == nullptr) missing_previous_ = true;
+    if (q_previous && (*q_previous)(0) != call - 1) missing_previous_ = true;
+    if (X_WH.translation().x() >= max_x_) return std::nullopt;
+    Eigen::VectorXd q(4);
+    q << call, X_WH.translation();
+    return q;
+  }
+  mutable std::atomic<int> calls_{0};
+  mutable std::atomic<bool> missing_previous_{false};
+
+ private:
+  double max_x_;
+};
+
+TEST(GraspTesterTest, AnArmThatReachesEverythingChangesNothingButGivesJoints) {
+  GraspScene s = CylinderScene(0.035, 0.15);
+  const GraspResult plain =
+      GraspTester(Barrett(), s, TesterOptions{}).Test(SideCandidate(0.035, 0.09));
+  auto arm = std::make_shared<FakeArm>(1e9);
+  s.arm = arm;
+  const GraspResult r = GraspTester(Barrett(), s, TesterOptions{}).Test(SideCandidate(0.035, 0.09));
+  ASSERT_EQ(r.outcome, Outcome::kEvaluated);
+  EXPECT_EQ(r.quality.epsilon, plain.quality.epsilon);
+  // Asked at the start, at every 5 mm step of the approach, and at the end, each time with the
+  // previous answer; the joints returned are those of the final pose.
+  EXPECT_GT(arm->calls_.load(), 5);
+  EXPECT_FALSE(arm->missing_previous_.load());
+  ASSERT_EQ(r.arm_joints.size(), 4);
+  EXPECT_EQ(r.arm_joints(0), arm->calls_.load());
+  EXPECT_TRUE(testing_util::CompareMatrices(r.arm_joints.tail<3>(), r.X_WH.translation(), 1e-15));
+}
+
+TEST(GraspTesterTest, PosesTheArmCannotReachAreDiscardedAsUnreachable) {
+  GraspScene s = CylinderScene(0.035, 0.15);
+  const GraspCandidate c = SideCandidate(0.035, 0.09);  // approaches along -x from x = 0.09
+  // Not even the start.
+  s.arm = std::make_shared<FakeArm>(0.0);
+  EXPECT_EQ(GraspTester(Barrett(), s, TesterOptions{}).Test(c).outcome, Outcome::kUnreachable);
+  // The start, but not the end of the approach (the palm stops near x = 0.035).
+  s.arm = std::make_shared<FakeArm>(0.06);
+  const GraspResult r = GraspTester(Barrett(), s, TesterOptions{}).Test(c);
+  EXPECT_EQ(r.outcome, Outcome::kUnreachable);
+  EXPECT_EQ(r.arm_joints.size(), 0);
+  EXPECT_EQ(OutcomeName(Outcome::kUnreachable), "unreachable");
 }
 
 }  // namespace
