@@ -3,6 +3,8 @@ add_library(primgrasp_app_commands STATIC
   cmd_hand.cc
   cmd_quality.cc
   cmd_plan.cc
+  cmd_evaluate.cc
+  json_read.cc
   plan_common.cc
   grasps_json.cc
   pictures.cc

@@ -15,6 +15,7 @@
 #include <vector>
 
 #include "app/commands.h"
+#include "app/json_read.h"
 #include "planning/quality.h"
 
 namespace app {
@@ -35,77 +36,8 @@ struct QualityInput {
   std::optional<double> torque_scale;
 };
 
-// The bad value as the user wrote it, shortened.
-std::string Shown(const nlohmann::json& v) {
-  std::string s = v.dump();
-  if (s.size() > 60) s = s.substr(0, 57) + "...";
-  return s;
-}
-
-[[noreturn]] void Bad(const std::string& file, const std::string& field,
-                      const std::string& what) {
-  throw std::runtime_error(file + ": " + field + ": " + what);
-}
-
-void CheckKeys(const nlohmann::json& object,
-               const std::vector<std::string>& known, const std::string& file,
-               const std::string& where) {
-  for (const auto& item : object.items()) {
-    bool ok = false;
-    for (const std::string& k : known) ok = ok || item.key() == k;
-    if (!ok) {
-      std::string list;
-      for (const std::string& k : known) list += (list.empty() ? "" : ", ") + k;
-      Bad(file, where + item.key(), "unknown field; expected " + list);
-    }
-  }
-}
-
-double Number(const nlohmann::json& v, const std::string& file,
-              const std::string& field) {
-  if (!v.is_number()) Bad(file, field, "expected a number; got " + Shown(v));
-  const double x = v.get<double>();
-  if (!std::isfinite(x))
-    Bad(file, field, "expected a finite number; got " + Shown(v));
-  return x;
-}
-
-Eigen::Vector3d Vector3(const nlohmann::json& v, const std::string& file,
-                        const std::string& field) {
-  bool ok = v.is_array() && v.size() == 3;
-  for (size_t i = 0; ok && i < 3; ++i) ok = v[i].is_number();
-  if (!ok) Bad(file, field, "expected 3 numbers; got " + Shown(v));
-  Eigen::Vector3d out;
-  for (int i = 0; i < 3; ++i) {
-    out[i] = v[i].get<double>();
-    if (!std::isfinite(out[i])) {
-      Bad(file, field, "expected 3 finite numbers; got " + Shown(v));
-    }
-  }
-  return out;
-}
-
-const nlohmann::json& Required(const nlohmann::json& object, const char* key,
-                               const std::string& file,
-                               const std::string& field) {
-  if (!object.contains(key)) Bad(file, field, "missing");
-  return object.at(key);
-}
-
 QualityInput ReadContacts(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw std::runtime_error(path + ": cannot open file");
-  const std::string text((std::istreambuf_iterator<char>(in)),
-                         std::istreambuf_iterator<char>());
-  nlohmann::json doc;
-  try {
-    doc = nlohmann::json::parse(text);
-  } catch (const nlohmann::json::parse_error& e) {
-    std::string what = e.what();
-    const size_t cut = what.find("] ");
-    if (cut != std::string::npos) what = what.substr(cut + 2);
-    throw std::runtime_error(path + ": not valid JSON: " + what);
-  }
+  const nlohmann::json doc = ReadJsonFile(path);
   if (!doc.is_object()) {
     Bad(path, "(top level)",
         "expected an object with \"contacts\"; got " + Shown(doc));

@@ -19,31 +19,6 @@
 namespace app {
 namespace {
 
-// The geometry grasps are tested on: the object's true mesh if it has one, else its primitives.
-model::TriangleMesh ObjectMesh(const model::SceneObject& object) {
-  if (!object.mesh_path.empty()) return model::ReadPly(object.mesh_path);
-  return model::PrimitivesMesh(object);
-}
-
-planning::GraspScene MakeGraspScene(const model::Scene& scene, const model::SceneObject& target) {
-  planning::GraspScene gs;
-  gs.object_W = ObjectMesh(target);
-  if (gs.object_W.empty()) {
-    throw std::runtime_error(scene.source_path + ": object '" + target.name + "' has no geometry");
-  }
-  gs.object_material = target.material;
-  gs.center_W = model::CenterOfMass(target);
-  gs.torque_scale = 0;
-  for (const auto& v : gs.object_W.vertices) {
-    gs.torque_scale = std::max(gs.torque_scale, (v - gs.center_W).norm());
-  }
-  for (const auto& o : scene.objects) {
-    if (o.name != target.name) gs.obstacles_W.push_back(ObjectMesh(o));
-  }
-  for (const auto& o : scene.obstacles) gs.obstacles_W.push_back(ObjectMesh(o));
-  return gs;
-}
-
 // A one-line progress bar on stderr, only when it is a terminal.
 class Progress {
  public:
@@ -74,6 +49,37 @@ std::string Seconds(double s) {
 
 }  // namespace
 
+// The geometry grasps are tested on: the object's true mesh if it has one, else its primitives.
+model::TriangleMesh ObjectMesh(const model::SceneObject& object) {
+  if (!object.mesh_path.empty()) return model::ReadPly(object.mesh_path);
+  return model::PrimitivesMesh(object);
+}
+
+planning::GraspScene MakeGraspScene(const model::Scene& scene, const model::SceneObject& target) {
+  planning::GraspScene gs;
+  gs.object_W = ObjectMesh(target);
+  if (gs.object_W.empty()) {
+    throw std::runtime_error(scene.source_path + ": object '" + target.name + "' has no geometry");
+  }
+  gs.object_material = target.material;
+  gs.center_W = model::CenterOfMass(target);
+  gs.torque_scale = 0;
+  for (const auto& v : gs.object_W.vertices) {
+    gs.torque_scale = std::max(gs.torque_scale, (v - gs.center_W).norm());
+  }
+  for (const auto& o : scene.objects) {
+    if (o.name != target.name) gs.obstacles_W.push_back(ObjectMesh(o));
+  }
+  for (const auto& o : scene.obstacles) gs.obstacles_W.push_back(ObjectMesh(o));
+  return gs;
+}
+
+hand::HandModel LoadHand(const std::string& dir, const std::string& link_material) {
+  hand::HandModel hand = hand::HandModel::Load(dir.empty() ? hand::BundledHandDir() : dir);
+  if (!link_material.empty()) hand.SetLinkMaterial(link_material);
+  return hand;
+}
+
 void AddPlanSettings(CLI::App* sub, PlanSettings* s) {
   sub->add_option("--object", s->object, "Plan this object only (default: all)");
   sub->add_option("--hand", s->hand_dir, "Hand folder (default: the bundled Barrett hand)");
@@ -99,8 +105,7 @@ void AddPlanSettings(CLI::App* sub, PlanSettings* s) {
 }
 
 int PlanScene(const model::Scene& scene, const std::string& source, const PlanSettings& s) {
-  hand::HandModel hand = hand::HandModel::Load(s.hand_dir.empty() ? hand::BundledHandDir() : s.hand_dir);
-  if (!s.hand_material.empty()) hand.SetLinkMaterial(s.hand_material);
+  const hand::HandModel hand = LoadHand(s.hand_dir, s.hand_material);
 
   planning::PlannerOptions options;
   options.generation.density = planning::ParseDensity(s.density);

@@ -6,6 +6,7 @@
 
 #include <CLI/CLI.hpp>
 
+#include "hand/hand_model.h"
 #include "model/scene.h"
 #include "planning/planner.h"
 
@@ -27,6 +28,17 @@ struct PlanSettings {
 };
 
 void AddPlanSettings(CLI::App* sub, PlanSettings* settings);
+
+/// The hand in `dir` (empty: the bundled Barrett hand), its finger links made of `link_material`
+/// when that is not empty.
+hand::HandModel LoadHand(const std::string& dir, const std::string& link_material);
+
+/// The geometry grasps are tested on: the object's true mesh if it has one, else its primitives.
+model::TriangleMesh ObjectMesh(const model::SceneObject& object);
+
+/// What a grasp of `target` must touch (its mesh, material, centre of mass and torque scale) and
+/// must not pass through (every other object and obstacle of `scene`).
+planning::GraspScene MakeGraspScene(const model::Scene& scene, const model::SceneObject& target);
 
 /// Plans every selected object of `scene` and writes the outputs. Returns the exit code.
 int PlanScene(const model::Scene& scene, const std::string& source, const PlanSettings& settings);

@@ -1,3 +1,5 @@
 # The primgrasp command end to end.
 primgrasp_test(plan_cli_test SOURCES plan_cli_test.cc LIBS nlohmann_json::nlohmann_json)
 add_dependencies(plan_cli_test primgrasp)
+primgrasp_test(evaluate_cli_test SOURCES evaluate_cli_test.cc LIBS nlohmann_json::nlohmann_json)
+add_dependencies(evaluate_cli_test primgrasp)
