@@ -24,15 +24,14 @@ namespace fs = std::filesystem;
 // The fields each kind of map accepts. A new optional field is one more name
 // here and one more `if (const auto v = fields.Optional("name"))` in the
 // matching Read* function below.
-const std::vector<std::string> kTopFields = {"units", "frame", "objects",
-                                             "obstacles"};
-const std::vector<std::string> kObjectFields = {"name", "material", "mesh",
-                                                "center_of_mass", "primitives"};
-const std::vector<std::string> kObstacleFields = {"name", "material", "mesh",
-                                                  "primitives"};
+const std::vector<std::string> kTopFields = {"units", "frame", "objects", "obstacles", "arm"};
+const std::vector<std::string> kArmFields = {"model", "base", "tool"};
+const std::vector<std::string> kPoseFields = {"position", "orientation"};
+const std::vector<std::string> kObjectFields = {"name", "material", "mesh", "center_of_mass",
+                                                "primitives"};
+const std::vector<std::string> kObstacleFields = {"name", "material", "mesh", "primitives"};
 const std::vector<std::string> kPrimitiveFields = {
-    "name",   "type", "position", "orientation", "radius",
-    "height", "size", "inliers",  "rms"};
+    "name", "type", "position", "orientation", "radius", "height", "size", "inliers", "rms"};
 // The shape fields of each primitive type; the other shape fields are errors
 // for that type.
 const std::map<std::string, std::vector<std::string>> kShapeFields = {
@@ -102,8 +101,7 @@ class Reader {
   void set_units_per_metre(double n) { units_per_metre_ = n; }
 
   double Number(const Value& v) const {
-    if (!v.node.IsScalar())
-      Fail(v, "must be a number; got " + Describe(v.node));
+    if (!v.node.IsScalar()) Fail(v, "must be a number; got " + Describe(v.node));
     std::string s = v.node.Scalar();
     if (!s.empty() && s[0] == '+') s.erase(0, 1);
     double x = 0;
@@ -114,10 +112,8 @@ class Reader {
     static const std::vector<std::string> kInf = {".inf", ".Inf", ".INF"};
     static const std::vector<std::string> kNan = {".nan", ".NaN", ".NAN"};
     if (Contains(kNan, s)) return std::nan("");
-    if (Contains(kInf, s))
-      return v.node.Scalar()[0] == '-' ? -HUGE_VAL : HUGE_VAL;
-    if (s.size() > 1 && s[0] == '-' && Contains(kInf, s.substr(1)))
-      return -HUGE_VAL;
+    if (Contains(kInf, s)) return v.node.Scalar()[0] == '-' ? -HUGE_VAL : HUGE_VAL;
+    if (s.size() > 1 && s[0] == '-' && Contains(kInf, s.substr(1))) return -HUGE_VAL;
     Fail(v, "must be a number; got " + Describe(v.node));
   }
 
@@ -140,8 +136,7 @@ class Reader {
   // A length that may be zero (a fit residual).
   double NonNegativeLength(const Value& v) const {
     const double x = Number(v);
-    if (!std::isfinite(x) || x < 0)
-      Fail(v, "must be finite and >= 0; got " + v.node.Scalar());
+    if (!std::isfinite(x) || x < 0) Fail(v, "must be finite and >= 0; got " + v.node.Scalar());
     return x / units_per_metre_;
   }
 
@@ -165,8 +160,7 @@ class Reader {
 
   // The elements of a list of exactly `n` entries (any n when n < 0).
   std::vector<Value> List(const Value& v, int n = -1) const {
-    if (!v.node.IsSequence() ||
-        (n >= 0 && static_cast<int>(v.node.size()) != n)) {
+    if (!v.node.IsSequence() || (n >= 0 && static_cast<int>(v.node.size()) != n)) {
       Fail(v, (n >= 0 ? "must be a list of " + std::to_string(n) + " numbers"
                       : std::string("must be a list")) +
                   "; got " + Describe(v.node));
@@ -191,17 +185,14 @@ class Reader {
     std::array<double, 4> q;
     for (int i = 0; i < 4; ++i) {
       q[i] = Number(e[i]);
-      if (!std::isfinite(q[i]))
-        Fail(e[i], "must be finite; got " + Describe(e[i].node));
+      if (!std::isfinite(q[i])) Fail(e[i], "must be finite; got " + Describe(e[i].node));
     }
-    const double norm =
-        std::sqrt(q[0] * q[0] + q[1] * q[1] + q[2] * q[2] + q[3] * q[3]);
+    const double norm = std::sqrt(q[0] * q[0] + q[1] * q[1] + q[2] * q[2] + q[3] * q[3]);
     if (std::abs(norm - 1.0) > kQuaternionNormTol) {
       std::ostringstream os;
       os.precision(17);
-      os << "quaternion [x, y, z, w] must have norm 1 (within "
-         << kQuaternionNormTol << "); got [" << q[0] << ", " << q[1] << ", "
-         << q[2] << ", " << q[3] << "] of norm " << norm;
+      os << "quaternion [x, y, z, w] must have norm 1 (within " << kQuaternionNormTol << "); got ["
+         << q[0] << ", " << q[1] << ", " << q[2] << ", " << q[3] << "] of norm " << norm;
       Fail(v, os.str());
     }
     return q;
@@ -212,8 +203,7 @@ class Reader {
     if (p.is_relative()) p = dir_ / p;
     p = p.lexically_normal();
     std::error_code ec;
-    if (!fs::is_regular_file(p, ec))
-      Fail(v, "mesh file not found: " + p.string());
+    if (!fs::is_regular_file(p, ec)) Fail(v, "mesh file not found: " + p.string());
     return p.string();
   }
 
@@ -226,12 +216,11 @@ class Reader {
 // The fields of one map, checked against the names its kind accepts.
 class Fields {
  public:
-  Fields(const Reader& reader, const Value& map,
-         const std::vector<std::string>& allowed)
+  Fields(const Reader& reader, const Value& map, const std::vector<std::string>& allowed)
       : reader_(reader), map_(map) {
     if (!map.node.IsMap()) {
-      reader.Fail(map, "must be a map of fields (" + JoinList(allowed) +
-                           "); got " + Describe(map.node));
+      reader.Fail(map,
+                  "must be a map of fields (" + JoinList(allowed) + "); got " + Describe(map.node));
     }
     for (const auto& entry : map.node) {
       // Copies: the iterator's pair is a temporary whose nodes die with it.
@@ -240,8 +229,7 @@ class Fields {
       const std::string name = key.IsScalar() ? key.Scalar() : "";
       const std::string path = Join(name);
       if (!key.IsScalar() || !Contains(allowed, name)) {
-        reader.Fail(key.Mark(), path,
-                    "unknown field; expected one of: " + JoinList(allowed));
+        reader.Fail(key.Mark(), path, "unknown field; expected one of: " + JoinList(allowed));
       }
       if (values_.count(name)) reader.Fail(key.Mark(), path, "given twice");
       values_.emplace(name, Value{value, key.Mark(), path});
@@ -258,22 +246,19 @@ class Fields {
     return it->second;
   }
 
-  Value Required(const std::string& name,
-                 const std::string& why = "required") const {
+  Value Required(const std::string& name, const std::string& why = "required") const {
     const auto v = Optional(name);
     if (!v) reader_.Fail(map_.mark, Join(name), "missing (" + why + ")");
     return *v;
   }
 
   // Rejects the fields in `candidates` that are present but not in `allowed`.
-  void Reject(const std::vector<std::string>& candidates,
-              const std::vector<std::string>& allowed,
+  void Reject(const std::vector<std::string>& candidates, const std::vector<std::string>& allowed,
               const std::string& what) const {
     for (const auto& name : candidates) {
       const auto v = Optional(name);
       if (v && !Contains(allowed, name)) {
-        reader_.Fail(
-            *v, "not a field of " + what + "; expected " + JoinList(allowed));
+        reader_.Fail(*v, "not a field of " + what + "; expected " + JoinList(allowed));
       }
     }
   }
@@ -290,8 +275,7 @@ class Fields {
 Value NameOf(const Value& entry) {
   const YAML::Node& map = entry.node;
   const YAML::Node name = map["name"];
-  return Value{name, name.Mark().line >= 0 ? name.Mark() : entry.mark,
-               entry.path + ".name"};
+  return Value{name, name.Mark().line >= 0 ? name.Mark() : entry.mark, entry.path + ".name"};
 }
 
 Primitive ReadPrimitive(const Reader& r, const Value& v) {
@@ -301,8 +285,7 @@ Primitive ReadPrimitive(const Reader& r, const Value& v) {
   const std::string type = r.Text(type_value);
   const auto shape_fields = kShapeFields.find(type);
   if (shape_fields == kShapeFields.end()) {
-    r.Fail(type_value, "unknown type '" + type +
-                           "'; expected sphere, cylinder, cone or box");
+    r.Fail(type_value, "unknown type '" + type + "'; expected sphere, cylinder, cone or box");
   }
   f.Reject(kAllShapeFields, shape_fields->second, "a " + type);
   const std::string need = "required for a " + type;
@@ -321,8 +304,7 @@ Primitive ReadPrimitive(const Reader& r, const Value& v) {
   const Shape shape = read_shape();
   const Eigen::Vector3d p = r.Position(f.Required("position"));
   const std::array<double, 4> q = r.Quaternion(f.Required("orientation"));
-  Primitive prim{name, shape, MakePose(p, q, kQuaternionNormTol), std::nullopt,
-                 std::nullopt};
+  Primitive prim{name, shape, MakePose(p, q, kQuaternionNormTol), std::nullopt, std::nullopt};
   if (const auto x = f.Optional("inliers")) prim.inliers = r.Count(*x);
   if (const auto x = f.Optional("rms")) prim.rms = r.NonNegativeLength(*x);
   return prim;
@@ -334,8 +316,7 @@ SceneObject ReadEntry(const Reader& r, const Value& v, bool obstacle) {
   object.name = r.Text(f.Required("name"));
   if (const auto x = f.Optional("material")) object.material = r.Text(*x);
   if (const auto x = f.Optional("mesh")) object.mesh_path = r.MeshPath(*x);
-  if (const auto x = f.Optional("center_of_mass"))
-    object.center_of_mass_W = r.Position(*x);
+  if (const auto x = f.Optional("center_of_mass")) object.center_of_mass_W = r.Position(*x);
   const auto prims = f.Optional("primitives");
   if (!obstacle && !prims) f.Required("primitives");
   if (obstacle && !prims && object.mesh_path.empty()) {
@@ -351,8 +332,7 @@ SceneObject ReadEntry(const Reader& r, const Value& v, bool obstacle) {
       object.primitives.push_back(ReadPrimitive(r, list[i]));
       const std::string& name = object.primitives.back().name;
       if (index.count(name)) {
-        r.Fail(NameOf(list[i]), "'" + name +
-                                    "' is already the name of primitives[" +
+        r.Fail(NameOf(list[i]), "'" + name + "' is already the name of primitives[" +
                                     std::to_string(index[name]) + "]");
       }
       index[name] = static_cast<int>(i);
@@ -375,22 +355,32 @@ Scene ReadScene(Reader& r, const YAML::Node& root, const std::string& path) {
   scene.source_path = path;
   if (const auto x = f.Optional("frame")) scene.frame = r.Text(*x);
   std::map<std::string, std::string> owner;  // name -> "objects[i]"
-  auto read_list = [&](const Value& list_value, bool obstacle,
-                       std::vector<SceneObject>* out) {
+  auto read_list = [&](const Value& list_value, bool obstacle, std::vector<SceneObject>* out) {
     const auto list = r.List(list_value);
     for (size_t i = 0; i < list.size(); ++i) {
       out->push_back(ReadEntry(r, list[i], obstacle));
       const std::string& name = out->back().name;
       if (owner.count(name)) {
-        r.Fail(NameOf(list[i]),
-               "'" + name + "' is already the name of " + owner[name]);
+        r.Fail(NameOf(list[i]), "'" + name + "' is already the name of " + owner[name]);
       }
       owner[name] = list[i].path;
     }
   };
   read_list(f.Required("objects"), false, &scene.objects);
-  if (const auto x = f.Optional("obstacles"))
-    read_list(*x, true, &scene.obstacles);
+  if (const auto x = f.Optional("obstacles")) read_list(*x, true, &scene.obstacles);
+  if (const auto x = f.Optional("arm")) {
+    const Fields a(r, *x, kArmFields);
+    auto pose = [&](const Value& v) {
+      const Fields pf(r, v, kPoseFields);
+      const Eigen::Vector3d p = r.Position(pf.Required("position"));
+      return MakePose(p, r.Quaternion(pf.Required("orientation")), kQuaternionNormTol);
+    };
+    ArmMount arm;
+    arm.model = r.Text(a.Required("model"));
+    arm.X_WB = pose(a.Required("base"));
+    arm.X_FH = pose(a.Required("tool"));
+    scene.arm = arm;
+  }
   return scene;
 }
 
@@ -411,36 +401,34 @@ void EmitVector(YAML::Emitter& e, std::initializer_list<double> v) {
   throw std::invalid_argument("SceneToYaml: " + where + ": " + what);
 }
 
+bool IsRigid(const Eigen::Isometry3d& X) {
+  const Eigen::Matrix3d R = X.linear();
+  return X.matrix().allFinite() && (R.transpose() * R - Eigen::Matrix3d::Identity()).isZero(1e-9) &&
+         R.determinant() > 0;
+}
+
 void CheckEntry(const SceneObject& o, const std::string& where, bool obstacle) {
   if (o.name.empty()) Invalid(where, "name is empty");
   const std::string at = where + " '" + o.name + "'";
   if (o.material.empty()) Invalid(at, "material is empty");
-  if (obstacle && o.center_of_mass_W)
-    Invalid(at, "an obstacle has no center_of_mass");
+  if (obstacle && o.center_of_mass_W) Invalid(at, "an obstacle has no center_of_mass");
   if (o.center_of_mass_W && !o.center_of_mass_W->allFinite()) {
-    Invalid(at,
-            "center_of_mass is not finite: " + ToString(*o.center_of_mass_W));
+    Invalid(at, "center_of_mass is not finite: " + ToString(*o.center_of_mass_W));
   }
   if (o.primitives.empty() && !(obstacle && !o.mesh_path.empty())) {
-    Invalid(at,
-            obstacle ? "has neither primitives nor mesh" : "has no primitives");
+    Invalid(at, obstacle ? "has neither primitives nor mesh" : "has no primitives");
   }
   std::vector<std::string> names;
   for (size_t i = 0; i < o.primitives.size(); ++i) {
     const Primitive& p = o.primitives[i];
     const std::string pat = at + ": primitives[" + std::to_string(i) + "]";
     if (p.name.empty()) Invalid(pat, "name is empty");
-    if (Contains(names, p.name))
-      Invalid(pat, "name '" + p.name + "' is used twice");
+    if (Contains(names, p.name)) Invalid(pat, "name '" + p.name + "' is used twice");
     names.push_back(p.name);
-    const Eigen::Matrix3d R = p.X_WP.linear();
-    if (!p.X_WP.matrix().allFinite() ||
-        !(R.transpose() * R - Eigen::Matrix3d::Identity()).isZero(1e-9) ||
-        !(R.determinant() > 0)) {
+    if (!IsRigid(p.X_WP)) {
       Invalid(pat, "pose is not a finite rigid transform: " + ToString(p.X_WP));
     }
-    if (p.inliers && *p.inliers < 0)
-      Invalid(pat, "inliers < 0: " + std::to_string(*p.inliers));
+    if (p.inliers && *p.inliers < 0) Invalid(pat, "inliers < 0: " + std::to_string(*p.inliers));
     if (p.rms && !(std::isfinite(*p.rms) && *p.rms >= 0)) {
       Invalid(pat, "rms must be finite and >= 0; got " + Num(*p.rms));
     }
@@ -489,9 +477,7 @@ void EmitEntry(YAML::Emitter& e, const SceneObject& o, const fs::path& base) {
         e << YAML::Key << "size" << YAML::Value;
         EmitVector(e, {size.x(), size.y(), size.z()});
       }
-      if (p.inliers)
-        e << YAML::Key << "inliers" << YAML::Value
-          << std::to_string(*p.inliers);
+      if (p.inliers) e << YAML::Key << "inliers" << YAML::Value << std::to_string(*p.inliers);
       if (p.rms) e << YAML::Key << "rms" << YAML::Value << Num(*p.rms);
       e << YAML::EndMap;
     }
@@ -507,9 +493,8 @@ Scene LoadScene(const std::string& path) {
   namespace fs = std::filesystem;
   std::error_code ec;
   if (!fs::is_regular_file(path, ec)) {
-    throw std::runtime_error(
-        path + ": cannot open scene file (" +
-        (fs::exists(path, ec) ? "not a regular file" : "no such file") + ")");
+    throw std::runtime_error(path + ": cannot open scene file (" +
+                             (fs::exists(path, ec) ? "not a regular file" : "no such file") + ")");
   }
   std::ifstream in(path, std::ios::binary);
   std::stringstream text;
@@ -533,8 +518,7 @@ std::string SceneToYaml(const Scene& scene, const std::string& mesh_base_dir) {
   for (int pass = 0; pass < 2; ++pass) {
     const auto& list = pass == 0 ? scene.objects : scene.obstacles;
     for (size_t i = 0; i < list.size(); ++i) {
-      const std::string where =
-          (pass == 0 ? "objects[" : "obstacles[") + std::to_string(i) + "]";
+      const std::string where = (pass == 0 ? "objects[" : "obstacles[") + std::to_string(i) + "]";
       CheckEntry(list[i], where, pass == 1);
       if (internal::Contains(names, list[i].name)) {
         internal::Invalid(where, "name '" + list[i].name + "' is used twice");
@@ -542,9 +526,8 @@ std::string SceneToYaml(const Scene& scene, const std::string& mesh_base_dir) {
       names.push_back(list[i].name);
     }
   }
-  const fs::path base = mesh_base_dir.empty()
-                            ? fs::path()
-                            : fs::absolute(mesh_base_dir).lexically_normal();
+  const fs::path base =
+      mesh_base_dir.empty() ? fs::path() : fs::absolute(mesh_base_dir).lexically_normal();
   YAML::Emitter e;
   e << YAML::Comment("primgrasp scene: docs/model_format.md");
   e << YAML::BeginMap;
@@ -561,9 +544,30 @@ std::string SceneToYaml(const Scene& scene, const std::string& mesh_base_dir) {
     for (const auto& o : list) internal::EmitEntry(e, o, base);
     e << YAML::EndSeq;
   }
+  if (scene.arm) {
+    if (scene.arm->model.empty()) internal::Invalid("arm.model", "is empty");
+    e << YAML::Key << "arm" << YAML::Value << YAML::BeginMap;
+    e << YAML::Key << "model" << YAML::Value << scene.arm->model;
+    for (int k = 0; k < 2; ++k) {
+      const Eigen::Isometry3d& X = k == 0 ? scene.arm->X_WB : scene.arm->X_FH;
+      const char* name = k == 0 ? "base" : "tool";
+      if (!internal::IsRigid(X)) {
+        internal::Invalid(std::string("arm.") + name,
+                          "pose is not a finite rigid transform: " + ToString(X));
+      }
+      const Eigen::Vector3d t = X.translation();
+      const auto q = QuaternionXyzw(X.linear());
+      e << YAML::Key << name << YAML::Value << YAML::Flow << YAML::BeginMap;
+      e << YAML::Key << "position" << YAML::Value;
+      internal::EmitVector(e, {t.x(), t.y(), t.z()});
+      e << YAML::Key << "orientation" << YAML::Value;
+      internal::EmitVector(e, {q[0], q[1], q[2], q[3]});
+      e << YAML::EndMap;
+    }
+    e << YAML::EndMap;
+  }
   e << YAML::EndMap;
-  if (!e.good())
-    throw std::logic_error("SceneToYaml: emitter error: " + e.GetLastError());
+  if (!e.good()) throw std::logic_error("SceneToYaml: emitter error: " + e.GetLastError());
   return std::string(e.c_str()) + "\n";
 }
 
@@ -576,8 +580,7 @@ void WriteScene(const Scene& scene, const std::string& path) {
 
 Eigen::Vector3d VolumeCentroid(const SceneObject& object) {
   if (object.primitives.empty()) {
-    throw std::invalid_argument("VolumeCentroid: object '" + object.name +
-                                "' has no primitives");
+    throw std::invalid_argument("VolumeCentroid: object '" + object.name + "' has no primitives");
   }
   double volume = 0;
   Eigen::Vector3d moment = Eigen::Vector3d::Zero();
@@ -590,8 +593,7 @@ Eigen::Vector3d VolumeCentroid(const SceneObject& object) {
 }
 
 Eigen::Vector3d CenterOfMass(const SceneObject& object) {
-  return object.center_of_mass_W ? *object.center_of_mass_W
-                                 : VolumeCentroid(object);
+  return object.center_of_mass_W ? *object.center_of_mass_W : VolumeCentroid(object);
 }
 
 const SceneObject* FindObject(const Scene& scene, const std::string& name) {
@@ -605,8 +607,7 @@ std::string ToString(const SceneObject& object) {
   std::ostringstream os;
   os << object.name << " (" << object.material;
   if (!object.mesh_path.empty()) os << ", mesh " << object.mesh_path;
-  if (object.center_of_mass_W)
-    os << ", center_of_mass " << ToString(*object.center_of_mass_W);
+  if (object.center_of_mass_W) os << ", center_of_mass " << ToString(*object.center_of_mass_W);
   os << ")";
   for (const Primitive& p : object.primitives) os << "\n  " << ToString(p);
   return os.str();

@@ -36,12 +36,24 @@ struct SceneObject {
   std::vector<Primitive> primitives;
 };
 
+/// A robot arm that carries the hand (worlds for reachability, docs/model_format.md).
+struct ArmMount {
+  /// The arm's data folder name, e.g. "puma560" (data/arms/<model>).
+  std::string model;
+  /// The arm's base frame B in the scene frame W.
+  Eigen::Isometry3d X_WB = Eigen::Isometry3d::Identity();
+  /// The hand's palm frame H in the arm's flange frame F (the tool transform).
+  Eigen::Isometry3d X_FH = Eigen::Isometry3d::Identity();
+};
+
 struct Scene {
   /// Name of the frame W that every pose is expressed in ("world", or "sensor"
   /// for fitted clouds).
   std::string frame = "world";
   std::vector<SceneObject> objects;
   std::vector<SceneObject> obstacles;
+  /// The arm the hand is mounted on, if the scene is a world with one.
+  std::optional<ArmMount> arm;
   /// The file the scene was loaded from (empty if built in code); used in
   /// messages only.
   std::string source_path;
@@ -65,8 +77,7 @@ Scene LoadScene(const std::string& path);
 /// load back: an empty or repeated name, an object without primitives, an
 /// obstacle with neither primitives nor mesh, a non-finite pose, a pose whose
 /// rotation is not orthonormal, negative fit statistics.
-std::string SceneToYaml(const Scene& scene,
-                        const std::string& mesh_base_dir = "");
+std::string SceneToYaml(const Scene& scene, const std::string& mesh_base_dir = "");
 
 /// Writes SceneToYaml(scene, folder of `path`) to `path` atomically (see
 /// atomic_file.h): on any error nothing is written and the old file, if any, is
