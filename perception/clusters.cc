@@ -131,9 +131,13 @@ ClusterResult ClusterObjects(const PointCloud& above, const ClusterOptions& opti
   };
   std::sort(objects.begin(), objects.end(), order);
   std::sort(obstacles.begin(), obstacles.end(), order);
-  for (const auto& c : objects) r.objects.push_back(internal::Subset(above, c.indices));
+  for (const auto& c : objects) {
+    r.objects.push_back(internal::Subset(above, c.indices));
+    r.object_indices.push_back(c.indices);
+  }
   for (const auto& c : obstacles) {
     r.obstacles.push_back(internal::Subset(above, c.indices));
+    r.obstacle_indices.push_back(c.indices);
     std::string why;
     if (c.indices.size() > static_cast<size_t>(options.max_size)) {
       why = std::to_string(c.indices.size()) + " points > max_size " +

@@ -34,6 +34,10 @@ struct ClusterResult {
   /// Clusters too large to grasp; obstacle_reasons[i] says why obstacles[i] is one.
   std::vector<PointCloud> obstacles;
   std::vector<std::string> obstacle_reasons;
+  /// The input indices of each object's and obstacle's points (ascending): objects[i].points[k]
+  /// is above.points[object_indices[i][k]].
+  std::vector<std::vector<int>> object_indices;
+  std::vector<std::vector<int>> obstacle_indices;
   /// One line for people: counts of objects, obstacles and dropped noise points.
   std::string message;
 };

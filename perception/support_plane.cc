@@ -149,6 +149,8 @@ SupportResult FindSupport(const PointCloud& cloud, const SupportOptions& options
 
   if (best == nullptr) {
     r.above = cloud;
+    r.above_indices.resize(n);
+    for (size_t i = 0; i < n; ++i) r.above_indices[i] = static_cast<int>(i);
     r.message = "no supporting plane among " + std::to_string(n) +
                 " points (need >= " + std::to_string(min_inliers) +
                 " inliers and tilt <= " + std::to_string(options.max_tilt * 180.0 / M_PI) +
@@ -165,6 +167,7 @@ SupportResult FindSupport(const PointCloud& cloud, const SupportOptions& options
     if (h > options.min_height && h <= options.max_height) {
       r.above.points.push_back(cloud.points[i]);
       r.above.normals.push_back(cloud.normals[i]);
+      r.above_indices.push_back(static_cast<int>(i));
     }
   }
   r.message = "support plane " + std::to_string(best - tried.data()) + " (most points above) of " +

@@ -51,6 +51,8 @@ struct SupportResult {
   /// Input points (with their normals) at height in (min_height, max_height] above the plane,
   /// in input order. All input points when no plane is found.
   PointCloud above;
+  /// above.points[k] is input point above_indices[k] (ascending).
+  std::vector<int> above_indices;
   /// One line for people: the planes tried and why the chosen one won, or why none qualified.
   std::string message;
 };

@@ -38,6 +38,13 @@ TEST(ClusterObjectsTest, TwoSeparatedObjectsGiveTwoClustersLargestFirst) {
   EXPECT_EQ(r.objects[1].size(), 360u);
   EXPECT_LT(r.objects[0].points[0].x(), 0.f);
   EXPECT_TRUE(r.obstacles.empty());
+  ASSERT_EQ(r.object_indices.size(), 2u);
+  for (size_t i = 0; i < 2; ++i) {
+    ASSERT_EQ(r.object_indices[i].size(), r.objects[i].size());
+    for (size_t k = 0; k < r.objects[i].size(); ++k) {
+      ASSERT_EQ(r.objects[i].points[k], c.points[r.object_indices[i][k]]);
+    }
+  }
   EXPECT_NE(r.message.find("27 points"), std::string::npos) << r.message;
 }
 

@@ -138,6 +138,11 @@ TEST(SupportPlaneTest, FindsTiltedTableAndKeepsOnlyTheObjectsAbove) {
     EXPECT_TRUE(std::is_sorted(r.inliers.begin(), r.inliers.end()));
     ASSERT_EQ(r.above.normals.size(), r.above.size());
     for (const auto& p : r.above.points) ASSERT_TRUE(OverAnObject(t, p)) << p.transpose();
+    ASSERT_EQ(r.above_indices.size(), r.above.size());
+    for (size_t k = 0; k < r.above.size(); ++k) {
+      ASSERT_EQ(r.above.points[k], s.cloud.points[r.above_indices[k]]);
+    }
+    EXPECT_TRUE(std::is_sorted(r.above_indices.begin(), r.above_indices.end()));
     EXPECT_GE(r.above.size(), s.object_points_over_1cm);
     EXPECT_LE(r.above.size(), s.object_points);
   }
@@ -191,6 +196,8 @@ TEST(SupportPlaneTest, SingleSphereHasNoSupportAndEverythingIsAbove) {
   const SupportResult r = FindSupport(c);
   EXPECT_FALSE(r.found) << r.message;
   EXPECT_EQ(r.above.size(), c.size());
+  ASSERT_EQ(r.above_indices.size(), c.size());
+  EXPECT_EQ(r.above_indices.back(), static_cast<int>(c.size()) - 1);
   EXPECT_TRUE(r.inliers.empty());
   EXPECT_NE(r.message.find("no supporting plane"), std::string::npos) << r.message;
 
