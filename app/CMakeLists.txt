@@ -8,6 +8,7 @@ add_library(primgrasp_app_commands STATIC
   plan_common.cc
   grasps_json.cc
   pictures.cc
+  cloud_pictures.cc
 )
 target_include_directories(primgrasp_app_commands PUBLIC ${PRIMGRASP_SOURCE_ROOT})
 target_link_libraries(primgrasp_app_commands PUBLIC CLI11::CLI11 primgrasp_model primgrasp_hand

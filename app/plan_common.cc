@@ -104,9 +104,7 @@ void AddPlanSettings(CLI::App* sub, PlanSettings* s) {
                 "volume 0 and ties in epsilon keep generation order");
 }
 
-int PlanScene(const model::Scene& scene, const std::string& source, const PlanSettings& s) {
-  const hand::HandModel hand = LoadHand(s.hand_dir, s.hand_material);
-
+planning::PlannerOptions MakePlannerOptions(const PlanSettings& s) {
   planning::PlannerOptions options;
   options.generation.density = planning::ParseDensity(s.density);
   if (s.parallel_planes) options.generation.parallel_planes = s.parallel_planes;
@@ -117,28 +115,32 @@ int PlanScene(const model::Scene& scene, const std::string& source, const PlanSe
   options.threads = s.threads > 0 ? s.threads : std::max(1u, std::thread::hardware_concurrency());
   std::string error;
   if (!options.IsValid(&error)) throw std::invalid_argument(error);
+  return options;
+}
 
-  std::vector<const model::SceneObject*> targets;
-  for (const auto& o : scene.objects) {
-    if (s.object == "all" || o.name == s.object) targets.push_back(&o);
+std::vector<int> SelectTargets(const model::Scene& scene, const std::string& source,
+                               const std::string& object) {
+  std::vector<int> targets;
+  for (size_t i = 0; i < scene.objects.size(); ++i) {
+    if (object == "all" || scene.objects[i].name == object) targets.push_back(static_cast<int>(i));
   }
   if (targets.empty()) {
     std::string known;
     for (const auto& o : scene.objects) known += (known.empty() ? "" : ", ") + o.name;
-    throw std::invalid_argument(source + ": no object named '" + s.object + "' (objects: " +
+    throw std::invalid_argument(source + ": no object named '" + object + "' (objects: " +
                                 (known.empty() ? "none" : known) + ")");
   }
-  std::filesystem::create_directories(s.out_dir);
+  return targets;
+}
 
-  std::vector<planning::ObjectPlan> plans;
-  std::vector<planning::GraspScene> grasp_scenes;
-  for (const auto* o : targets) {
-    Progress progress("planning " + o->name);
-    grasp_scenes.push_back(MakeGraspScene(scene, *o));
-    plans.push_back(planning::PlanObject(o->name, o->primitives, hand, grasp_scenes.back(), options,
-                                         [&](int d, int n) { progress(d, n); }));
-  }
+planning::ObjectPlan PlanOne(const model::SceneObject& object, const planning::GraspScene& scene,
+                             const hand::HandModel& hand, const planning::PlannerOptions& options) {
+  Progress progress("planning " + object.name);
+  return planning::PlanObject(object.name, object.primitives, hand, scene, options,
+                              [&](int d, int n) { progress(d, n); });
+}
 
+void PrintPlans(const std::vector<planning::ObjectPlan>& plans, int top) {
   // The paper's Table I.
   std::cout << std::left << std::setw(14) << "object" << std::right << std::setw(8) << "tested"
             << std::setw(11) << "F-C found" << std::setw(11) << "time" << std::setw(14)
@@ -151,9 +153,9 @@ int PlanScene(const model::Scene& scene, const std::string& source, const PlanSe
               << "\n";
   }
   for (const auto& p : plans) {
-    std::cout << "\n" << p.object << ": best " << std::min<int>(s.top, p.ranked.size()) << " of "
+    std::cout << "\n" << p.object << ": best " << std::min<int>(top, p.ranked.size()) << " of "
               << p.ranked.size() << " evaluated grasps\n";
-    for (int i = 0; i < std::min<int>(s.top, p.ranked.size()); ++i) {
+    for (int i = 0; i < std::min<int>(top, p.ranked.size()); ++i) {
       const auto& g = p.ranked[i];
       std::cout << "  " << i + 1 << ". epsilon " << std::fixed << std::setprecision(4)
                 << g.quality.epsilon << "  volume " << std::scientific << std::setprecision(2)
@@ -162,7 +164,11 @@ int PlanScene(const model::Scene& scene, const std::string& source, const PlanSe
                 << g.contacts.size() << " contacts\n";
     }
   }
+}
 
+std::string WriteGraspsFile(const model::Scene& scene, const std::string& source,
+                            const PlanSettings& s, const std::vector<planning::ObjectPlan>& plans,
+                            const hand::HandModel& hand) {
   GraspsFileInfo info;
   info.source = source;
   info.hand = hand.name();
@@ -172,11 +178,27 @@ int PlanScene(const model::Scene& scene, const std::string& source, const PlanSe
   const std::string json_path = (std::filesystem::path(s.out_dir) / "grasps.json").string();
   const std::string text = GraspsJson(info, plans, hand).dump(1) + "\n";
   model::WriteFileAtomically(json_path, [&](std::ostream& out) { out << text; });
-  std::cout << "\nwrote " << json_path << "\n";
+  return json_path;
+}
+
+int PlanScene(const model::Scene& scene, const std::string& source, const PlanSettings& s) {
+  const hand::HandModel hand = LoadHand(s.hand_dir, s.hand_material);
+  const planning::PlannerOptions options = MakePlannerOptions(s);
+  const std::vector<int> targets = SelectTargets(scene, source, s.object);
+  std::filesystem::create_directories(s.out_dir);
+
+  std::vector<planning::ObjectPlan> plans;
+  std::vector<planning::GraspScene> grasp_scenes;
+  for (int t : targets) {
+    grasp_scenes.push_back(MakeGraspScene(scene, scene.objects[t]));
+    plans.push_back(PlanOne(scene.objects[t], grasp_scenes.back(), hand, options));
+  }
+  PrintPlans(plans, s.top);
+  std::cout << "\nwrote " << WriteGraspsFile(scene, source, s, plans, hand) << "\n";
   if (s.pictures) {
     for (size_t i = 0; i < plans.size(); ++i) {
-      for (const auto& path : WritePlanPictures(*targets[i], grasp_scenes[i], plans[i], hand, s.top,
-                                                s.out_dir)) {
+      for (const auto& path : WritePlanPictures(scene.objects[targets[i]], grasp_scenes[i],
+                                                plans[i], hand, s.top, s.out_dir)) {
         std::cout << "wrote " << path << "\n";
       }
     }

@@ -3,6 +3,7 @@
 // summary table, grasps.json and the pictures.
 
 #include <string>
+#include <vector>
 
 #include <CLI/CLI.hpp>
 
@@ -39,6 +40,27 @@ model::TriangleMesh ObjectMesh(const model::SceneObject& object);
 /// What a grasp of `target` must touch (its mesh, material, centre of mass and torque scale) and
 /// must not pass through (every other object and obstacle of `scene`).
 planning::GraspScene MakeGraspScene(const model::Scene& scene, const model::SceneObject& target);
+
+/// The planner's options from the settings; throws std::invalid_argument when they are invalid.
+planning::PlannerOptions MakePlannerOptions(const PlanSettings& settings);
+
+/// Indices of the objects `object` selects ("all" or a name); throws naming `source` and the
+/// known objects when there is none.
+std::vector<int> SelectTargets(const model::Scene& scene, const std::string& source,
+                               const std::string& object);
+
+/// Plans one object, with a progress bar on a terminal.
+planning::ObjectPlan PlanOne(const model::SceneObject& object, const planning::GraspScene& scene,
+                             const hand::HandModel& hand, const planning::PlannerOptions& options);
+
+/// The Table I summary and the best grasps of each plan, on stdout.
+void PrintPlans(const std::vector<planning::ObjectPlan>& plans, int top);
+
+/// Writes settings.out_dir/grasps.json atomically; returns its path.
+std::string WriteGraspsFile(const model::Scene& scene, const std::string& source,
+                            const PlanSettings& settings,
+                            const std::vector<planning::ObjectPlan>& plans,
+                            const hand::HandModel& hand);
 
 /// Plans every selected object of `scene` and writes the outputs. Returns the exit code.
 int PlanScene(const model::Scene& scene, const std::string& source, const PlanSettings& settings);
