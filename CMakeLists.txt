@@ -42,6 +42,7 @@ add_compile_definitions(PRIMGRASP_VERSION="${PROJECT_VERSION}")
 
 add_subdirectory(model)
 add_subdirectory(hand)
+add_subdirectory(arm)
 add_subdirectory(planning)
 add_subdirectory(perception)
 add_subdirectory(viz)

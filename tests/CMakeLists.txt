@@ -23,6 +23,7 @@ endfunction()
 
 add_subdirectory(model)
 add_subdirectory(hand)
+add_subdirectory(arm)
 add_subdirectory(planning)
 add_subdirectory(app)
 add_subdirectory(viz)
