@@ -13,7 +13,9 @@ add_library(primgrasp_planning
   grasp_generation.cc
   grasp_tester.cc
   planner.cc
+  arm_reach.cc
 )
 target_include_directories(primgrasp_planning PUBLIC ${PRIMGRASP_SOURCE_ROOT})
-target_link_libraries(primgrasp_planning PUBLIC primgrasp_model primgrasp_hand primgrasp_quality
+target_link_libraries(primgrasp_planning PUBLIC primgrasp_model primgrasp_hand primgrasp_arm
+                      primgrasp_quality
                       Threads::Threads PRIVATE fcl)
