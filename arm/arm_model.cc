@@ -49,8 +49,8 @@ class ArmYaml {
   }
 
   // The map's keys must be among `allowed`, each once; returns the map.
-  const YAML::Node& Map(const YAML::Node& node, const std::string& field,
-                        const std::vector<std::string>& allowed) const {
+  YAML::Node Map(const YAML::Node& node, const std::string& field,
+                 const std::vector<std::string>& allowed) const {
     if (!node.IsMap()) Fail(node, field, "expected a map of fields (" + Joined(allowed) + ")");
     std::vector<std::string> seen;
     for (const auto& kv : node) {
@@ -90,7 +90,7 @@ class ArmYaml {
     return n.Scalar();
   }
 
-  const YAML::Node& List(const YAML::Node& n, const std::string& field, int size = -1) const {
+  YAML::Node List(const YAML::Node& n, const std::string& field, int size = -1) const {
     if (!n.IsSequence() || (size >= 0 && static_cast<int>(n.size()) != size)) {
       Fail(n, field,
            size >= 0 ? "expected a list of " + std::to_string(size) + " entries; got " + Text(n)
@@ -252,7 +252,7 @@ ArmModel ArmModel::Load(const std::string& dir) {
   const YAML::Node links = y.List(y.Get(doc, "", "links"), "links", kNumJoints + 1);
   for (int i = 0; i <= kNumJoints; ++i) {
     const std::string field = "links[" + std::to_string(i) + "]";
-    const YAML::Node& n = y.Map(links[i], field, {"name", "shapes"});
+    const YAML::Node n = y.Map(links[i], field, {"name", "shapes"});
     ArmLink link;
     link.name = y.String(y.Get(n, field, "name"), field + ".name");
     const YAML::Node shapes = y.List(y.Get(n, field, "shapes"), field + ".shapes");

@@ -9,4 +9,5 @@ primgrasp_test(planner_test SOURCES grasp_generation_test.cc grasp_tester_test.c
                LIBS primgrasp_planning fcl)
 
 # Reachability with an arm: IK, limits, arm links against obstacles.
-primgrasp_test(arm_reach_test SOURCES arm_reach_test.cc LIBS primgrasp_planning)
+primgrasp_test(arm_reach_test SOURCES arm_reach_test.cc world_reach_test.cc
+               LIBS primgrasp_planning yaml-cpp)

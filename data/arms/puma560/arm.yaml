@@ -46,7 +46,7 @@ links:
       - {type: cylinder, radius: 0.05, height: 0.39, position: [0, 0, 0.145]}  # ends 9 cm short of the wrist
   - name: wrist_1_link    # frame 4: origin at the wrist centre, +z4 along joint 5
     shapes:
-      - {type: cylinder, radius: 0.04, height: 0.09, position: [0, 0, 0]}
+      - {type: sphere, radius: 0.045, position: [0, 0, 0]}   # the wrist housing around joint 5
   - name: wrist_2_link    # frame 5: origin at the wrist centre, +z5 along joint 6
     shapes: []
   - name: flange          # frame 6 = F: the wrist's last 56 mm to the flange face
