@@ -11,7 +11,7 @@ add_library(primgrasp_app_commands STATIC
   cloud_pictures.cc
 )
 target_include_directories(primgrasp_app_commands PUBLIC ${PRIMGRASP_SOURCE_ROOT})
-target_link_libraries(primgrasp_app_commands PUBLIC CLI11::CLI11 primgrasp_model primgrasp_hand
+target_link_libraries(primgrasp_app_commands PUBLIC CLI11::CLI11 primgrasp_model primgrasp_hand primgrasp_arm
                       primgrasp_quality primgrasp_planning primgrasp_viz
                       nlohmann_json::nlohmann_json)
 

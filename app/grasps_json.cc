@@ -7,7 +7,6 @@
 namespace app {
 namespace {
 
-
 // Rounds away the last bits of noise so that files are stable to read and diff (0.1 µm, 1e-12).
 double Clean(double v, double quantum) { return std::round(v / quantum) * quantum; }
 nlohmann::ordered_json CleanVec(const Eigen::Vector3d& v, double quantum) {
@@ -20,7 +19,8 @@ nlohmann::ordered_json PoseJson(const Eigen::Isometry3d& X) {
   const auto q = model::QuaternionXyzw(X.linear());
   nlohmann::ordered_json j;
   j["position"] = CleanVec(X.translation(), 1e-9);
-  j["orientation"] = {Clean(q[0], 1e-12), Clean(q[1], 1e-12), Clean(q[2], 1e-12), Clean(q[3], 1e-12)};
+  j["orientation"] = {Clean(q[0], 1e-12), Clean(q[1], 1e-12), Clean(q[2], 1e-12),
+                      Clean(q[3], 1e-12)};
   return j;
 }
 
@@ -33,6 +33,11 @@ nlohmann::ordered_json GraspsJson(const GraspsFileInfo& info,
   root["hand"] = info.hand;
   root["frame"] = info.frame;
   root["seed"] = info.seed;
+  if (info.arm) {
+    root["arm"] = {{"model", info.arm->model},
+                   {"base", PoseJson(info.arm->X_WB)},
+                   {"tool", PoseJson(info.arm->X_FH)}};
+  }
   root["objects"] = nlohmann::ordered_json::array();
   for (const auto& plan : plans) {
     nlohmann::ordered_json o;
@@ -88,6 +93,12 @@ nlohmann::ordered_json GraspsJson(const GraspsFileInfo& info,
       j["weakest"] = nlohmann::ordered_json::array();
       for (int k = 0; k < 6; ++k) j["weakest"].push_back(Clean(g.quality.weakest[k], 1e-12));
       j["backoffs"] = g.backoffs;
+      if (info.arm) {
+        j["arm_joints"] = nlohmann::ordered_json::array();
+        for (int k = 0; k < g.arm_joints.size(); ++k) {
+          j["arm_joints"].push_back(Clean(g.arm_joints[k], 1e-12));
+        }
+      }
       o["grasps"].push_back(j);
     }
     root["objects"].push_back(o);

@@ -2,11 +2,13 @@
 // The grasps.json contract ("primgrasp-grasps-1", docs/file_formats.md): written by `plan`, read by
 // `evaluate`. Poses are the palm frame H in the scene frame; quaternions [x, y, z, w].
 
+#include <optional>
 #include <string>
 #include <vector>
 
 #include <nlohmann/json.hpp>
 
+#include "model/scene.h"
 #include "planning/planner.h"
 
 namespace app {
@@ -17,6 +19,7 @@ struct GraspsFileInfo {
   std::string frame;   ///< The frame every pose is in ("world", "sensor").
   unsigned seed = 0;
   bool reproducible = false;  ///< Write timings as 0 so that files are byte-identical.
+  std::optional<model::ArmMount> arm;  ///< The arm the hand was on, if any.
 };
 
 nlohmann::ordered_json PoseJson(const Eigen::Isometry3d& X);

@@ -5,6 +5,8 @@
 #include <map>
 #include <sstream>
 
+#include "arm/arm_model.h"
+#include "planning/arm_reach.h"
 #include "viz/camera.h"
 #include "viz/canvas.h"
 #include "viz/image.h"
@@ -15,11 +17,13 @@ namespace {
 constexpr int kWidth = 800, kHeight = 600;
 
 viz::Color RuleColor(const std::string& rule) {
-  static const std::map<std::string, viz::Color> colors = {
-      {"box", {214, 96, 77}},          {"sphere", {90, 160, 70}},
-      {"cylinder_side", {52, 101, 164}}, {"cylinder_end", {150, 90, 180}},
-      {"cone_side", {32, 150, 160}},   {"cone_end", {200, 140, 20}},
-      {"cone_rim", {180, 60, 140}}};
+  static const std::map<std::string, viz::Color> colors = {{"box", {214, 96, 77}},
+                                                           {"sphere", {90, 160, 70}},
+                                                           {"cylinder_side", {52, 101, 164}},
+                                                           {"cylinder_end", {150, 90, 180}},
+                                                           {"cone_side", {32, 150, 160}},
+                                                           {"cone_end", {200, 140, 20}},
+                                                           {"cone_rim", {180, 60, 140}}};
   const auto it = colors.find(rule);
   return it == colors.end() ? viz::Color{90, 90, 90} : it->second;
 }
@@ -28,7 +32,8 @@ viz::Color RuleColor(const std::string& rule) {
 Eigen::Vector3d ObliqueView() { return Eigen::Vector3d(-0.55, -0.75, -0.45).normalized(); }
 
 Eigen::Vector3d UpFor(const Eigen::Vector3d& view) {
-  return std::abs(view.normalized().z()) > 0.95 ? Eigen::Vector3d::UnitX() : Eigen::Vector3d::UnitZ();
+  return std::abs(view.normalized().z()) > 0.95 ? Eigen::Vector3d::UnitX()
+                                                : Eigen::Vector3d::UnitZ();
 }
 
 std::string Fixed(double v, int digits) {
@@ -80,6 +85,14 @@ viz::Image GraspPanel(const planning::GraspScene& scene, const planning::GraspRe
   canvas.DrawMesh(scene.object_W, viz::Color{120, 170, 215});
   for (const auto& o : scene.obstacles_W) canvas.DrawMesh(o, viz::Color{170, 160, 150});
   canvas.DrawMesh(hand_W);
+  // The arm holding the hand, when the grasp was planned with one.
+  if (const auto* arm = dynamic_cast<const planning::ArmReachChecker*>(scene.arm.get())) {
+    if (g.arm_joints.size() == 6) {
+      canvas.DrawMesh(arm::PosedArmMesh(arm->reach().arm(), arm::JointVector(g.arm_joints))
+                          .Transformed(arm->reach().X_WB()),
+                      viz::Color{235, 140, 40});
+    }
+  }
   for (const auto& c : g.contacts) canvas.DrawBall(c.contact.p_W, 0.004, viz::Color{220, 30, 30});
   canvas.DrawText("#" + std::to_string(rank) + "  eps " + Fixed(g.quality.epsilon, 3) + "  " +
                       g.candidate.rule + (g.quality.force_closure ? "" : "  (no F-C)"),

@@ -13,8 +13,10 @@
 
 #include "app/grasps_json.h"
 #include "app/pictures.h"
+#include "arm/arm_model.h"
 #include "hand/hand_model.h"
 #include "model/atomic_file.h"
+#include "planning/arm_reach.h"
 
 namespace app {
 namespace {
@@ -27,8 +29,8 @@ class Progress {
     if (!tty_) return;
     std::lock_guard<std::mutex> lock(mutex_);
     const int width = 30, filled = total > 0 ? width * done / total : width;
-    std::cerr << "\r" << label_ << " [" << std::string(filled, '#') << std::string(width - filled, ' ')
-              << "] " << done << "/" << total << std::flush;
+    std::cerr << "\r" << label_ << " [" << std::string(filled, '#')
+              << std::string(width - filled, ' ') << "] " << done << "/" << total << std::flush;
     if (done == total) std::cerr << "\r" << std::string(label_.size() + width + 16, ' ') << "\r";
   }
 
@@ -41,9 +43,12 @@ class Progress {
 std::string Seconds(double s) {
   std::ostringstream os;
   os << std::fixed;
-  if (s >= 10) os << std::setprecision(1) << s << " s";
-  else if (s >= 0.1) os << std::setprecision(2) << s << " s";
-  else os << std::setprecision(1) << s * 1e3 << " ms";
+  if (s >= 10)
+    os << std::setprecision(1) << s << " s";
+  else if (s >= 0.1)
+    os << std::setprecision(2) << s << " s";
+  else
+    os << std::setprecision(1) << s * 1e3 << " ms";
   return os.str();
 }
 
@@ -71,6 +76,27 @@ planning::GraspScene MakeGraspScene(const model::Scene& scene, const model::Scen
     if (o.name != target.name) gs.obstacles_W.push_back(ObjectMesh(o));
   }
   for (const auto& o : scene.obstacles) gs.obstacles_W.push_back(ObjectMesh(o));
+  if (scene.arm) {
+    arm::ArmModel puma = [&] {
+      try {
+        return arm::ArmModel::Load(arm::BundledArmDir(scene.arm->model));
+      } catch (const std::exception& e) {
+        throw std::runtime_error(scene.source_path + ": arm.model: " + e.what());
+      }
+    }();
+    // The arm's links must miss every object (the target too) and obstacle: their primitives
+    // as solids, and the meshes of entries that have no primitives.
+    std::vector<model::Primitive> solids;
+    std::vector<model::TriangleMesh> meshes;
+    for (const auto* list : {&scene.objects, &scene.obstacles}) {
+      for (const auto& e : *list) {
+        solids.insert(solids.end(), e.primitives.begin(), e.primitives.end());
+        if (e.primitives.empty()) meshes.push_back(ObjectMesh(e));
+      }
+    }
+    gs.arm = std::make_shared<planning::ArmReachChecker>(std::make_shared<planning::ArmReach>(
+        std::move(puma), scene.arm->X_WB, scene.arm->X_FH, meshes, solids));
+  }
   return gs;
 }
 
@@ -94,7 +120,8 @@ void AddPlanSettings(CLI::App* sub, PlanSettings* s) {
   sub->add_option("--threads", s->threads, "Worker threads (default: all cores)")
       ->check(CLI::NonNegativeNumber);
   sub->add_option("--seed", s->seed, "Random seed (recorded in grasps.json)");
-  sub->add_option("--top", s->top, "Best grasps listed and drawn per object")->check(CLI::PositiveNumber);
+  sub->add_option("--top", s->top, "Best grasps listed and drawn per object")
+      ->check(CLI::PositiveNumber);
   sub->add_option("--out", s->out_dir, "Output folder (created if missing)")->required();
   sub->add_flag("--reproducible", s->reproducible,
                 "Write timings as 0 so that grasps.json is byte-identical across runs");
@@ -127,8 +154,8 @@ std::vector<int> SelectTargets(const model::Scene& scene, const std::string& sou
   if (targets.empty()) {
     std::string known;
     for (const auto& o : scene.objects) known += (known.empty() ? "" : ", ") + o.name;
-    throw std::invalid_argument(source + ": no object named '" + object + "' (objects: " +
-                                (known.empty() ? "none" : known) + ")");
+    throw std::invalid_argument(source + ": no object named '" + object +
+                                "' (objects: " + (known.empty() ? "none" : known) + ")");
   }
   return targets;
 }
@@ -144,16 +171,19 @@ void PrintPlans(const std::vector<planning::ObjectPlan>& plans, int top) {
   // The paper's Table I.
   std::cout << std::left << std::setw(14) << "object" << std::right << std::setw(8) << "tested"
             << std::setw(11) << "F-C found" << std::setw(11) << "time" << std::setw(14)
-            << "time / F-C" << "\n";
+            << "time / F-C"
+            << "\n";
   for (const auto& p : plans) {
     std::cout << std::left << std::setw(14) << p.object << std::right << std::setw(8)
               << p.stats.tested << std::setw(11) << p.stats.force_closure << std::setw(11)
               << Seconds(p.stats.seconds) << std::setw(14)
-              << (p.stats.force_closure > 0 ? Seconds(p.stats.seconds / p.stats.force_closure) : "-")
+              << (p.stats.force_closure > 0 ? Seconds(p.stats.seconds / p.stats.force_closure)
+                                            : "-")
               << "\n";
   }
   for (const auto& p : plans) {
-    std::cout << "\n" << p.object << ": best " << std::min<int>(top, p.ranked.size()) << " of "
+    std::cout << "\n"
+              << p.object << ": best " << std::min<int>(top, p.ranked.size()) << " of "
               << p.ranked.size() << " evaluated grasps\n";
     for (int i = 0; i < std::min<int>(top, p.ranked.size()); ++i) {
       const auto& g = p.ranked[i];
@@ -175,6 +205,7 @@ std::string WriteGraspsFile(const model::Scene& scene, const std::string& source
   info.frame = scene.frame;
   info.seed = s.seed;
   info.reproducible = s.reproducible;
+  info.arm = scene.arm;
   const std::string json_path = (std::filesystem::path(s.out_dir) / "grasps.json").string();
   const std::string text = GraspsJson(info, plans, hand).dump(1) + "\n";
   model::WriteFileAtomically(json_path, [&](std::ostream& out) { out << text; });

@@ -22,6 +22,7 @@
 #include "arm/arm_model.h"
 #include "model/mesh.h"
 #include "model/primitive.h"
+#include "planning/reach.h"
 
 namespace planning {
 
@@ -75,6 +76,23 @@ class ArmReach {
  private:
   struct Impl;
   std::unique_ptr<Impl> impl_;
+};
+
+/// An ArmReach as the grasp tester's ReachChecker (planning/reach.h): the joints of the nearest
+/// collision-free solution.
+class ArmReachChecker final : public ReachChecker {
+ public:
+  explicit ArmReachChecker(std::shared_ptr<const ArmReach> reach) : reach_(std::move(reach)) {}
+  std::optional<Eigen::VectorXd> Reach(const Eigen::Isometry3d& X_WH,
+                                       const Eigen::VectorXd* q_previous) const override {
+    const std::optional<ArmSolution> s = reach_->Reach(X_WH, q_previous);
+    if (!s) return std::nullopt;
+    return Eigen::VectorXd(s->q);
+  }
+  const ArmReach& reach() const { return *reach_; }
+
+ private:
+  std::shared_ptr<const ArmReach> reach_;
 };
 
 }  // namespace planning

@@ -3,3 +3,6 @@ primgrasp_test(plan_cli_test SOURCES plan_cli_test.cc LIBS nlohmann_json::nlohma
 add_dependencies(plan_cli_test primgrasp)
 primgrasp_test(evaluate_cli_test SOURCES evaluate_cli_test.cc LIBS nlohmann_json::nlohmann_json)
 add_dependencies(evaluate_cli_test primgrasp)
+primgrasp_test(world_plan_test SOURCES world_plan_test.cc
+               LIBS nlohmann_json::nlohmann_json primgrasp_model primgrasp_arm)
+add_dependencies(world_plan_test primgrasp)

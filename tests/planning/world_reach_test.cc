@@ -1,13 +1,8 @@
 // The shipped workbench worlds (data/worlds/workbench_*.yaml): the arm's base stands clear of the
 // bench, and the Puma reaches each object's centre from above and from the side with the
 // Barrett palm 0.1 m away, its links clear of the bench, the two other obstacles and the object.
-//
-// model::LoadScene does not read the `arm:` block yet, so the test reads that block with
-// yaml-cpp and loads the rest of the file through a copy without it.
 
 #include <gtest/gtest.h>
-#include <unistd.h>
-#include <yaml-cpp/yaml.h>
 
 #include <cmath>
 #include <filesystem>
@@ -36,39 +31,14 @@ struct World {
   Eigen::Isometry3d X_WB, X_FH;
 };
 
-Eigen::Isometry3d ReadPose(const YAML::Node& node) {
-  const auto p = node["position"].as<std::vector<double>>();
-  const auto q = node["orientation"].as<std::vector<double>>();
-  return model::MakePose(Eigen::Vector3d(p.at(0), p.at(1), p.at(2)),
-                         {q.at(0), q.at(1), q.at(2), q.at(3)});
-}
-
 World LoadWorld(const std::string& name) {
   const fs::path path = fs::path(PRIMGRASP_DATA_DIR) / "worlds" / ("workbench_" + name + ".yaml");
-  YAML::Node doc = YAML::LoadFile(path.string());
   World w;
-  const YAML::Node arm = doc["arm"];
-  w.arm_model = arm["model"].as<std::string>();
-  w.X_WB = ReadPose(arm["base"]);
-  w.X_FH = ReadPose(arm["tool"]);
-  doc.remove("arm");
-  // Mesh paths are relative to the world's folder: make them absolute for the copy.
-  for (auto section : {"objects", "obstacles"}) {
-    for (YAML::Node entry : doc[section]) {
-      if (entry["mesh"]) {
-        entry["mesh"] =
-            (path.parent_path() / entry["mesh"].as<std::string>()).lexically_normal().string();
-      }
-    }
-  }
-  const fs::path copy = fs::temp_directory_path() /
-                        ("primgrasp_world_" + std::to_string(::getpid()) + "_" + name + ".yaml");
-  {
-    std::ofstream out(copy);
-    out << doc;
-  }
-  w.scene = model::LoadScene(copy.string());
-  fs::remove(copy);
+  w.scene = model::LoadScene(path.string());
+  if (!w.scene.arm) throw std::runtime_error(path.string() + ": no arm");
+  w.arm_model = w.scene.arm->model;
+  w.X_WB = w.scene.arm->X_WB;
+  w.X_FH = w.scene.arm->X_FH;
   return w;
 }
 
