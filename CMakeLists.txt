@@ -41,6 +41,7 @@ set(PRIMGRASP_SOURCE_ROOT ${CMAKE_CURRENT_SOURCE_DIR})
 add_compile_definitions(PRIMGRASP_VERSION="${PROJECT_VERSION}")
 
 add_subdirectory(model)
+add_subdirectory(sim)
 add_subdirectory(hand)
 add_subdirectory(planning)
 add_subdirectory(perception)
