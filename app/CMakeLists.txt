@@ -6,10 +6,11 @@ add_library(primgrasp_app_commands STATIC
   plan_common.cc
   grasps_json.cc
   pictures.cc
+  cmd_generate.cc
 )
 target_include_directories(primgrasp_app_commands PUBLIC ${PRIMGRASP_SOURCE_ROOT})
 target_link_libraries(primgrasp_app_commands PUBLIC CLI11::CLI11 primgrasp_model primgrasp_hand
-                      primgrasp_quality primgrasp_planning primgrasp_viz
+                      primgrasp_quality primgrasp_planning primgrasp_viz primgrasp_sim
                       nlohmann_json::nlohmann_json)
 
 add_executable(primgrasp main.cc)

@@ -14,5 +14,6 @@ using Runner = std::function<int()>;
 void AddHandCommand(CLI::App& app, Runner* runner);
 void AddQualityCommand(CLI::App& app, Runner* runner);
 void AddPlanCommand(CLI::App& app, Runner* runner);
+void AddGenerateCommand(CLI::App& app, Runner* runner);
 
 }  // namespace app

@@ -15,6 +15,7 @@ int main(int argc, char** argv) {
   app::AddHandCommand(app, &runner);
   app::AddQualityCommand(app, &runner);
   app::AddPlanCommand(app, &runner);
+  app::AddGenerateCommand(app, &runner);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
