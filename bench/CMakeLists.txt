@@ -19,3 +19,7 @@ add_executable(perception_bench perception_bench.cc)
 target_link_libraries(perception_bench PRIVATE primgrasp_perception benchmark::benchmark)
 get_filename_component(_perception_shared ${PRIMGRASP_SOURCE_ROOT}/../shared ABSOLUTE)
 target_compile_definitions(perception_bench PRIVATE PRIMGRASP_BENCH_SHARED_DIR="${_perception_shared}")
+
+# The synthetic scene generator: ray casting a 640x480 frame of four objects, drawing scenes.
+add_executable(sim_bench sim_bench.cc)
+target_link_libraries(sim_bench PRIVATE primgrasp_sim benchmark::benchmark)
