@@ -1,6 +1,6 @@
 # The synthetic scene generator; the PCD it writes is read back through perception::LoadCloud.
 primgrasp_test(sim_test SOURCES ray_cast_test.cc render_depth_test.cc scene_generator_test.cc
-               pcd_writer_test.cc
+               pcd_writer_test.cc perception_on_sim_test.cc
                LIBS primgrasp_sim primgrasp_perception primgrasp_model)
 
 # `primgrasp generate` end to end (PRIMGRASP_BINARY).
