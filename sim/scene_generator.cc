@@ -309,11 +309,12 @@ bool TryScene(const GeneratorOptions& options, Random& random, GeneratedScene* o
             BoxObstacle("large_box", "wood", "box", size,
                         Pose(Eigen::Matrix3d::Identity(), Eigen::Vector3d(x, y, size.z() / 2))));
         clutter.push_back("large_box");
+        placed.push_back(f);  // the flat item keeps clear of it too
         break;
       }
     }
     // A thin flat item (2-4 mm: below a 5 mm height filter above the support plane) lying on the
-    // table among the objects, never under one.
+    // table among the objects, never under one nor in the large box.
     const Eigen::Vector3d sheet(random.Uniform(0.08, 0.2), random.Uniform(0.06, 0.15),
                                 random.Uniform(0.002, 0.004));
     for (int k = 0; k < 20; ++k) {

@@ -9,6 +9,7 @@
 /// z forward). The cloud and the truth are in C; X_TC says where the camera was.
 
 #include <Eigen/Geometry>
+#include <cmath>
 #include <cstdint>
 #include <string>
 #include <vector>
@@ -38,8 +39,8 @@ struct GeneratorOptions {
   double max_elevation = 70.0 * M_PI / 180.0;
   /// A large box at the table's back edge and a thin flat item on the table, both obstacles.
   bool clutter = true;
-  /// Smallest gap between the footprints (projections on the table) of any two objects or of an
-  /// object and a clutter item.
+  /// Smallest gap between the footprints (projections on the table) of any two of the objects and
+  /// clutter items.
   double min_gap = 0.02;
   /// Every object must have at least this many pixels in the noise-free image, after occlusion.
   int min_visible_pixels = 150;

@@ -55,7 +55,7 @@ TEST(GenerateSceneTest, ObjectsRestOnTheTable) {
 }
 
 // Projections on the table of the true surfaces (mesh vertices lie on them) keep min_gap apart,
-// between objects and between an object and a clutter item.
+// between any two of the objects and clutter items.
 TEST(GenerateSceneTest, FootprintsKeepTheGap) {
   const GeneratorOptions o = NoNoise();
   double closest = 1;
@@ -70,8 +70,7 @@ TEST(GenerateSceneTest, FootprintsKeepTheGap) {
         prints.push_back(xy);
       }
     }
-    const size_t n_objects = g.truth_C.objects.size();
-    for (size_t a = 0; a < n_objects; ++a) {
+    for (size_t a = 0; a < prints.size(); ++a) {
       for (size_t b = a + 1; b < prints.size(); ++b) {
         double d = 1e9;
         for (const auto& p : prints[a])
