@@ -15,5 +15,6 @@ void AddHandCommand(CLI::App& app, Runner* runner);
 void AddQualityCommand(CLI::App& app, Runner* runner);
 void AddPlanCommand(CLI::App& app, Runner* runner);
 void AddEvaluateCommand(CLI::App& app, Runner* runner);
+void AddGenerateCommand(CLI::App& app, Runner* runner);
 
 }  // namespace app

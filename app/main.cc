@@ -16,6 +16,7 @@ int main(int argc, char** argv) {
   app::AddQualityCommand(app, &runner);
   app::AddPlanCommand(app, &runner);
   app::AddEvaluateCommand(app, &runner);
+  app::AddGenerateCommand(app, &runner);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
