@@ -4,10 +4,14 @@
 #include <benchmark/benchmark.h>
 
 #include <filesystem>
+#include <random>
 #include <string>
+#include <vector>
 
 #include "perception/clean_cloud.h"
 #include "perception/load_cloud.h"
+#include "perception/object_mesh.h"
+#include "tests/perception/synthetic_view.h"
 
 namespace {
 
@@ -53,6 +57,40 @@ void BM_CleanMugSceneNormalK8(benchmark::State& state) {
   for (auto _ : state) benchmark::DoNotOptimize(perception::CleanCloud(cloud, o));
 }
 BENCHMARK(BM_CleanMugSceneNormalK8)->Unit(benchmark::kMillisecond);
+
+// BuildObjectMesh of a synthetic single view (0.8 m, 40° elevation, 3 mm spacing, 1.5 mm axial
+// noise) of a mug: a cylinder r = 40 mm, h = 100 mm with a box handle, on a table.
+void BM_ObjectMeshMug(benchmark::State& state) {
+  namespace t = perception::testing;
+  const double kPi = 3.14159265358979323846;
+  auto prim = [](model::Shape shape, const Eigen::Vector3d& p_W) {
+    model::Primitive p{"p", std::move(shape), Eigen::Isometry3d::Identity(), {}, {}};
+    p.X_WP.translation() = p_W;
+    return p;
+  };
+  const std::vector<model::Primitive> truth_W{
+      prim(model::Cylinder(0.04, 0.10), {0, 0, 0.05}),
+      prim(model::Box(0.03, 0.012, 0.07), {0.052, 0, 0.05})};
+  const Eigen::Isometry3d X_WC = t::LookAt({0.01, 0, 0.05}, 0.8, 40 * kPi / 180, 1.0);
+  const Eigen::Isometry3d X_CW = X_WC.inverse();
+  const std::vector<model::Primitive> truth_C = t::Transformed(truth_W, X_CW);
+  std::mt19937 rng(4);
+  const perception::PointCloud cloud =
+      t::SingleView(truth_C, X_CW * Eigen::Vector3d(0.01, 0, 0.05), 0.09, 0.003, 0.0015, &rng);
+  Eigen::Vector4d plane;
+  plane << X_CW.linear() * Eigen::Vector3d::UnitZ(), X_WC.translation().z();
+  perception::ObjectMeshOptions o;
+  o.cell_size = state.range(0) * 1e-3;
+  perception::ObjectMeshResult r;
+  for (auto _ : state) {
+    r = perception::BuildObjectMesh(cloud, truth_C, plane, o);
+    benchmark::DoNotOptimize(r);
+  }
+  state.counters["points"] = static_cast<double>(cloud.size());
+  state.counters["triangles"] = static_cast<double>(r.mesh_C.triangles.size());
+  state.counters["closed"] = r.reconstructed ? 1 : 0;
+}
+BENCHMARK(BM_ObjectMeshMug)->Arg(3)->Arg(4)->Arg(5)->Unit(benchmark::kMillisecond);
 
 }  // namespace
 

@@ -9,6 +9,7 @@ add_library(primgrasp_model
   scene.cc
   mesh_properties.cc
   object_meshes.cc
+  signed_distance.cc
 )
 target_include_directories(primgrasp_model PUBLIC ${PRIMGRASP_SOURCE_ROOT})
 target_link_libraries(primgrasp_model PUBLIC Eigen3::Eigen PRIVATE yaml-cpp)

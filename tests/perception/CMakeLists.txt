@@ -4,3 +4,6 @@ primgrasp_test(perception_test SOURCES load_cloud_test.cc clean_cloud_test.cc
                support_plane_test.cc clusters_test.cc
                LIBS primgrasp_perception ${PCL_LIBRARIES})
 target_include_directories(perception_test SYSTEM PRIVATE ${PCL_INCLUDE_DIRS})
+
+# Stages 6 and 7: the object mesh and the obstacle map, on synthetic single-view clouds.
+primgrasp_test(object_mesh_test SOURCES object_mesh_test.cc LIBS primgrasp_perception)

@@ -1,0 +1,180 @@
+#include "perception/object_mesh.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <random>
+#include <string>
+#include <vector>
+
+#include "model/mesh_properties.h"
+#include "tests/common/test_util.h"
+#include "tests/perception/synthetic_view.h"
+
+namespace perception {
+namespace {
+
+constexpr double kPi = 3.14159265358979323846;
+constexpr double kMedianTol = 3e-3;  // vertices to the true surface: 1.5 mm noise, 3 mm cells
+constexpr double kP90Tol = 6e-3;
+constexpr double kVolumeTol = 0.15;  // relative; the hidden half is inferred
+
+// One object on a table (W: z up, table z = 0) seen from 0.8 m at 40° elevation.
+struct Scenario {
+  std::vector<model::Primitive> truth_C;
+  PointCloud cloud_C;
+  Eigen::Vector4d plane_C;
+  std::vector<Eigen::Vector3d> hidden_C;  // true surface points the camera does not see
+};
+
+model::Primitive Prim(const std::string& name, model::Shape shape, const Eigen::Vector3d& p_W,
+                      double yaw = 0.0) {
+  model::Primitive p{name, std::move(shape), Eigen::Isometry3d::Identity(), {}, {}};
+  p.X_WP.translation() = p_W;
+  p.X_WP.linear() = Eigen::AngleAxisd(yaw, Eigen::Vector3d::UnitZ()).toRotationMatrix();
+  return p;
+}
+
+Scenario MakeScenario(const std::vector<model::Primitive>& truth_W, const Eigen::Vector3d& target_W,
+                      double radius, double azimuth, unsigned seed) {
+  std::mt19937 rng(seed);
+  Scenario s;
+  const Eigen::Isometry3d X_WC = testing::LookAt(target_W, 0.8, 40 * kPi / 180, azimuth);
+  const Eigen::Isometry3d X_CW = X_WC.inverse();
+  s.truth_C = testing::Transformed(truth_W, X_CW);
+  s.cloud_C = testing::SingleView(s.truth_C, X_CW * target_W, radius, 0.003, 0.0015, &rng);
+  s.plane_C.head<3>() = X_CW.linear() * Eigen::Vector3d::UnitZ();
+  s.plane_C[3] = X_WC.translation().z();
+  // The far side from behind-above and from below (no table in the way), without noise; keep the
+  // points whose surface faces away from the camera.
+  for (double elevation : {40.0, -40.0}) {
+    const Eigen::Isometry3d X_WB =
+        testing::LookAt(target_W, 0.8, elevation * kPi / 180, azimuth + kPi);
+    const Eigen::Isometry3d X_CB = X_CW * X_WB;
+    const PointCloud back =
+        testing::SingleView(testing::Transformed(truth_W, X_WB.inverse()),
+                            X_WB.inverse() * target_W, radius, 0.006, 0.0, &rng);
+    for (size_t i = 0; i < back.size(); ++i) {
+      const Eigen::Vector3d p_C = X_CB * back.points[i].cast<double>();
+      const Eigen::Vector3d n_C = X_CB.linear() * back.normals[i].cast<double>();
+      if (n_C.dot(-p_C) < 0) s.hidden_C.push_back(p_C);
+    }
+  }
+  return s;
+}
+
+// Checks the mesh's topology, accuracy, coverage of the hidden side and volume.
+void ExpectGoodMesh(const Scenario& s, const ObjectMeshResult& r) {
+  ASSERT_TRUE(r.reconstructed) << r.message;
+  const model::MeshTopology topo = model::AnalyzeTopology(r.mesh_C);
+  EXPECT_TRUE(topo.closed()) << topo.ToString();
+  EXPECT_GT(model::SignedVolume(r.mesh_C), 0.0);
+
+  std::vector<double> dv;
+  for (const auto& v : r.mesh_C.vertices) dv.push_back(testing::DistanceToUnion(s.truth_C, v));
+  EXPECT_LT(testing::Quantile(dv, 0.5), kMedianTol);
+  EXPECT_LT(testing::Quantile(dv, 0.9), kP90Tol);
+
+  ASSERT_GT(s.hidden_C.size(), 50u);
+  std::vector<double> dh;
+  for (size_t i = 0; i < s.hidden_C.size(); i += 3) {
+    dh.push_back(testing::DistanceToMesh(r.mesh_C, s.hidden_C[i]));
+  }
+  EXPECT_LT(testing::Quantile(dh, 0.5), kMedianTol);
+  EXPECT_LT(testing::Quantile(dh, 0.9), kP90Tol);
+
+  const double truth = testing::UnionVolume(s.truth_C, 0.001);
+  EXPECT_NEAR(r.volume / truth, 1.0, kVolumeTol) << "mesh " << r.volume << " true " << truth;
+  std::printf(
+      "  %s\n  vertices to truth median %.2f mm, p90 %.2f mm; hidden to mesh median %.2f mm, "
+      "p90 %.2f mm; volume %.1f%% of true\n",
+      r.message.c_str(), testing::Quantile(dv, 0.5) * 1e3, testing::Quantile(dv, 0.9) * 1e3,
+      testing::Quantile(dh, 0.5) * 1e3, testing::Quantile(dh, 0.9) * 1e3, 100.0 * r.volume / truth);
+}
+
+TEST(BuildObjectMeshTest, UprightCylinderIsClosedAccurateAndCompleted) {
+  const std::vector<model::Primitive> truth{
+      Prim("body", model::Cylinder(0.04, 0.12), {0, 0, 0.06})};
+  const Scenario s = MakeScenario(truth, {0, 0, 0.06}, 0.08, 0.3, 1);
+  ExpectGoodMesh(s, BuildObjectMesh(s.cloud_C, s.truth_C, s.plane_C));
+}
+
+TEST(BuildObjectMeshTest, SphereIsClosedAccurateAndCompleted) {
+  const std::vector<model::Primitive> truth{Prim("ball", model::Sphere(0.05), {0, 0, 0.05})};
+  const Scenario s = MakeScenario(truth, {0, 0, 0.05}, 0.06, 1.0, 2);
+  ExpectGoodMesh(s, BuildObjectMesh(s.cloud_C, s.truth_C, s.plane_C));
+}
+
+TEST(BuildObjectMeshTest, BoxIsClosedAccurateAndCompleted) {
+  const std::vector<model::Primitive> truth{
+      Prim("box", model::Box(0.08, 0.06, 0.10), {0, 0, 0.05}, 0.5)};
+  const Scenario s = MakeScenario(truth, {0, 0, 0.05}, 0.08, 0.2, 3);
+  ExpectGoodMesh(s, BuildObjectMesh(s.cloud_C, s.truth_C, s.plane_C));
+}
+
+TEST(BuildObjectMeshTest, MugWithHandleIsOneClosedAccurateMesh) {
+  const std::vector<model::Primitive> truth{
+      Prim("body", model::Cylinder(0.04, 0.10), {0, 0, 0.05}),
+      Prim("handle", model::Box(0.03, 0.012, 0.07), {0.052, 0, 0.05})};
+  const Scenario s = MakeScenario(truth, {0.01, 0, 0.05}, 0.09, 1.0, 4);
+  ExpectGoodMesh(s, BuildObjectMesh(s.cloud_C, s.truth_C, s.plane_C));
+}
+
+TEST(BuildObjectMeshTest, SameInputGivesTheSameMesh) {
+  const std::vector<model::Primitive> truth{Prim("ball", model::Sphere(0.04), {0, 0, 0.04})};
+  const Scenario s = MakeScenario(truth, {0, 0, 0.04}, 0.05, 0.0, 5);
+  const ObjectMeshResult a = BuildObjectMesh(s.cloud_C, s.truth_C, s.plane_C);
+  const ObjectMeshResult b = BuildObjectMesh(s.cloud_C, s.truth_C, s.plane_C);
+  ASSERT_EQ(a.mesh_C.vertices.size(), b.mesh_C.vertices.size());
+  ASSERT_EQ(a.mesh_C.triangles, b.mesh_C.triangles);
+  for (size_t i = 0; i < a.mesh_C.vertices.size(); ++i) {
+    ASSERT_EQ(a.mesh_C.vertices[i], b.mesh_C.vertices[i]) << i;
+  }
+}
+
+TEST(BuildObjectMeshTest, WithoutSupportTheBottomComesFromThePrimitive) {
+  // A cylinder seen from above and no plane: its own bottom disc closes it.
+  const std::vector<model::Primitive> truth{
+      Prim("body", model::Cylinder(0.03, 0.08), {0, 0, 0.04})};
+  const Scenario s = MakeScenario(truth, {0, 0, 0.04}, 0.06, 0.7, 6);
+  const ObjectMeshResult r = BuildObjectMesh(s.cloud_C, s.truth_C, std::nullopt);
+  ExpectGoodMesh(s, r);
+}
+
+TEST(BuildObjectMeshTest, TooFewPointsFallsBackToThePrimitives) {
+  const std::vector<model::Primitive> truth{
+      Prim("body", model::Cylinder(0.03, 0.08), {0, 0, 0.04})};
+  const Scenario s = MakeScenario(truth, {0, 0, 0.04}, 0.06, 0.7, 7);
+  PointCloud few;
+  few.points.assign(s.cloud_C.points.begin(), s.cloud_C.points.begin() + 10);
+  few.normals.assign(s.cloud_C.normals.begin(), s.cloud_C.normals.begin() + 10);
+  const ObjectMeshResult r = BuildObjectMesh(few, s.truth_C, s.plane_C);
+  EXPECT_FALSE(r.reconstructed);
+  EXPECT_TRUE(model::AnalyzeTopology(r.mesh_C).closed());
+  EXPECT_NEAR(r.volume, kPi * 0.03 * 0.03 * 0.08, 0.01 * kPi * 0.03 * 0.03 * 0.08);  // 48 facets
+  EXPECT_NE(r.message.find("fell back"), std::string::npos) << r.message;
+
+  const ObjectMeshResult none = BuildObjectMesh(PointCloud{}, {}, std::nullopt);
+  EXPECT_FALSE(none.reconstructed);
+  EXPECT_TRUE(none.mesh_C.empty());
+}
+
+TEST(BuildObjectMeshTest, BadInputThrowsNamingTheField) {
+  PointCloud c;
+  c.points.emplace_back(0.f, 0.f, 1.f);
+  EXPECT_THROW_MESSAGE(BuildObjectMesh(c, {}, std::nullopt), "one normal per point");
+  c.normals.emplace_back(0.f, 0.f, -1.f);
+  EXPECT_THROW_MESSAGE(BuildObjectMesh(c, {}, Eigen::Vector4d(0, 2, 0, 1)), "unit normal");
+  ObjectMeshOptions o;
+  o.cell_size = -1;
+  EXPECT_THROW_MESSAGE(BuildObjectMesh(c, {}, std::nullopt, o), "cell_size.*-1");
+  o = {};
+  o.blend_radius = -1;
+  std::string error;
+  EXPECT_FALSE(o.IsValid(&error));
+  EXPECT_NE(error.find("blend_radius"), std::string::npos) << error;
+  EXPECT_TRUE(ObjectMeshOptions{}.IsValid(nullptr));
+}
+
+}  // namespace
+}  // namespace perception
