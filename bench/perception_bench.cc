@@ -3,14 +3,19 @@
 
 #include <benchmark/benchmark.h>
 
+#include <array>
 #include <filesystem>
 #include <random>
+#include <set>
 #include <string>
 #include <vector>
 
 #include "perception/clean_cloud.h"
+#include "perception/clusters.h"
 #include "perception/load_cloud.h"
 #include "perception/object_mesh.h"
+#include "perception/obstacle_map.h"
+#include "perception/support_plane.h"
 #include "tests/perception/synthetic_view.h"
 
 namespace {
@@ -91,6 +96,43 @@ void BM_ObjectMeshMug(benchmark::State& state) {
   state.counters["closed"] = r.reconstructed ? 1 : 0;
 }
 BENCHMARK(BM_ObjectMeshMug)->Arg(3)->Arg(4)->Arg(5)->Unit(benchmark::kMillisecond);
+
+// BuildObstacleMap of the cleaned PCL mug scene: the mug (the largest cluster) is the target, the
+// table's inliers the support, the rest obstacles.
+void BM_ObstacleMapMugScene(benchmark::State& state) {
+  if (!std::filesystem::exists(kMug)) {
+    state.SkipWithError(("missing " + kMug).c_str());
+    return;
+  }
+  const perception::PointCloud cloud =
+      perception::CleanCloud(perception::LoadCloud(kMug).cloud).cloud;
+  const perception::SupportResult support = perception::FindSupport(cloud);
+  const perception::ClusterResult clusters = perception::ClusterObjects(support.above);
+  std::vector<perception::PointLabel> labels(cloud.size(), perception::PointLabel::kObstacle);
+  for (int i : support.inliers) labels[i] = perception::PointLabel::kSupport;
+  if (!clusters.objects.empty()) {
+    // Clusters copy their points: find them again by exact coordinates.
+    std::set<std::array<float, 3>> target;
+    for (const auto& p : clusters.objects[0].points) target.insert({p.x(), p.y(), p.z()});
+    for (size_t i = 0; i < cloud.size(); ++i) {
+      const auto& p = cloud.points[i];
+      if (target.count({p.x(), p.y(), p.z()})) labels[i] = perception::PointLabel::kTarget;
+    }
+  }
+  perception::ObstacleMapOptions o;
+  o.unknown_occupied = state.range(0) != 0;
+  perception::ObstacleMapResult r;
+  for (auto _ : state) {
+    r = perception::BuildObstacleMap(cloud, labels, o);
+    benchmark::DoNotOptimize(r);
+  }
+  state.counters["points"] = static_cast<double>(cloud.size());
+  state.counters["leaves"] = static_cast<double>(r.map.num_leaves());
+  state.counters["occupied"] = r.occupied_voxels;
+  state.counters["shadow"] = r.shadow_voxels;
+  state.counters["target"] = r.target_points;
+}
+BENCHMARK(BM_ObstacleMapMugScene)->Arg(1)->Arg(0)->Unit(benchmark::kMillisecond);
 
 }  // namespace
 

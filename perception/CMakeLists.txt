@@ -8,8 +8,11 @@ add_library(primgrasp_perception
   support_plane.cc
   clusters.cc
   object_mesh.cc
+  obstacle_map.cc
 )
 target_include_directories(primgrasp_perception PUBLIC ${PRIMGRASP_SOURCE_ROOT})
-target_link_libraries(primgrasp_perception PUBLIC primgrasp_model Eigen3::Eigen PRIVATE ${PCL_LIBRARIES})
-target_include_directories(primgrasp_perception SYSTEM PRIVATE ${PCL_INCLUDE_DIRS})
+find_package(octomap REQUIRED)
+target_link_libraries(primgrasp_perception PUBLIC primgrasp_model Eigen3::Eigen PRIVATE ${PCL_LIBRARIES}
+                      ${OCTOMAP_LIBRARIES})
+target_include_directories(primgrasp_perception SYSTEM PRIVATE ${PCL_INCLUDE_DIRS} ${OCTOMAP_INCLUDE_DIRS})
 target_compile_definitions(primgrasp_perception PRIVATE ${PCL_DEFINITIONS})

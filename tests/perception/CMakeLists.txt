@@ -7,3 +7,7 @@ target_include_directories(perception_test SYSTEM PRIVATE ${PCL_INCLUDE_DIRS})
 
 # Stages 6 and 7: the object mesh and the obstacle map, on synthetic single-view clouds.
 primgrasp_test(object_mesh_test SOURCES object_mesh_test.cc LIBS primgrasp_perception)
+find_package(octomap REQUIRED)
+primgrasp_test(obstacle_map_test SOURCES obstacle_map_test.cc
+               LIBS primgrasp_perception ${OCTOMAP_LIBRARIES})
+target_include_directories(obstacle_map_test SYSTEM PRIVATE ${OCTOMAP_INCLUDE_DIRS})

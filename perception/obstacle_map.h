@@ -1,0 +1,116 @@
+#pragma once
+/// @file
+/// Stage 7 of perception: an OctoMap occupancy octree of everything that is not the target object,
+/// built from rays cast from the sensor, and the voxels the planner must keep the hand out of.
+/// No OctoMap type appears here: the octree stays behind ObstacleMap, and the planner gets
+/// model::OccupiedVoxels (docs/perception.md, "Obstacles").
+
+#include <Eigen/Geometry>
+#include <cstdint>
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "model/voxels.h"
+#include "perception/point_cloud.h"
+
+namespace perception {
+
+/// What a scene point is, for the obstacle map.
+enum class PointLabel : std::uint8_t {
+  kObstacle = 0,  ///< Anything not grasped: clutter, other objects, walls.
+  kTarget = 1,    ///< The object to grasp: its rays clear space, its points are not obstacles.
+  kSupport = 2,  ///< The support plane: an obstacle, but its shadow is not (it is under the table).
+};
+
+/// Settings of BuildObstacleMap. Lengths in metres, in the sensor frame C.
+struct ObstacleMapOptions {
+  /// Edge of the octree's finest voxels.
+  double resolution = 0.005;
+  /// Points farther than this from the sensor are not obstacles; their rays clear space up to
+  /// this range.
+  double max_range = 2.0;
+  /// Add the shadow voxels (unknown space behind obstacle points) to the exported voxels.
+  bool unknown_occupied = true;
+  /// How far behind an obstacle point its shadow reaches (along the ray).
+  double shadow_depth = 0.15;
+  /// When set, only voxels whose centre is in this box are exported, and shadows end at its edge
+  /// (typically a box around the target, a little larger than the hand's reach). The octree
+  /// itself always holds the whole scene.
+  std::optional<Eigen::AlignedBox3d> roi_C;
+
+  /// False (with the field and the bad value in `error`, if not null) unless resolution, max_range
+  /// are finite and > 0, shadow_depth finite and >= 0, and the ROI (if set) finite and not empty.
+  bool IsValid(std::string* error) const;
+};
+
+/// What the octree knows of a point.
+enum class Occupancy { kUnknown, kFree, kOccupied };
+
+/// The observed octree (an octomap::OcTree, binary: every node free or occupied). Movable.
+class ObstacleMap {
+ public:
+  /// An empty map (every point unknown) of the given resolution.
+  explicit ObstacleMap(double resolution = 0.005);
+  ~ObstacleMap();
+  ObstacleMap(ObstacleMap&&) noexcept;
+  ObstacleMap& operator=(ObstacleMap&&) noexcept;
+
+  double resolution() const;
+  /// The state of the leaf holding p_C (unknown outside the octree's range).
+  Occupancy At(const Eigen::Vector3d& p_C) const;
+  /// Leaves of the (pruned) tree, free and occupied.
+  size_t num_leaves() const;
+  /// The occupied leaves, split into cubes of the finest resolution, in C.
+  model::OccupiedVoxels OccupiedLeaves() const;
+  /// Writes the tree as an OctoMap binary file (.bt, which octovis shows), atomically: on failure
+  /// nothing is left at `path` (nor a temporary file) and std::runtime_error names the file.
+  void WriteBt(const std::string& path) const;
+
+  struct Impl;
+
+ private:
+  std::unique_ptr<Impl> impl_;
+  friend struct ObstacleMapBuilder;
+};
+
+/// The map and the voxels to avoid.
+struct ObstacleMapResult {
+  ObstacleMap map;
+  /// The occupied voxels at the finest resolution (the map's occupied leaves), plus, when
+  /// unknown_occupied, the shadow voxels; only those in the ROI when one is set. Sorted by
+  /// (x, y, z) of the centre.
+  model::OccupiedVoxels voxels_C;
+  int rays = 0;             ///< Rays cast (one per point; truncated beyond max_range).
+  int target_points = 0;    ///< Points labelled kTarget.
+  int support_points = 0;   ///< Points labelled kSupport.
+  int beyond_range = 0;     ///< Points beyond max_range (rays truncated, no endpoint).
+  int occupied_voxels = 0;  ///< Of voxels_C, from the octree.
+  int shadow_voxels = 0;    ///< Of voxels_C, from the shadows.
+  /// One line for people: the counts above and the tree's size.
+  std::string message;
+};
+
+/// Builds the obstacle map of `scene_C` (points p_CQ in metres, the sensor at the origin of C;
+/// normals unused). `labels` is empty (every point an obstacle) or one per point.
+/// Every point in range casts a ray from the origin: the voxels it crosses are free; its end voxel
+/// is occupied unless the point is the target's: a voxel that holds any obstacle or support point
+/// is occupied, also when target points are in it (where the target stands on the table). Voxels
+/// holding only target points are left unknown (neither free nor occupied): the target's mesh
+/// stands for them. Where a ray's free voxels and another ray's end voxel meet, occupied wins (as
+/// in OctoMap). Shadows (when unknown_occupied): along each obstacle (not target, not support) ray
+/// beyond its end voxel, up to shadow_depth or the ROI's edge, the voxels the octree does not know;
+/// a shadow stops at an occupied voxel or one holding target points. The target's own shadow is not
+/// counted (fingers wrap behind the object; the mesh stands for it), nor the support's (it is
+/// under the table, which the fitted scene has as an obstacle box). Deterministic.
+/// Throws std::invalid_argument for invalid options or labels not empty and not one per point.
+ObstacleMapResult BuildObstacleMap(const PointCloud& scene_C, const std::vector<PointLabel>& labels,
+                                   const ObstacleMapOptions& options = {});
+
+/// The occupied voxels (finest resolution) of an OctoMap binary file such as
+/// ObstacleMap::WriteBt writes. Shadows are not in the file, so not in the result. Throws
+/// std::runtime_error naming the file when it is missing or not a binary octree.
+model::OccupiedVoxels LoadObstacleVoxels(const std::string& path);
+
+}  // namespace perception
