@@ -11,7 +11,8 @@ namespace model {
 
 /// Axis-aligned cubes of edge `resolution` (m) centred at `centers_W`, all in one frame W.
 /// The centres lie on the grid of the map that made them (an OctoMap's leaf centres), so
-/// re-inserting them into a map of the same resolution recovers the same cells.
+/// re-inserting them into a map of the same resolution recovers the same cells. No centre is
+/// repeated.
 struct OccupiedVoxels {
   double resolution = 0.005;
   std::vector<Eigen::Vector3d> centers_W;
