@@ -7,6 +7,7 @@ add_library(primgrasp_perception
   clean_cloud.cc
   support_plane.cc
   clusters.cc
+  fit_primitives.cc
 )
 target_include_directories(primgrasp_perception PUBLIC ${PRIMGRASP_SOURCE_ROOT})
 target_link_libraries(primgrasp_perception PUBLIC primgrasp_model Eigen3::Eigen PRIVATE ${PCL_LIBRARIES})

@@ -4,3 +4,7 @@ primgrasp_test(perception_test SOURCES load_cloud_test.cc clean_cloud_test.cc
                support_plane_test.cc clusters_test.cc
                LIBS primgrasp_perception ${PCL_LIBRARIES})
 target_include_directories(perception_test SYSTEM PRIVATE ${PCL_INCLUDE_DIRS})
+
+# Primitive fitting: synthetic single views (single_view.h) and the recorded clouds.
+primgrasp_test(fit_primitives_test SOURCES fit_primitives_test.cc LIBS primgrasp_perception)
+primgrasp_test(fit_recorded_test SOURCES fit_recorded_test.cc LIBS primgrasp_perception)

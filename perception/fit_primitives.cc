@@ -1,0 +1,1145 @@
+#include "perception/fit_primitives.h"
+
+#include <pcl/ModelCoefficients.h>
+#include <pcl/PointIndices.h>
+#include <pcl/point_types.h>
+#include <pcl/sample_consensus/method_types.h>
+#include <pcl/sample_consensus/model_types.h>
+#include <pcl/search/kdtree.h>
+#include <pcl/segmentation/extract_clusters.h>
+#include <pcl/segmentation/sac_segmentation.h>
+
+#include <Eigen/Cholesky>
+#include <Eigen/Eigenvalues>
+#include <Eigen/Geometry>
+#include <algorithm>
+#include <cmath>
+#include <complex>
+#include <limits>
+#include <random>
+#include <sstream>
+#include <stdexcept>
+#include <string>
+
+namespace perception {
+namespace internal {
+namespace {
+
+using Eigen::Matrix3d;
+using Eigen::Vector3d;
+using Eigen::VectorXd;
+
+constexpr double kInf = std::numeric_limits<double>::infinity();
+
+std::string Bad(const std::string& field, double value, const std::string& rule) {
+  return "FitOptions: " + field + " must be " + rule + "; got " + std::to_string(value);
+}
+
+enum class Type { kSphere = 0, kCylinder = 1, kCone = 2, kBox = 3 };
+const char* Name(Type t) {
+  static const char* names[] = {"sphere", "cylinder", "cone", "box"};
+  return names[static_cast<int>(t)];
+}
+// Surface parameters, for the model-selection penalty.
+int Dof(Type t) {
+  static const int dof[] = {4, 5, 6, 9};
+  return dof[static_cast<int>(t)];
+}
+
+// One primitive hypothesis in frame C. Infinite surfaces while fitting; finite after Extent().
+struct Model {
+  Type type = Type::kSphere;
+  Vector3d c = Vector3d::Zero();  // sphere centre, point on the cylinder axis, cone apex, box centre
+  Vector3d a = Vector3d::UnitZ();  // cylinder axis; cone axis from the apex toward the base
+  double r = 0;                    // sphere or cylinder radius
+  double theta = 0;                // cone half-angle
+  Matrix3d R = Matrix3d::Identity();  // box axes (columns)
+  Vector3d half = Vector3d::Zero();   // box half sizes
+  double t0 = 0, t1 = 0;  // cylinder: extent along a from c; cone: base distance from the apex
+};
+
+// The points being fitted, as doubles.
+struct Points {
+  std::vector<Vector3d> p, n;
+  size_t size() const { return p.size(); }
+};
+
+// Orthonormal x, y for a unit z, chosen deterministically.
+Matrix3d FrameFromZ(const Vector3d& z) {
+  int k = 0;
+  z.cwiseAbs().minCoeff(&k);
+  Vector3d e = Vector3d::Zero();
+  e[k] = 1;
+  const Vector3d x = (e - e.dot(z) * z).normalized();
+  Matrix3d R;
+  R.col(0) = x;
+  R.col(1) = z.cross(x);
+  R.col(2) = z;
+  return R;
+}
+
+// Signed distance of p to the surface (positive outside) and the outward normal there.
+// `finite` false: the infinite side surface (cylinder, cone) used while fitting.
+double Distance(const Model& m, bool finite, const Vector3d& p, Vector3d* nhat) {
+  switch (m.type) {
+    case Type::kSphere: {
+      const Vector3d v = p - m.c;
+      const double len = v.norm();
+      *nhat = len > 0 ? Vector3d(v / len) : Vector3d::UnitZ();
+      return len - m.r;
+    }
+    case Type::kCylinder: {
+      const Vector3d v = p - m.c;
+      const double t = v.dot(m.a);
+      const Vector3d w = v - t * m.a;
+      const double rho = w.norm();
+      const Vector3d u = rho > 0 ? Vector3d(w / rho) : FrameFromZ(m.a).col(0);
+      const double dx = rho - m.r;
+      if (!finite) {
+        *nhat = u;
+        return dx;
+      }
+      const double hm = 0.5 * (m.t0 + m.t1), hh = 0.5 * (m.t1 - m.t0);
+      const double s = t >= hm ? 1.0 : -1.0;
+      const double dy = std::abs(t - hm) - hh;
+      if (dx > 0 || dy > 0) {
+        const double ox = std::max(dx, 0.0), oy = std::max(dy, 0.0);
+        const double d = std::hypot(ox, oy);
+        *nhat = (ox * u + oy * s * m.a) / d;
+        return d;
+      }
+      if (dx > dy) {
+        *nhat = u;
+        return dx;
+      }
+      *nhat = s * m.a;
+      return dy;
+    }
+    case Type::kCone: {
+      const Vector3d v = p - m.c;
+      const double h = v.dot(m.a);
+      const Vector3d w = v - h * m.a;
+      const double rho = w.norm();
+      const Vector3d u = rho > 0 ? Vector3d(w / rho) : FrameFromZ(m.a).col(0);
+      const double ct = std::cos(m.theta), st = std::sin(m.theta);
+      const Vector3d side = ct * u - st * m.a;
+      if (!finite) {
+        if (h * ct + rho * st < 0) {  // nearest to the apex
+          const double len = v.norm();
+          *nhat = len > 0 ? Vector3d(v / len) : side;
+          return len;
+        }
+        *nhat = side;
+        return rho * ct - h * st;
+      }
+      const double R = m.t1 * std::tan(m.theta);
+      // 2-D (rho, h): lateral segment apex (0,0) to rim (R, t1); base segment (0,t1) to (R,t1).
+      const double len2 = R * R + m.t1 * m.t1;
+      const double s = std::clamp((rho * R + h * m.t1) / len2, 0.0, 1.0);
+      const double dl = std::hypot(rho - s * R, h - s * m.t1);
+      const double db = std::hypot(rho - std::clamp(rho, 0.0, R), h - m.t1);
+      const bool inside = h >= 0 && h <= m.t1 && rho * ct <= h * st;
+      if (dl <= db) {
+        *nhat = side;
+        return inside ? -dl : dl;
+      }
+      *nhat = m.a;
+      return inside ? -db : db;
+    }
+    case Type::kBox: {
+      const Vector3d q = m.R.transpose() * (p - m.c);
+      const Vector3d e = q.cwiseAbs() - m.half;
+      if ((e.array() > 0).any()) {
+        const Vector3d o = e.cwiseMax(0.0);
+        const double d = o.norm();
+        Vector3d nl;
+        for (int k = 0; k < 3; ++k) nl[k] = (q[k] >= 0 ? 1.0 : -1.0) * o[k] / d;
+        *nhat = m.R * nl;
+        return d;
+      }
+      int k = 0;
+      const double d = e.maxCoeff(&k);
+      *nhat = (q[k] >= 0 ? 1.0 : -1.0) * m.R.col(k);
+      return d;
+    }
+  }
+  return kInf;
+}
+
+// The sign (+1 or -1) of the majority of n_i · nhat_i among the points within `gate` of the
+// surface: +1 when the cloud's normals face outward (a view from outside), -1 for inward normals
+// (e.g. a full scan with the "sensor" at its centre).
+double NormalSign(const Model& m, bool finite, const Points& pts, const std::vector<int>& idx,
+                  double gate) {
+  double sum = 0;
+  Vector3d nm;
+  for (int i : idx) {
+    const double d = Distance(m, finite, pts.p[i], &nm);
+    if (std::abs(d) < gate) sum += pts.n[i].dot(nm);
+  }
+  return sum >= 0 ? 1.0 : -1.0;
+}
+
+std::vector<int> Iota(size_t n) {
+  std::vector<int> v(n);
+  for (size_t i = 0; i < n; ++i) v[i] = static_cast<int>(i);
+  return v;
+}
+
+// Points within `gate` of the surface whose normal agrees with it.
+std::vector<int> Select(const Model& m, bool finite, const Points& pts, const std::vector<int>& idx,
+                        double gate, double cos_max) {
+  const double sign = NormalSign(m, finite, pts, idx, gate);
+  std::vector<int> out;
+  Vector3d nm;
+  for (int i : idx) {
+    const double d = Distance(m, finite, pts.p[i], &nm);
+    if (std::abs(d) < gate && sign * pts.n[i].dot(nm) >= cos_max) out.push_back(i);
+  }
+  return out;
+}
+
+// ---- Least squares -------------------------------------------------------------------------
+
+// Parameters of the surface; with `finite`, also the cylinder's (t0, t1) and the cone's t1.
+VectorXd Pack(const Model& m, bool finite) {
+  VectorXd x;
+  switch (m.type) {
+    case Type::kSphere:
+      x.resize(4);
+      x << m.c, m.r;
+      break;
+    case Type::kCylinder:
+      x.resize(7);
+      x << m.c, m.a, m.r;
+      break;
+    case Type::kCone:
+      x.resize(7);
+      x << m.c, m.a, m.theta;
+      break;
+    case Type::kBox:
+      x.resize(9);
+      x << m.c, Vector3d::Zero(), m.half;  // rotation relative to m.R
+      break;
+  }
+  if (finite && m.type == Type::kCylinder) {
+    x.conservativeResize(9);
+    x.tail<2>() << m.t0, m.t1;
+  } else if (finite && m.type == Type::kCone) {
+    x.conservativeResize(8);
+    x[7] = m.t1;
+  }
+  return x;
+}
+
+Model Unpack(const VectorXd& x, const Model& base) {
+  Model m = base;
+  m.c = x.head<3>();
+  switch (m.type) {
+    case Type::kSphere:
+      m.r = x[3];
+      break;
+    case Type::kCylinder:
+      m.a = x.segment<3>(3).normalized();
+      m.r = x[6];
+      if (x.size() == 9) {
+        m.t0 = x[7];
+        m.t1 = x[8];
+      }
+      break;
+    case Type::kCone:
+      m.a = x.segment<3>(3).normalized();
+      m.theta = x[6];
+      if (x.size() == 8) m.t1 = x[7];
+      break;
+    case Type::kBox: {
+      const Vector3d w = x.segment<3>(3);
+      const double angle = w.norm();
+      if (angle > 0) m.R = base.R * Eigen::AngleAxisd(angle, w / angle).toRotationMatrix();
+      m.half = x.segment<3>(6);
+      break;
+    }
+  }
+  return m;
+}
+
+// Distances of the points idx, each times its weight's square root.
+void Residuals(const Model& m, bool finite, const Points& pts, const std::vector<int>& idx,
+               const VectorXd& sqrt_w, VectorXd* r) {
+  r->resize(static_cast<Eigen::Index>(idx.size()));
+  Vector3d nm;
+  for (size_t k = 0; k < idx.size(); ++k)
+    (*r)[k] = sqrt_w[k] * Distance(m, finite, pts.p[idx[k]], &nm);
+}
+
+// Levenberg-Marquardt with a forward-difference Jacobian on the true point-to-surface distance.
+// The damping adds a small multiple of the identity so gauge directions (a point sliding along a
+// cylinder's axis, the axis vector's length) do not make the system singular.
+Model LevenbergMarquardt(const Model& m0, bool finite, const Points& pts,
+                         const std::vector<int>& idx, const VectorXd& sqrt_w, int iterations) {
+  Model base = m0;
+  VectorXd x = Pack(base, finite);
+  const Eigen::Index k = x.size();
+  VectorXd r, r2;
+  Residuals(Unpack(x, base), finite, pts, idx, sqrt_w, &r);
+  double cost = r.squaredNorm();
+  double lambda = 1e-3;
+  Eigen::MatrixXd J(r.size(), k);
+  for (int it = 0; it < iterations; ++it) {
+    for (Eigen::Index j = 0; j < k; ++j) {
+      VectorXd xj = x;
+      const double h = 1e-7;
+      xj[j] += h;
+      Residuals(Unpack(xj, base), finite, pts, idx, sqrt_w, &r2);
+      J.col(j) = (r2 - r) / h;
+    }
+    const Eigen::MatrixXd A = J.transpose() * J;
+    const VectorXd g = J.transpose() * r;
+    const double mu = 1e-9 * std::max(A.trace(), 1e-12);
+    bool improved = false;
+    for (int tries = 0; tries < 10 && !improved; ++tries) {
+      Eigen::MatrixXd H = A;
+      for (Eigen::Index j = 0; j < k; ++j) H(j, j) += lambda * (A(j, j) + mu) + mu;
+      const VectorXd dx = H.ldlt().solve(-g);
+      if (!dx.allFinite()) break;
+      const VectorXd xn = x + dx;
+      Residuals(Unpack(xn, base), finite, pts, idx, sqrt_w, &r2);
+      const double c2 = r2.squaredNorm();
+      if (c2 < cost) {
+        const double gain = cost - c2;
+        x = xn;
+        r = r2;
+        cost = c2;
+        lambda = std::max(lambda / 3, 1e-9);
+        improved = true;
+        if (gain < 1e-12 * cost + 1e-20) it = iterations;  // converged
+      } else {
+        lambda *= 4;
+      }
+    }
+    if (!improved) break;
+    // Re-base the box rotation so the increment stays small.
+    if (base.type == Type::kBox) {
+      base = Unpack(x, base);
+      x = Pack(base, finite);
+    }
+  }
+  Model m = Unpack(x, base);
+  if (m.type == Type::kCylinder || m.type == Type::kSphere) m.r = std::abs(m.r);
+  if (m.type == Type::kBox) m.half = m.half.cwiseAbs();
+  return m;
+}
+
+// Rounds of: select inliers of the current model (gate shrinking to 1.5 thresholds), refine.
+// With `finite`, the finite solid (caps and base included) with its extent.
+Model Refine(Model m, bool finite, const Points& pts, const std::vector<int>& idx,
+             const FitOptions& o) {
+  const double cos_max = std::cos(o.max_normal_angle);
+  // Cauchy weights 1 / (1 + (d / c)^2), fixed within a round (iteratively reweighted), so
+  // points of a neighbouring part near the surface pull little.
+  const double c = 0.5 * o.distance_threshold;
+  for (int round = 0; round < o.refine_rounds; ++round) {
+    const double gate = o.distance_threshold * std::max(1.0, 3.0 - round);
+    const std::vector<int> sel = Select(m, finite, pts, idx, gate, cos_max);
+    if (sel.size() < static_cast<size_t>(Dof(m.type)) + 5) break;
+    VectorXd sqrt_w(static_cast<Eigen::Index>(sel.size()));
+    Vector3d nm;
+    for (size_t k = 0; k < sel.size(); ++k) {
+      const double d = Distance(m, finite, pts.p[sel[k]], &nm) / c;
+      sqrt_w[static_cast<Eigen::Index>(k)] = 1.0 / std::sqrt(1.0 + d * d);
+    }
+    m = LevenbergMarquardt(m, finite, pts, sel, sqrt_w, o.lm_iterations);
+  }
+  return m;
+}
+
+// ---- Hypothesis generators -----------------------------------------------------------------
+
+struct Seed {
+  Model model;
+  std::string source;
+};
+
+Vector3d Mean(const std::vector<Vector3d>& v, const std::vector<int>& idx) {
+  Vector3d s = Vector3d::Zero();
+  for (int i : idx) s += v[i];
+  return idx.empty() ? s : Vector3d(s / static_cast<double>(idx.size()));
+}
+
+// Counts the points within the threshold of the infinite surface whose normal agrees with it up
+// to sign (the RANSAC score).
+int CountInliers(const Model& m, const Points& pts, const std::vector<int>& idx, double thr,
+                 double cos_max) {
+  int count = 0;
+  Vector3d nm;
+  for (int i : idx) {
+    const double d = Distance(m, false, pts.p[i], &nm);
+    if (std::abs(d) < thr && std::abs(pts.n[i].dot(nm)) >= cos_max) ++count;
+  }
+  return count;
+}
+
+bool InRange(double v, double lo, double hi) { return std::isfinite(v) && v >= lo && v <= hi; }
+
+// Sphere from two points and their normals: the centre is where the normal lines meet.
+std::optional<Model> SphereFrom2(const Vector3d& p1, const Vector3d& n1, const Vector3d& p2,
+                                 const Vector3d& n2) {
+  const Vector3d w = p1 - p2;
+  const double b = n1.dot(n2), d = n1.dot(w), e = n2.dot(w);
+  const double den = 1 - b * b;
+  if (den < 1e-4) return std::nullopt;
+  const double s = (b * e - d) / den, t = (e - b * d) / den;
+  Model m;
+  m.type = Type::kSphere;
+  m.c = 0.5 * ((p1 + s * n1) + (p2 + t * n2));
+  m.r = 0.5 * ((p1 - m.c).norm() + (p2 - m.c).norm());
+  return m;
+}
+
+// Algebraic sphere: |p|^2 = 2 c·p + k, r^2 = k + |c|^2, in coordinates centred on the mean.
+std::optional<Model> SphereAlgebraic(const Points& pts, const std::vector<int>& idx) {
+  const Vector3d mean = Mean(pts.p, idx);
+  Eigen::Matrix4d A = Eigen::Matrix4d::Zero();
+  Eigen::Vector4d b = Eigen::Vector4d::Zero();
+  for (int i : idx) {
+    const Vector3d q = pts.p[i] - mean;
+    const Eigen::Vector4d row(2 * q.x(), 2 * q.y(), 2 * q.z(), 1);
+    A += row * row.transpose();
+    b += row * q.squaredNorm();
+  }
+  const Eigen::Vector4d x = A.ldlt().solve(b);
+  const double r2 = x[3] + x.head<3>().squaredNorm();
+  if (!x.allFinite() || r2 <= 0) return std::nullopt;
+  Model m;
+  m.type = Type::kSphere;
+  m.c = mean + x.head<3>();
+  m.r = std::sqrt(r2);
+  return m;
+}
+
+// Circle through 2-D points (Kasa): |q|^2 = 2 c·q + k.
+bool Circle2(const std::vector<Eigen::Vector2d>& q, Eigen::Vector2d* c, double* r) {
+  Eigen::Matrix3d A = Eigen::Matrix3d::Zero();
+  Vector3d b = Vector3d::Zero();
+  for (const auto& v : q) {
+    const Vector3d row(2 * v.x(), 2 * v.y(), 1);
+    A += row * row.transpose();
+    b += row * v.squaredNorm();
+  }
+  const Vector3d x = A.ldlt().solve(b);
+  const double r2 = x[2] + x.head<2>().squaredNorm();
+  if (!x.allFinite() || r2 <= 0) return false;
+  *c = x.head<2>();
+  *r = std::sqrt(r2);
+  return true;
+}
+
+// Cylinder from two points and normals: the axis is perpendicular to both normals; in the plane
+// across the axis the two normal lines meet at the centre.
+std::optional<Model> CylinderFrom2(const Vector3d& p1, const Vector3d& n1, const Vector3d& p2,
+                                   const Vector3d& n2) {
+  Vector3d a = n1.cross(n2);
+  if (a.norm() < 0.1) return std::nullopt;
+  a.normalize();
+  const Matrix3d F = FrameFromZ(a);
+  const Eigen::Vector2d q1(F.col(0).dot(p1), F.col(1).dot(p1)), q2(F.col(0).dot(p2), F.col(1).dot(p2));
+  const Eigen::Vector2d m1(F.col(0).dot(n1), F.col(1).dot(n1)), m2(F.col(0).dot(n2), F.col(1).dot(n2));
+  Eigen::Matrix2d M;
+  M << m1, -m2;
+  if (std::abs(M.determinant()) < 1e-3) return std::nullopt;
+  const Eigen::Vector2d st = M.inverse() * (q2 - q1);
+  const Eigen::Vector2d c = 0.5 * ((q1 + st[0] * m1) + (q2 + st[1] * m2));
+  Model m;
+  m.type = Type::kCylinder;
+  m.a = a;
+  m.c = F.col(0) * c.x() + F.col(1) * c.y() + a * a.dot(p1);
+  m.r = 0.5 * ((q1 - c).norm() + (q2 - c).norm());
+  return m;
+}
+
+// Cylinder from all points: the axis is the direction least along the normals (smallest
+// eigenvector of sum n n^T), then a circle through the points projected across it.
+std::optional<Model> CylinderClosedForm(const Points& pts, const std::vector<int>& idx) {
+  Matrix3d M = Matrix3d::Zero();
+  for (int i : idx) M += pts.n[i] * pts.n[i].transpose();
+  const Eigen::SelfAdjointEigenSolver<Matrix3d> eig(M);
+  const Vector3d a = eig.eigenvectors().col(0);
+  const Matrix3d F = FrameFromZ(a);
+  const Vector3d mean = Mean(pts.p, idx);
+  std::vector<Eigen::Vector2d> q;
+  q.reserve(idx.size());
+  for (int i : idx) {
+    const Vector3d v = pts.p[i] - mean;
+    q.emplace_back(F.col(0).dot(v), F.col(1).dot(v));
+  }
+  Eigen::Vector2d c;
+  double r = 0;
+  if (!Circle2(q, &c, &r)) return std::nullopt;
+  Model m;
+  m.type = Type::kCylinder;
+  m.a = a;
+  m.c = mean + F.col(0) * c.x() + F.col(1) * c.y();
+  m.r = r;
+  return m;
+}
+
+// Completes a cone from its apex and unsigned axis: the axis is turned toward the points, the
+// half-angle is the mean angle between the axis and the apex-to-point directions.
+std::optional<Model> ConeFromApexAxis(const Vector3d& apex, Vector3d a, const Points& pts,
+                                      const std::vector<int>& idx) {
+  if (!apex.allFinite() || !a.allFinite()) return std::nullopt;
+  if ((Mean(pts.p, idx) - apex).dot(a) < 0) a = -a;
+  double sum = 0;
+  for (int i : idx) {
+    const Vector3d v = pts.p[i] - apex;
+    const double len = v.norm();
+    if (len <= 0) return std::nullopt;
+    sum += std::acos(std::clamp(v.dot(a) / len, -1.0, 1.0));
+  }
+  Model m;
+  m.type = Type::kCone;
+  m.c = apex;
+  m.a = a;
+  m.theta = sum / static_cast<double>(idx.size());
+  return m;
+}
+
+// Cone from three points and normals: the apex lies on the three tangent planes
+// n_i·(x - p_i) = 0; the normals make a constant angle with the axis, so the axis is
+// perpendicular to n1 - n2 and n1 - n3.
+std::optional<Model> ConeFrom3(const Points& pts, int i, int j, int k) {
+  Matrix3d N;
+  N.row(0) = pts.n[i].transpose();
+  N.row(1) = pts.n[j].transpose();
+  N.row(2) = pts.n[k].transpose();
+  if (std::abs(N.determinant()) < 1e-3) return std::nullopt;
+  const Vector3d b(pts.n[i].dot(pts.p[i]), pts.n[j].dot(pts.p[j]), pts.n[k].dot(pts.p[k]));
+  const Vector3d apex = N.partialPivLu().solve(b);
+  const Vector3d a = (pts.n[i] - pts.n[j]).cross(pts.n[i] - pts.n[k]);
+  if (a.norm() < 1e-3) return std::nullopt;
+  return ConeFromApexAxis(apex, a.normalized(), pts, {i, j, k});
+}
+
+// Cone from all points: the normals lie on a plane n·a = const (a = smallest eigenvector of
+// their covariance); the apex is the least-squares point on every tangent plane.
+std::optional<Model> ConeClosedForm(const Points& pts, const std::vector<int>& idx) {
+  const Vector3d mn = Mean(pts.n, idx);
+  Matrix3d C = Matrix3d::Zero(), M = Matrix3d::Zero();
+  Vector3d b = Vector3d::Zero();
+  for (int i : idx) {
+    const Vector3d d = pts.n[i] - mn;
+    C += d * d.transpose();
+    const Matrix3d nn = pts.n[i] * pts.n[i].transpose();
+    M += nn;
+    b += nn * pts.p[i];
+  }
+  const Eigen::SelfAdjointEigenSolver<Matrix3d> eig(C);
+  const Vector3d apex = M.ldlt().solve(b);
+  return ConeFromApexAxis(apex, eig.eigenvectors().col(0), pts, idx);
+}
+
+// Box axes: z is the support normal (a box resting on the table has a face on it) or, without a
+// support, the most common normal direction; x and y from the 4-fold symmetric mean angle of the
+// normals across z (side faces at right angles); sizes from the points' extents, the bottom on
+// the support.
+std::optional<Model> BoxFromNormals(const Points& pts, const std::vector<int>& idx,
+                                    const std::optional<Eigen::Vector4d>& plane) {
+  if (idx.size() < 4) return std::nullopt;
+  Vector3d z;
+  if (plane) {
+    z = plane->head<3>();
+  } else {
+    const double cos15 = std::cos(15.0 * M_PI / 180.0);
+    const size_t stride = std::max<size_t>(1, idx.size() / 60);
+    int best = -1;
+    for (size_t s = 0; s < idx.size(); s += stride) {
+      const Vector3d& m = pts.n[idx[s]];
+      int count = 0;
+      for (int i : idx) count += std::abs(pts.n[i].dot(m)) >= cos15;
+      if (count > best) {
+        best = count;
+        z = m;
+      }
+    }
+    Vector3d sum = Vector3d::Zero();
+    for (int i : idx) {
+      const double d = pts.n[i].dot(z);
+      if (std::abs(d) >= cos15) sum += d >= 0 ? pts.n[i] : Vector3d(-pts.n[i]);
+    }
+    z = sum.normalized();
+  }
+  Matrix3d F = FrameFromZ(z);
+  std::complex<double> s4 = 0;
+  for (int i : idx) {
+    const double x = F.col(0).dot(pts.n[i]), y = F.col(1).dot(pts.n[i]);
+    const double w2 = x * x + y * y;
+    if (w2 < 0.25) continue;  // mostly along z: a top or bottom face
+    s4 += w2 * std::pow(std::complex<double>(x, y) / std::sqrt(w2), 4);
+  }
+  double phi = 0;
+  if (std::abs(s4) > 1e-9 * static_cast<double>(idx.size())) {
+    phi = std::arg(s4) / 4;
+  } else {  // no side face seen: the principal direction of the points across z
+    const Vector3d mean = Mean(pts.p, idx);
+    Eigen::Matrix2d C = Eigen::Matrix2d::Zero();
+    for (int i : idx) {
+      const Eigen::Vector2d q(F.col(0).dot(pts.p[i] - mean), F.col(1).dot(pts.p[i] - mean));
+      C += q * q.transpose();
+    }
+    const Eigen::SelfAdjointEigenSolver<Eigen::Matrix2d> eig(C);
+    phi = std::atan2(eig.eigenvectors()(1, 1), eig.eigenvectors()(0, 1));
+  }
+  Matrix3d R;
+  R.col(0) = std::cos(phi) * F.col(0) + std::sin(phi) * F.col(1);
+  R.col(2) = z;
+  R.col(1) = z.cross(R.col(0));
+  Vector3d lo = Vector3d::Constant(kInf), hi = -lo;
+  for (int i : idx) {
+    const Vector3d q = R.transpose() * pts.p[i];
+    lo = lo.cwiseMin(q);
+    hi = hi.cwiseMax(q);
+  }
+  if (plane) lo.z() = -(*plane)[3];  // z·p + d = 0 on the plane
+  Model m;
+  m.type = Type::kBox;
+  m.R = R;
+  m.c = R * (0.5 * (lo + hi));
+  m.half = (0.5 * (hi - lo)).cwiseMax(1e-3);
+  return m;
+}
+
+// Best of `iterations` minimal-sample hypotheses by inlier count.
+template <class Make>
+std::optional<Model> Ransac(const Points& pts, const std::vector<int>& idx, int sample_size,
+                            const FitOptions& o, std::mt19937* rng, Make make) {
+  if (idx.size() < static_cast<size_t>(sample_size)) return std::nullopt;
+  std::uniform_int_distribution<size_t> pick(0, idx.size() - 1);
+  const double cos_max = std::cos(o.max_normal_angle);
+  std::optional<Model> best;
+  int best_count = -1;
+  for (int it = 0; it < o.ransac_iterations; ++it) {
+    int s[3] = {0, 0, 0};
+    for (int k = 0; k < sample_size; ++k) s[k] = idx[pick(*rng)];
+    if (s[0] == s[1] || (sample_size == 3 && (s[2] == s[0] || s[2] == s[1]))) continue;
+    const std::optional<Model> m = make(s);
+    if (!m) continue;
+    const bool ok = m->type == Type::kCone
+                        ? InRange(m->theta, o.min_cone_half_angle * 0.5, o.max_cone_half_angle)
+                        : InRange(m->r, o.min_radius, o.max_radius);
+    if (!ok || !m->c.allFinite()) continue;
+    const int count = CountInliers(*m, pts, idx, o.distance_threshold, cos_max);
+    if (count > best_count) {
+      best_count = count;
+      best = m;
+    }
+  }
+  return best;
+}
+
+// PCL's sample-consensus models (their own fixed seed) on the sample.
+std::optional<Model> PclSeed(Type type, const pcl::PointCloud<pcl::PointXYZ>::Ptr& cloud,
+                             const pcl::PointCloud<pcl::Normal>::Ptr& normals, const FitOptions& o) {
+  pcl::SACSegmentationFromNormals<pcl::PointXYZ, pcl::Normal> seg;
+  seg.setOptimizeCoefficients(false);  // refined below on the true distance
+  seg.setModelType(type == Type::kSphere     ? pcl::SACMODEL_SPHERE
+                   : type == Type::kCylinder ? pcl::SACMODEL_CYLINDER
+                                             : pcl::SACMODEL_CONE);
+  seg.setMethodType(pcl::SAC_RANSAC);
+  seg.setNormalDistanceWeight(o.pcl_normal_distance_weight);
+  seg.setDistanceThreshold(o.distance_threshold);
+  seg.setMaxIterations(o.pcl_iterations);
+  seg.setRadiusLimits(o.min_radius, o.max_radius);
+  if (type == Type::kCone) seg.setMinMaxOpeningAngle(o.min_cone_half_angle, o.max_cone_half_angle);
+  seg.setInputCloud(cloud);
+  seg.setInputNormals(normals);
+  pcl::PointIndices inliers;
+  pcl::ModelCoefficients coef;
+  seg.segment(inliers, coef);
+  const auto& v = coef.values;
+  Model m;
+  m.type = type;
+  if (type == Type::kSphere && v.size() == 4) {
+    m.c = Vector3d(v[0], v[1], v[2]);
+    m.r = v[3];
+  } else if (type == Type::kCylinder && v.size() == 7) {
+    m.c = Vector3d(v[0], v[1], v[2]);
+    m.a = Vector3d(v[3], v[4], v[5]).normalized();
+    m.r = v[6];
+  } else if (type == Type::kCone && v.size() == 7) {
+    m.c = Vector3d(v[0], v[1], v[2]);
+    m.a = Vector3d(v[3], v[4], v[5]).normalized();
+    m.theta = v[6];
+    // PCL's axis sign is arbitrary: turn it toward the inliers.
+    Vector3d mean = Vector3d::Zero();
+    for (int i : inliers.indices) mean += (*cloud)[i].getVector3fMap().cast<double>();
+    if (!inliers.indices.empty() &&
+        (mean / static_cast<double>(inliers.indices.size()) - m.c).dot(m.a) < 0) {
+      m.a = -m.a;
+    }
+  } else {
+    return std::nullopt;
+  }
+  if (!m.c.allFinite() || !m.a.allFinite()) return std::nullopt;
+  return m;
+}
+
+// ---- Finite extent, validity, score --------------------------------------------------------
+
+// Gives a refined infinite cylinder or cone its finite extent from the points near it (distance
+// only, so points at the rims count). The axis of a cylinder is turned up when there is a support.
+void Extent(Model* m, const Points& pts, const std::vector<int>& idx,
+            const std::optional<Eigen::Vector4d>& plane, const FitOptions& o) {
+  if (m->type != Type::kCylinder && m->type != Type::kCone) return;
+  double lo = kInf, hi = -kInf;
+  Vector3d nm;
+  for (int i : idx) {
+    if (std::abs(Distance(*m, false, pts.p[i], &nm)) >= o.distance_threshold) continue;
+    const double t = (pts.p[i] - m->c).dot(m->a);
+    lo = std::min(lo, t);
+    hi = std::max(hi, t);
+  }
+  if (!(hi > lo)) {
+    m->t0 = m->t1 = 0;
+    return;
+  }
+  if (m->type == Type::kCone) {  // the apex end is the apex; the base is the farthest point
+    m->t1 = hi;
+    return;
+  }
+  m->t0 = lo;
+  m->t1 = hi;
+  if (plane && m->a.dot(plane->head<3>()) < 0) {
+    m->a = -m->a;
+    m->t0 = -hi;
+    m->t1 = -lo;
+  }
+}
+
+// A box face that no point holds in place (a hidden side) can drift in least squares while the
+// points on the neighbouring faces stay explained: no face may lie beyond the points by more than
+// the threshold.
+void ClampBox(Model* m, const Points& pts, const std::vector<int>& idx, const FitOptions& o) {
+  Vector3d lo = Vector3d::Constant(kInf), hi = -lo;
+  for (int i : idx) {
+    const Vector3d q = m->R.transpose() * (pts.p[i] - m->c);
+    lo = lo.cwiseMin(q);
+    hi = hi.cwiseMax(q);
+  }
+  const Vector3d blo = (-m->half).cwiseMax(lo - Vector3d::Constant(o.distance_threshold));
+  const Vector3d bhi = m->half.cwiseMin(hi + Vector3d::Constant(o.distance_threshold));
+  if (!((bhi - blo).array() > 0).all()) return;
+  m->c += m->R * (0.5 * (blo + bhi));
+  m->half = 0.5 * (bhi - blo);
+}
+
+// Stands an upright cylinder, an apex-up cone or a box with a face down on the support when its
+// bottom is near it: the bottom moves to the plane, the top stays.
+void Snap(Model* m, const std::optional<Eigen::Vector4d>& plane, const FitOptions& o) {
+  if (!plane || m->type == Type::kSphere) return;
+  const double cos_snap = std::cos(o.support_snap_angle);
+  const Vector3d n = plane->head<3>();
+  const double d = (*plane)[3];
+  if (m->type == Type::kBox) {
+    int k = 0;
+    (m->R.transpose() * n).cwiseAbs().maxCoeff(&k);
+    const double nu = m->R.col(k).dot(n);
+    if (std::abs(nu) < cos_snap) return;
+    const Vector3d up = nu >= 0 ? Vector3d(m->R.col(k)) : Vector3d(-m->R.col(k));
+    const Vector3d top = m->c + m->half[k] * up;
+    const double top_h = n.dot(top) + d;
+    const double bottom_h = top_h - 2 * m->half[k] * std::abs(nu);
+    if (std::abs(bottom_h) > o.support_snap_distance || top_h <= 0) return;
+    m->half[k] = top_h / (2 * std::abs(nu));
+    m->c = top - m->half[k] * up;
+    return;
+  }
+  if (m->type == Type::kCylinder) {
+    if (m->a.dot(n) < 0) {
+      m->a = -m->a;
+      std::swap(m->t0, m->t1);
+      m->t0 = -m->t0;
+      m->t1 = -m->t1;
+    }
+    const double na = m->a.dot(n);
+    if (na < cos_snap) return;
+    const double bottom_h = n.dot(m->c + m->t0 * m->a) + d;
+    if (std::abs(bottom_h) <= o.support_snap_distance) m->t0 = -(n.dot(m->c) + d) / na;
+    return;
+  }
+  const double na = m->a.dot(n);  // cone: apex up means the axis (apex to base) points down
+  if (na > -cos_snap) return;
+  const double base_h = n.dot(m->c + m->t1 * m->a) + d;
+  if (std::abs(base_h) <= o.support_snap_distance) m->t1 = -(n.dot(m->c) + d) / na;
+}
+
+// Empty when the finite primitive is acceptable, else why not.
+// `span`: the diagonal of the points' bounding box. A sphere or cylinder whose radius exceeds it
+// is a curved stand-in for a flat patch.
+std::string Invalid(const Model& m, const Vector3d& centroid, double span, const FitOptions& o) {
+  std::ostringstream why;
+  const auto radius_bad = [&](double r) {
+    return !InRange(r, o.min_radius, std::min(o.max_radius, span));
+  };
+  switch (m.type) {
+    case Type::kSphere:
+      if (radius_bad(m.r)) why << "radius " << m.r << " m out of bounds";
+      break;
+    case Type::kCylinder:
+      if (radius_bad(m.r)) why << "radius " << m.r << " m out of bounds";
+      else if (!InRange(m.t1 - m.t0, 1e-3, o.max_extent))
+        why << "height " << m.t1 - m.t0 << " m out of bounds";
+      break;
+    case Type::kCone: {
+      const double r = m.t1 * std::tan(m.theta);
+      if (!InRange(m.theta, o.min_cone_half_angle, o.max_cone_half_angle))
+        why << "half-angle " << m.theta * 180 / M_PI << " deg out of bounds";
+      else if (radius_bad(r))
+        why << "base radius " << r << " m out of bounds";
+      else if (!InRange(m.t1, 1e-3, o.max_extent))
+        why << "height " << m.t1 << " m out of bounds";
+      break;
+    }
+    case Type::kBox:
+      if (!InRange(2 * m.half.maxCoeff(), 0, o.max_extent) || !(m.half.minCoeff() > 0))
+        why << "sizes " << 2 * m.half.transpose() << " m out of bounds";
+      break;
+  }
+  if (why.str().empty() && (!m.c.allFinite() || (m.c - centroid).norm() > o.max_extent))
+    why << "centre far from the points";
+  return why.str();
+}
+
+struct Scored {
+  Model model;
+  std::string source;
+  std::string invalid;  // empty when valid
+  double score = kInf;
+  double rms = 0;
+  std::vector<int> inliers;  // into the points scored
+};
+
+void Score(Scored* s, const Points& pts, const std::vector<int>& idx, const FitOptions& o) {
+  const double thr = o.distance_threshold, cos_max = std::cos(o.max_normal_angle);
+  const double sign = NormalSign(s->model, true, pts, idx, thr);
+  double sum = 0, sum_in = 0;
+  Vector3d nm;
+  s->inliers.clear();
+  for (int i : idx) {
+    const double d = Distance(s->model, true, pts.p[i], &nm);
+    if (std::abs(d) < thr && sign * pts.n[i].dot(nm) >= cos_max) {
+      s->inliers.push_back(i);
+      sum += d * d;
+      sum_in += d * d;
+    } else {
+      sum += thr * thr;
+    }
+  }
+  const double n = static_cast<double>(idx.size());
+  s->rms = s->inliers.empty() ? 0 : std::sqrt(sum_in / static_cast<double>(s->inliers.size()));
+  s->score = n * std::log(sum / n) + o.parameter_penalty * Dof(s->model.type) * std::log(n);
+}
+
+// Every hypothesis for the points `idx` (indices into pts), refined, given extent and scored.
+std::vector<Scored> Hypotheses(const Points& pts, const std::vector<int>& idx,
+                               const std::optional<Eigen::Vector4d>& plane, const FitOptions& o,
+                               std::mt19937* rng) {
+  // The sample: an even stride over the points.
+  std::vector<int> sample;
+  const size_t stride =
+      (idx.size() + static_cast<size_t>(o.max_sample_points) - 1) / static_cast<size_t>(o.max_sample_points);
+  for (size_t k = 0; k < idx.size(); k += std::max<size_t>(1, stride)) sample.push_back(idx[k]);
+
+  std::vector<Seed> seeds;
+  auto add = [&](const std::optional<Model>& m, const char* source) {
+    if (m) seeds.push_back({*m, source});
+  };
+  if (o.pcl_iterations > 0) {
+    auto cloud = std::make_shared<pcl::PointCloud<pcl::PointXYZ>>();
+    auto normals = std::make_shared<pcl::PointCloud<pcl::Normal>>();
+    cloud->resize(sample.size());
+    normals->resize(sample.size());
+    for (size_t k = 0; k < sample.size(); ++k) {
+      (*cloud)[k].getVector3fMap() = pts.p[sample[k]].cast<float>();
+      (*normals)[k].getNormalVector3fMap() = pts.n[sample[k]].cast<float>();
+    }
+    for (Type t : {Type::kSphere, Type::kCylinder, Type::kCone})
+      add(PclSeed(t, cloud, normals, o), "pcl");
+  }
+  add(Ransac(pts, sample, 2, o, rng,
+             [&](const int* s) { return SphereFrom2(pts.p[s[0]], pts.n[s[0]], pts.p[s[1]], pts.n[s[1]]); }),
+      "ransac");
+  add(SphereAlgebraic(pts, sample), "closed_form");
+  add(Ransac(pts, sample, 2, o, rng,
+             [&](const int* s) {
+               return CylinderFrom2(pts.p[s[0]], pts.n[s[0]], pts.p[s[1]], pts.n[s[1]]);
+             }),
+      "ransac");
+  add(CylinderClosedForm(pts, sample), "closed_form");
+  add(Ransac(pts, sample, 3, o, rng, [&](const int* s) { return ConeFrom3(pts, s[0], s[1], s[2]); }),
+      "ransac");
+  add(ConeClosedForm(pts, sample), "closed_form");
+  add(BoxFromNormals(pts, sample, plane), "normals_box");
+
+  const Vector3d centroid = Mean(pts.p, idx);
+  Vector3d lo = Vector3d::Constant(kInf), hi = -lo;
+  for (int i : idx) {
+    lo = lo.cwiseMin(pts.p[i]);
+    hi = hi.cwiseMax(pts.p[i]);
+  }
+  const double span = (hi - lo).norm();
+  std::vector<Scored> out;
+  for (const Seed& seed : seeds) {
+    Scored s;
+    s.source = seed.source;
+    s.model = Refine(seed.model, false, pts, sample, o);
+    Extent(&s.model, pts, idx, plane, o);
+    if (s.model.type == Type::kCylinder || s.model.type == Type::kCone) {
+      if (Invalid(s.model, centroid, span, o).empty()) s.model = Refine(s.model, true, pts, sample, o);
+    }
+    if (s.model.type == Type::kBox) ClampBox(&s.model, pts, idx, o);
+    Snap(&s.model, plane, o);
+    s.invalid = Invalid(s.model, centroid, span, o);
+    if (s.invalid.empty()) Score(&s, pts, idx, o);
+    if (s.invalid.empty()) {
+      const double fraction = static_cast<double>(s.inliers.size()) / static_cast<double>(idx.size());
+      if (static_cast<int>(s.inliers.size()) < o.min_inliers || fraction < o.min_inlier_fraction) {
+        std::ostringstream why;
+        why << s.inliers.size() << " inliers (" << fraction * 100 << "%) are too few";
+        s.invalid = why.str();
+      }
+    }
+    if (!s.invalid.empty()) s.score = kInf;
+    out.push_back(std::move(s));
+  }
+  return out;
+}
+
+// The winner: lowest score; ties by fewer parameters, then order tried.
+int Best(const std::vector<Scored>& h) {
+  int best = -1;
+  for (size_t k = 0; k < h.size(); ++k) {
+    if (!h[k].invalid.empty()) continue;
+    if (best < 0 || h[k].score < h[best].score ||
+        (h[k].score == h[best].score && Dof(h[k].model.type) < Dof(h[best].model.type))) {
+      best = static_cast<int>(k);
+    }
+  }
+  return best;
+}
+
+// The model as a primitive in C (see FitResult for the axis conventions).
+model::Primitive ToPrimitive(const Model& m, const std::optional<Eigen::Vector4d>& plane,
+                             const std::string& name) {
+  auto up = [&](Vector3d z) {
+    if (plane) return z.dot(plane->head<3>()) >= 0 ? z : Vector3d(-z);
+    int k = 0;
+    z.cwiseAbs().maxCoeff(&k);
+    return z[k] >= 0 ? z : Vector3d(-z);
+  };
+  Eigen::Isometry3d X = Eigen::Isometry3d::Identity();
+  switch (m.type) {
+    case Type::kSphere:
+      X.translation() = m.c;
+      return {name, model::Sphere(m.r), X, std::nullopt, std::nullopt};
+    case Type::kCylinder:
+      X.linear() = FrameFromZ(up(m.a));
+      X.translation() = m.c + 0.5 * (m.t0 + m.t1) * m.a;
+      return {name, model::Cylinder(m.r, m.t1 - m.t0), X, std::nullopt, std::nullopt};
+    case Type::kCone:
+      X.linear() = FrameFromZ(-m.a);
+      X.translation() = m.c + 0.5 * m.t1 * m.a;
+      return {name, model::Cone(m.t1 * std::tan(m.theta), m.t1), X, std::nullopt, std::nullopt};
+    case Type::kBox:
+      break;
+  }
+  // Box z: the axis nearest "up" (with a support; else the axis of the most common normal);
+  // x, y: the other two, right-handed.
+  int k = 2;
+  if (plane) (m.R.transpose() * plane->head<3>()).cwiseAbs().maxCoeff(&k);
+  const int i = (k + 1) % 3, j = (k + 2) % 3;
+  X.linear().col(2) = up(m.R.col(k));
+  X.linear().col(0) = m.R.col(i);
+  X.linear().col(1) = X.linear().col(2).cross(X.linear().col(0));
+  X.translation() = m.c;
+  return {name, model::Box(2 * m.half[i], 2 * m.half[j], 2 * m.half[k]), X, std::nullopt,
+          std::nullopt};
+}
+
+std::string Describe(const Scored& s) {
+  std::ostringstream o;
+  o.precision(4);
+  o << Name(s.model.type) << " (" << s.source << ")";
+  return o.str();
+}
+
+}  // namespace
+}  // namespace internal
+
+bool FitOptions::IsValid(std::string* error) const {
+  using internal::Bad;
+  std::string e;
+  const auto pos = [](double v) { return std::isfinite(v) && v > 0; };
+  if (!pos(distance_threshold)) e = Bad("distance_threshold", distance_threshold, "finite and > 0");
+  else if (!(max_normal_angle > 0 && max_normal_angle <= M_PI / 2))
+    e = Bad("max_normal_angle", max_normal_angle, "in (0, pi/2] rad");
+  else if (max_sample_points < 10) e = Bad("max_sample_points", max_sample_points, ">= 10");
+  else if (ransac_iterations < 1) e = Bad("ransac_iterations", ransac_iterations, ">= 1");
+  else if (pcl_iterations < 0) e = Bad("pcl_iterations", pcl_iterations, ">= 0");
+  else if (!(pcl_normal_distance_weight >= 0 && pcl_normal_distance_weight <= 1))
+    e = Bad("pcl_normal_distance_weight", pcl_normal_distance_weight, "in [0, 1]");
+  else if (lm_iterations < 1) e = Bad("lm_iterations", lm_iterations, ">= 1");
+  else if (refine_rounds < 1) e = Bad("refine_rounds", refine_rounds, ">= 1");
+  else if (!pos(min_radius)) e = Bad("min_radius", min_radius, "finite and > 0");
+  else if (!pos(max_radius) || max_radius <= min_radius)
+    e = Bad("max_radius", max_radius, "finite and > min_radius");
+  else if (!pos(max_extent)) e = Bad("max_extent", max_extent, "finite and > 0");
+  else if (!pos(min_cone_half_angle))
+    e = Bad("min_cone_half_angle", min_cone_half_angle, "finite and > 0");
+  else if (!(max_cone_half_angle > min_cone_half_angle && max_cone_half_angle < M_PI / 2))
+    e = Bad("max_cone_half_angle", max_cone_half_angle, "in (min_cone_half_angle, pi/2)");
+  else if (min_inliers < 1) e = Bad("min_inliers", min_inliers, ">= 1");
+  else if (!(min_inlier_fraction > 0 && min_inlier_fraction <= 1))
+    e = Bad("min_inlier_fraction", min_inlier_fraction, "in (0, 1]");
+  else if (!(parameter_penalty >= 0 && std::isfinite(parameter_penalty)))
+    e = Bad("parameter_penalty", parameter_penalty, "finite and >= 0");
+  else if (!(leftover_fraction > 0 && leftover_fraction <= 1))
+    e = Bad("leftover_fraction", leftover_fraction, "in (0, 1]");
+  else if (leftover_min_points < 1) e = Bad("leftover_min_points", leftover_min_points, ">= 1");
+  else if (!pos(leftover_cluster_tolerance))
+    e = Bad("leftover_cluster_tolerance", leftover_cluster_tolerance, "finite and > 0");
+  else if (max_primitives < 1) e = Bad("max_primitives", max_primitives, ">= 1");
+  else if (!(support_snap_angle >= 0 && support_snap_angle <= M_PI / 2))
+    e = Bad("support_snap_angle", support_snap_angle, "in [0, pi/2] rad");
+  else if (!(std::isfinite(support_snap_distance) && support_snap_distance >= 0))
+    e = Bad("support_snap_distance", support_snap_distance, "finite and >= 0");
+  if (e.empty()) return true;
+  if (error != nullptr) *error = e;
+  return false;
+}
+
+FitResult FitPrimitives(const PointCloud& object, const std::optional<Eigen::Vector4d>& support_plane,
+                        const FitOptions& options) {
+  using namespace internal;
+  std::string error;
+  if (!options.IsValid(&error)) throw std::invalid_argument(error);
+  if (!object.empty() && object.normals.size() != object.size()) {
+    throw std::invalid_argument("FitPrimitives: the cloud needs one normal per point; got " +
+                                std::to_string(object.normals.size()) + " normals for " +
+                                std::to_string(object.size()) + " points");
+  }
+  if (support_plane &&
+      (!support_plane->allFinite() || std::abs(support_plane->head<3>().norm() - 1) > 1e-6)) {
+    std::ostringstream o;
+    o << "FitPrimitives: support_plane must be finite with a unit normal; got ["
+      << support_plane->transpose() << "]";
+    throw std::invalid_argument(o.str());
+  }
+  FitResult result;
+  const size_t n = object.size();
+  const size_t min_points = static_cast<size_t>(std::max(options.min_inliers, 10));
+  if (n < min_points) {
+    result.message = "too few points to fit: " + std::to_string(n) + " (need >= " +
+                     std::to_string(min_points) + ")";
+    result.leftover = Iota(n);
+    return result;
+  }
+  Points pts;
+  pts.p.reserve(n);
+  pts.n.reserve(n);
+  for (size_t i = 0; i < n; ++i) {
+    pts.p.push_back(object.points[i].cast<double>());
+    pts.n.push_back(object.normals[i].cast<double>().normalized());
+  }
+  std::mt19937 rng(options.seed);
+  const double cover = 1.5 * options.distance_threshold;
+  const size_t min_part = std::max(static_cast<size_t>(options.leftover_min_points),
+                                   static_cast<size_t>(std::ceil(options.leftover_fraction * n)));
+
+  std::vector<int> work = Iota(n);     // the points the next primitive is fitted to
+  std::vector<char> explained(n, 0);   // covered by some primitive
+  std::ostringstream msg;
+  msg.precision(4);
+  for (int k = 0; k < options.max_primitives; ++k) {
+    std::vector<Scored> h = Hypotheses(pts, work, support_plane, options, &rng);
+    const int best = Best(h);
+    if (k == 0) {
+      for (size_t j = 0; j < h.size(); ++j) {
+        FitHypothesis fh;
+        fh.type = Name(h[j].model.type);
+        fh.source = h[j].source;
+        fh.valid = h[j].invalid.empty();
+        fh.inlier_fraction = static_cast<double>(h[j].inliers.size()) / static_cast<double>(work.size());
+        fh.rms = h[j].rms;
+        fh.score = h[j].score;
+        std::ostringstream why;
+        why.precision(5);
+        if (!fh.valid) why << "invalid: " << h[j].invalid;
+        else if (static_cast<int>(j) == best) why << "best score";
+        else why << "score " << h[j].score << " > best " << h[best].score << " ("
+                 << Describe(h[best]) << ")";
+        fh.why = why.str();
+        result.hypotheses.push_back(fh);
+      }
+    }
+    if (best < 0) {
+      msg << (k == 0 ? "" : "; ") << (k == 0 ? "no valid primitive for " : "no valid primitive for part of ")
+          << work.size() << " points";
+      break;
+    }
+    const Scored& s = h[best];
+    const std::string name = k == 0 ? "body" : "part" + std::to_string(k);
+    model::Primitive prim = ToPrimitive(s.model, support_plane, name);
+    prim.inliers = static_cast<int>(s.inliers.size());
+    prim.rms = s.rms;
+    std::vector<int> inl = s.inliers;
+    std::sort(inl.begin(), inl.end());
+    msg << (k == 0 ? "" : "; ") << name << ": " << model::ToString(prim.shape) << " from "
+        << s.source << ", " << inl.size() << "/" << work.size() << " inliers, rms "
+        << s.rms * 1000 << " mm";
+    result.primitives.push_back(std::move(prim));
+    result.primitive_inliers.push_back(std::move(inl));
+
+    Vector3d nm;
+    for (size_t i = 0; i < n; ++i)
+      if (!explained[i] && Distance(s.model, true, pts.p[i], &nm) < cover) explained[i] = 1;
+
+    // The largest connected leftover part, if large enough, is fitted next.
+    std::vector<int> rest;
+    for (size_t i = 0; i < n; ++i)
+      if (!explained[i]) rest.push_back(static_cast<int>(i));
+    if (rest.size() < min_part || k + 1 >= options.max_primitives) break;
+    auto cloud = std::make_shared<pcl::PointCloud<pcl::PointXYZ>>();
+    cloud->resize(rest.size());
+    for (size_t j = 0; j < rest.size(); ++j) (*cloud)[j].getVector3fMap() = object.points[rest[j]];
+    auto tree = std::make_shared<pcl::search::KdTree<pcl::PointXYZ>>();
+    tree->setInputCloud(cloud);
+    pcl::EuclideanClusterExtraction<pcl::PointXYZ> ec;
+    ec.setClusterTolerance(options.leftover_cluster_tolerance);
+    ec.setMinClusterSize(1);
+    ec.setMaxClusterSize(static_cast<int>(rest.size()));
+    ec.setSearchMethod(tree);
+    ec.setInputCloud(cloud);
+    std::vector<pcl::PointIndices> parts;
+    ec.extract(parts);
+    const pcl::PointIndices* largest = nullptr;
+    for (const auto& part : parts) {
+      if (largest == nullptr || part.indices.size() > largest->indices.size() ||
+          (part.indices.size() == largest->indices.size() &&
+           *std::min_element(part.indices.begin(), part.indices.end()) <
+               *std::min_element(largest->indices.begin(), largest->indices.end()))) {
+        largest = &part;
+      }
+    }
+    if (largest == nullptr || largest->indices.size() < min_part) break;
+    work.clear();
+    for (int j : largest->indices) work.push_back(rest[j]);
+    std::sort(work.begin(), work.end());
+  }
+  for (size_t i = 0; i < n; ++i)
+    if (!explained[i]) result.leftover.push_back(static_cast<int>(i));
+  msg << "; " << result.leftover.size() << " of " << n << " points left over";
+  result.message = msg.str();
+  return result;
+}
+
+}  // namespace perception

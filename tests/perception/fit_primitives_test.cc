@@ -1,0 +1,269 @@
+#include "perception/fit_primitives.h"
+
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <string>
+#include <vector>
+
+#include "tests/common/test_util.h"
+#include "tests/perception/single_view.h"
+
+namespace perception {
+namespace {
+
+using Eigen::Matrix3d;
+using Eigen::Vector3d;
+using test::Place;
+using test::RenderSingleView;
+using test::SingleView;
+using test::ViewSpec;
+
+constexpr double kDeg = M_PI / 180.0;
+// The targets for single views at Kinect noise (medians over poses).
+constexpr double kCentreTol = 0.005;     // m
+constexpr double kAxisTolDeg = 3.0;      // deg
+constexpr double kRadiusTol = 0.05;      // relative (box: every side)
+constexpr double kHeightTol = 0.10;      // relative: the hidden bottom edge, the rim's normals
+
+Matrix3d Yaw(double a) { return Eigen::AngleAxisd(a, Vector3d::UnitZ()).toRotationMatrix(); }
+
+struct Errors {
+  bool type_ok = false;
+  double centre = 0, axis_deg = 0, radius = 0, height = 0;
+};
+
+double AxisAngleDeg(const Vector3d& a, const Vector3d& b) {
+  return std::acos(std::min(1.0, std::abs(a.normalized().dot(b.normalized())))) / kDeg;
+}
+
+// Errors of `fit` against `truth` (both in C). Axes compared up to sign; a box's axes and sides
+// are matched to the nearest true axis.
+Errors Compare(const model::Primitive& fit, const model::Primitive& truth) {
+  Errors e;
+  e.type_ok = fit.shape.index() == truth.shape.index();
+  e.centre = (fit.X_WP.translation() - truth.X_WP.translation()).norm();
+  if (!e.type_ok) return e;
+  const Matrix3d Rf = fit.X_WP.linear(), Rt = truth.X_WP.linear();
+  if (const auto* s = std::get_if<model::Sphere>(&truth.shape)) {
+    e.radius = std::abs(std::get<model::Sphere>(fit.shape).radius() / s->radius() - 1);
+  } else if (const auto* c = std::get_if<model::Cylinder>(&truth.shape)) {
+    const auto& f = std::get<model::Cylinder>(fit.shape);
+    e.axis_deg = AxisAngleDeg(Rf.col(2), Rt.col(2));
+    e.radius = std::abs(f.radius() / c->radius() - 1);
+    e.height = std::abs(f.height() / c->height() - 1);
+  } else if (const auto* k = std::get_if<model::Cone>(&truth.shape)) {
+    const auto& f = std::get<model::Cone>(fit.shape);
+    e.axis_deg = std::acos(std::clamp(Rf.col(2).dot(Rt.col(2)), -1.0, 1.0)) / kDeg;  // signed
+    e.radius = std::abs(f.radius() / k->radius() - 1);
+    e.height = std::abs(f.height() / k->height() - 1);
+  } else if (const auto* b = std::get_if<model::Box>(&truth.shape)) {
+    const Vector3d fs = std::get<model::Box>(fit.shape).size();
+    for (int i = 0; i < 3; ++i) {
+      int j = 0;
+      (Rf.transpose() * Rt.col(i)).cwiseAbs().maxCoeff(&j);
+      e.axis_deg = std::max(e.axis_deg, AxisAngleDeg(Rf.col(j), Rt.col(i)));
+      e.radius = std::max(e.radius, std::abs(fs[j] / b->size()[i] - 1));
+    }
+  }
+  return e;
+}
+
+double Median(std::vector<double> v) {
+  if (v.empty()) return 0;
+  std::sort(v.begin(), v.end());
+  const size_t m = v.size() / 2;
+  return v.size() % 2 ? v[m] : 0.5 * (v[m - 1] + v[m]);
+}
+
+// Six views per object: 0.6-1.05 m, 30-70 deg elevation, azimuths around the object.
+std::vector<ViewSpec> Views(double target_z) {
+  const double d[] = {0.6, 0.8, 1.05, 0.7, 0.9, 1.0};
+  const double el[] = {30, 50, 70, 45, 60, 35};
+  std::vector<ViewSpec> out;
+  for (int k = 0; k < 6; ++k) {
+    ViewSpec v;
+    v.distance = d[k];
+    v.elevation = el[k] * kDeg;
+    v.azimuth = (17 + 61 * k) * kDeg;
+    v.target_W = Vector3d(0, 0, target_z);
+    v.seed = static_cast<uint32_t>(100 + k);
+    out.push_back(v);
+  }
+  return out;
+}
+
+struct Summary {
+  int right = 0, total = 0;
+  std::vector<double> centre, axis, radius, height;
+  void Add(const Errors& e) {
+    ++total;
+    if (!e.type_ok) return;
+    ++right;
+    centre.push_back(e.centre);
+    axis.push_back(e.axis_deg);
+    radius.push_back(e.radius);
+    height.push_back(e.height);
+  }
+  void Expect(const std::string& what, bool check_height = true) const {
+    std::printf("%-16s type %d/%d  centre %.2f mm  axis %.2f deg  radius/size %.2f%%  height %.2f%%\n",
+                what.c_str(), right, total, Median(centre) * 1000, Median(axis),
+                Median(radius) * 100, Median(height) * 100);
+    EXPECT_EQ(right, total) << what;
+    EXPECT_LE(Median(centre), kCentreTol) << what;
+    EXPECT_LE(Median(axis), kAxisTolDeg) << what;
+    EXPECT_LE(Median(radius), kRadiusTol) << what;
+    if (check_height) {
+      EXPECT_LE(Median(height), kHeightTol) << what;
+    }
+  }
+};
+
+// Fits the main primitive of one object over the six views.
+Summary FitOverViews(const std::vector<model::Primitive>& shapes_W, double target_z) {
+  Summary s;
+  for (const ViewSpec& v : Views(target_z)) {
+    const SingleView view = RenderSingleView(shapes_W, v);
+    const FitResult r = FitPrimitives(view.cloud, view.plane_C);
+    if (r.primitives.empty()) {
+      ADD_FAILURE() << "nothing fitted: " << r.message;
+      s.Add(Errors{});
+      continue;
+    }
+    const Errors e = Compare(r.primitives[0], view.truth_C[0]);
+    if (!e.type_ok) {
+      ADD_FAILURE() << "view at " << v.distance << " m, " << v.elevation / kDeg << " deg: expected "
+                    << model::TypeName(view.truth_C[0].shape) << ", got " << r.message;
+      for (const auto& h : r.hypotheses)
+        std::printf("  %s/%s valid=%d in=%.2f rms=%.2fmm score=%.1f %s\n", h.type.c_str(),
+                    h.source.c_str(), h.valid, h.inlier_fraction, h.rms * 1000, h.score,
+                    h.why.c_str());
+    }
+    s.Add(e);
+  }
+  return s;
+}
+
+TEST(FitPrimitivesTest, SphereOnTheTable) {
+  FitOverViews({Place(model::Sphere(0.04), {0, 0, 0.04})}, 0.04).Expect("sphere", false);
+}
+
+TEST(FitPrimitivesTest, UprightCylinderStandsOnTheTable) {
+  FitOverViews({Place(model::Cylinder(0.035, 0.12), {0, 0, 0.06})}, 0.06).Expect("cylinder");
+}
+
+TEST(FitPrimitivesTest, LyingCylinder) {
+  const Matrix3d R = Yaw(0.4) * Eigen::AngleAxisd(M_PI / 2, Vector3d::UnitX()).toRotationMatrix();
+  FitOverViews({Place(model::Cylinder(0.03, 0.14), {0, 0, 0.03}, R)}, 0.03).Expect("lying cylinder");
+}
+
+TEST(FitPrimitivesTest, UprightConeStandsOnTheTable) {
+  FitOverViews({Place(model::Cone(0.045, 0.12), {0, 0, 0.06})}, 0.06).Expect("cone");
+}
+
+TEST(FitPrimitivesTest, BoxOnAFaceTurnedAboutTheVertical) {
+  FitOverViews({Place(model::Box(0.06, 0.10, 0.16), {0, 0, 0.08}, Yaw(0.3))}, 0.08).Expect("box", false);
+  FitOverViews({Place(model::Box(0.14, 0.08, 0.05), {0, 0, 0.025}, Yaw(-0.7))}, 0.025)
+      .Expect("flat box", false);
+}
+
+TEST(FitPrimitivesTest, MugIsACylinderAndAHandle) {
+  const std::vector<model::Primitive> mug = {
+      Place(model::Cylinder(0.04, 0.095), {0, 0, 0.0475}),
+      Place(model::Box(0.03, 0.012, 0.06), {0.052, 0, 0.05})};
+  Summary body, handle;
+  for (ViewSpec v : Views(0.05)) {
+    v.azimuth = std::fmod(v.azimuth, M_PI / 2) - M_PI / 4 + M_PI / 2;  // the handle in sight
+    const SingleView view = RenderSingleView(mug, v);
+    const FitResult r = FitPrimitives(view.cloud, view.plane_C);
+    ASSERT_GE(r.primitives.size(), 2u) << r.message;
+    body.Add(Compare(r.primitives[0], view.truth_C[0]));
+    // The handle: a further primitive near it.
+    double best = 1;
+    for (size_t k = 1; k < r.primitives.size(); ++k)
+      best = std::min(best, (r.primitives[k].X_WP.translation() - view.truth_C[1].X_WP.translation()).norm());
+    EXPECT_LE(best, 0.015) << r.message;
+  }
+  body.Expect("mug body");
+}
+
+TEST(FitPrimitivesTest, FlaskIsAConeAndANeck) {
+  const std::vector<model::Primitive> flask = {
+      Place(model::Cone(0.051, 0.175), {0, 0, 0.0875}),
+      Place(model::Cylinder(0.018, 0.055), {0, 0, 0.1525})};
+  Summary body, neck;
+  for (const ViewSpec& v : Views(0.09)) {
+    const SingleView view = RenderSingleView(flask, v);
+    const FitResult r = FitPrimitives(view.cloud, view.plane_C);
+    ASSERT_GE(r.primitives.size(), 2u) << r.message;
+    body.Add(Compare(r.primitives[0], view.truth_C[0]));
+    neck.Add(Compare(r.primitives[1], view.truth_C[1]));
+    if (std::getenv("FIT_DEBUG")) std::printf("%s\n", r.message.c_str());
+  }
+  body.Expect("flask body");
+  neck.Expect("flask neck", false);
+}
+
+TEST(FitPrimitivesTest, SameInputSameOutput) {
+  ViewSpec v;
+  const SingleView view =
+      RenderSingleView({Place(model::Cylinder(0.035, 0.12), {0, 0, 0.06})}, v);
+  const FitResult a = FitPrimitives(view.cloud, view.plane_C);
+  const FitResult b = FitPrimitives(view.cloud, view.plane_C);
+  ASSERT_EQ(a.primitives.size(), b.primitives.size());
+  for (size_t k = 0; k < a.primitives.size(); ++k)
+    EXPECT_EQ(model::ToString(a.primitives[k]), model::ToString(b.primitives[k]));
+  EXPECT_EQ(a.primitive_inliers, b.primitive_inliers);
+  EXPECT_EQ(a.leftover, b.leftover);
+  EXPECT_EQ(a.message, b.message);
+}
+
+TEST(FitPrimitivesTest, EveryHypothesisIsReportedWithAReason) {
+  const SingleView view = RenderSingleView({Place(model::Sphere(0.04), {0, 0, 0.04})}, ViewSpec{});
+  const FitResult r = FitPrimitives(view.cloud, view.plane_C);
+  ASSERT_FALSE(r.primitives.empty()) << r.message;
+  int winners = 0;
+  bool types[4] = {false, false, false, false};
+  for (const auto& h : r.hypotheses) {
+    EXPECT_FALSE(h.why.empty());
+    winners += h.why == "best score";
+    for (int t = 0; t < 4; ++t)
+      types[t] |= h.type == std::string(t == 0 ? "sphere" : t == 1 ? "cylinder" : t == 2 ? "cone" : "box");
+  }
+  EXPECT_EQ(winners, 1);
+  for (bool t : types) EXPECT_TRUE(t);
+}
+
+TEST(FitPrimitivesTest, TooFewPointsOrBadInputAreHandled) {
+  PointCloud few;
+  for (int i = 0; i < 5; ++i) {
+    few.points.emplace_back(0.01f * i, 0.f, 1.f);
+    few.normals.emplace_back(0.f, 0.f, -1.f);
+  }
+  const FitResult r = FitPrimitives(few, std::nullopt);
+  EXPECT_TRUE(r.primitives.empty());
+  EXPECT_EQ(r.leftover.size(), 5u);
+  EXPECT_NE(r.message.find("too few"), std::string::npos) << r.message;
+  EXPECT_TRUE(FitPrimitives(PointCloud{}, std::nullopt).primitives.empty());
+
+  PointCloud no_normals = few;
+  no_normals.normals.clear();
+  EXPECT_THROW_MESSAGE(FitPrimitives(no_normals, std::nullopt), "normal");
+  EXPECT_THROW_MESSAGE(FitPrimitives(few, Eigen::Vector4d(0, 2, 0, 1)), "support_plane");
+
+  FitOptions bad;
+  bad.distance_threshold = -1;
+  EXPECT_THROW_MESSAGE(FitPrimitives(few, std::nullopt, bad), "distance_threshold");
+  FitOptions cone;
+  cone.max_cone_half_angle = 0.01;
+  std::string error;
+  EXPECT_FALSE(cone.IsValid(&error));
+  EXPECT_NE(error.find("max_cone_half_angle"), std::string::npos) << error;
+  EXPECT_TRUE(FitOptions{}.IsValid(nullptr));
+}
+
+}  // namespace
+}  // namespace perception

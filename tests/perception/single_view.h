@@ -1,0 +1,167 @@
+#pragma once
+// Test helper: a single depth-camera view of a few primitives standing on a table, as the
+// perception stages after FindSupport/ClusterObjects would hand them to FitPrimitives.
+//
+// The world W has the table at z = 0 (+z up). A 640x480 pinhole camera (fx = fy = 525) at
+// `distance` from `target_W`, at `elevation` above the table and `azimuth` about +z, looks at the
+// target. Every pixel's ray is cast exactly against the primitives (nearest hit, so parts hide one
+// another and the back of each object is never seen); the hit's depth z gets Kinect-like axial
+// noise sigma(z) = 0.0012 + 0.0019 (z - 0.4)^2 m along the ray. Points less than 5 mm above the
+// table are dropped (as FindSupport's min_height does), and the result goes through CleanCloud's
+// defaults (3 mm voxels, outlier removal, normals from a 15 mm neighbourhood facing the sensor).
+
+#include <Eigen/Geometry>
+#include <algorithm>
+#include <cmath>
+#include <cstdint>
+#include <limits>
+#include <random>
+#include <variant>
+#include <vector>
+
+#include "model/primitive.h"
+#include "perception/clean_cloud.h"
+#include "perception/point_cloud.h"
+
+namespace perception {
+namespace test {
+
+struct ViewSpec {
+  double distance = 0.8;                  // m, camera to target
+  double elevation = 50.0 * M_PI / 180.0;  // rad above the table
+  double azimuth = 0.0;                   // rad about +z of W
+  Eigen::Vector3d target_W{0, 0, 0.05};
+  bool noise = true;
+  uint32_t seed = 0;
+};
+
+struct SingleView {
+  PointCloud cloud;                          // frame C, after CleanCloud
+  Eigen::Vector4d plane_C;                   // the table (nhat_C, d), d > 0
+  Eigen::Isometry3d X_CW;                    // world in camera
+  std::vector<model::Primitive> truth_C;     // the shapes, posed in C
+};
+
+// Smallest t > 0 with o + t d on the primitive's surface (frame P), or +inf.
+inline double RayHitP(const model::Shape& shape, const Eigen::Vector3d& o, const Eigen::Vector3d& d) {
+  constexpr double kInf = std::numeric_limits<double>::infinity();
+  double best = kInf;
+  auto take = [&](double t, bool ok) {
+    if (ok && t > 1e-9 && t < best) best = t;
+  };
+  // Both roots of A t^2 + 2 B t + C = 0, each checked by `ok`.
+  auto quadratic = [&](double A, double B, double C, auto ok) {
+    if (std::abs(A) < 1e-15) return;
+    const double disc = B * B - A * C;
+    if (disc < 0) return;
+    for (double s : {-1.0, 1.0}) {
+      const double t = (-B + s * std::sqrt(disc)) / A;
+      take(t, ok(o + t * d));
+    }
+  };
+  if (const auto* s = std::get_if<model::Sphere>(&shape)) {
+    const double r = s->radius();
+    quadratic(d.dot(d), o.dot(d), o.dot(o) - r * r, [](const Eigen::Vector3d&) { return true; });
+  } else if (const auto* c = std::get_if<model::Cylinder>(&shape)) {
+    const double r = c->radius(), h2 = c->height() / 2;
+    quadratic(d.x() * d.x() + d.y() * d.y(), o.x() * d.x() + o.y() * d.y(),
+              o.x() * o.x() + o.y() * o.y() - r * r,
+              [&](const Eigen::Vector3d& p) { return std::abs(p.z()) <= h2; });
+    for (double z : {-h2, h2}) {
+      if (std::abs(d.z()) < 1e-15) continue;
+      const double t = (z - o.z()) / d.z();
+      const Eigen::Vector3d p = o + t * d;
+      take(t, p.x() * p.x() + p.y() * p.y() <= r * r);
+    }
+  } else if (const auto* k = std::get_if<model::Cone>(&shape)) {
+    const double r = k->radius(), h = k->height(), h2 = h / 2, kk = (r / h) * (r / h);
+    const double w0 = h2 - o.z();
+    quadratic(d.x() * d.x() + d.y() * d.y() - kk * d.z() * d.z(),
+              o.x() * d.x() + o.y() * d.y() + kk * w0 * d.z(),
+              o.x() * o.x() + o.y() * o.y() - kk * w0 * w0,
+              [&](const Eigen::Vector3d& p) { return p.z() >= -h2 && p.z() <= h2; });
+    if (std::abs(d.z()) > 1e-15) {
+      const double t = (-h2 - o.z()) / d.z();
+      const Eigen::Vector3d p = o + t * d;
+      take(t, p.x() * p.x() + p.y() * p.y() <= r * r);
+    }
+  } else if (const auto* b = std::get_if<model::Box>(&shape)) {
+    const Eigen::Vector3d half = b->size() / 2;
+    double t0 = -kInf, t1 = kInf;
+    for (int i = 0; i < 3; ++i) {
+      if (std::abs(d[i]) < 1e-15) {
+        if (std::abs(o[i]) > half[i]) return kInf;
+        continue;
+      }
+      double a = (-half[i] - o[i]) / d[i], c = (half[i] - o[i]) / d[i];
+      if (a > c) std::swap(a, c);
+      t0 = std::max(t0, a);
+      t1 = std::min(t1, c);
+    }
+    if (t0 <= t1) take(t0, true);
+  }
+  return best;
+}
+
+// A primitive named `name` with pose (position, rotation) in W.
+inline model::Primitive Place(const model::Shape& shape, const Eigen::Vector3d& p_WP,
+                              const Eigen::Matrix3d& R_WP = Eigen::Matrix3d::Identity()) {
+  Eigen::Isometry3d X_WP = Eigen::Isometry3d::Identity();
+  X_WP.linear() = R_WP;
+  X_WP.translation() = p_WP;
+  return {model::TypeName(shape), shape, X_WP, std::nullopt, std::nullopt};
+}
+
+inline SingleView RenderSingleView(const std::vector<model::Primitive>& shapes_W,
+                                   const ViewSpec& view) {
+  SingleView out;
+  const Eigen::Vector3d p_WC =
+      view.target_W + view.distance * Eigen::Vector3d(std::cos(view.elevation) * std::cos(view.azimuth),
+                                                      std::cos(view.elevation) * std::sin(view.azimuth),
+                                                      std::sin(view.elevation));
+  // Optical frame: z toward the target, x right, y down.
+  const Eigen::Vector3d z = (view.target_W - p_WC).normalized();
+  const Eigen::Vector3d x = z.cross(Eigen::Vector3d::UnitZ()).normalized();
+  Eigen::Isometry3d X_WC = Eigen::Isometry3d::Identity();
+  X_WC.linear().col(0) = x;
+  X_WC.linear().col(1) = z.cross(x);
+  X_WC.linear().col(2) = z;
+  X_WC.translation() = p_WC;
+  out.X_CW = X_WC.inverse();
+  const Eigen::Vector3d n_C = out.X_CW.linear() * Eigen::Vector3d::UnitZ();
+  out.plane_C << n_C, -n_C.dot(out.X_CW.translation());
+  for (const auto& s : shapes_W) {
+    model::Primitive p = s;
+    p.X_WP = out.X_CW * s.X_WP;
+    out.truth_C.push_back(p);
+  }
+
+  std::mt19937 rng(view.seed);
+  std::normal_distribution<double> unit(0.0, 1.0);
+  PointCloud raw;
+  constexpr double kF = 525.0, kCx = 319.5, kCy = 239.5;
+  for (int v = 0; v < 480; ++v) {
+    for (int u = 0; u < 640; ++u) {
+      const Eigen::Vector3d d_C = Eigen::Vector3d((u - kCx) / kF, (v - kCy) / kF, 1.0).normalized();
+      double t = std::numeric_limits<double>::infinity();
+      for (const auto& p : out.truth_C) {
+        const Eigen::Isometry3d X_PC = p.X_WP.inverse();
+        t = std::min(t, RayHitP(p.shape, X_PC.translation(), X_PC.linear() * d_C));
+      }
+      if (!std::isfinite(t)) continue;
+      Eigen::Vector3d q = t * d_C;
+      if (view.noise) {
+        const double zc = q.z();
+        const double sigma = 0.0012 + 0.0019 * (zc - 0.4) * (zc - 0.4);
+        q *= (zc + sigma * unit(rng)) / zc;
+      }
+      if (n_C.dot(q) + out.plane_C[3] < 0.005) continue;  // FindSupport's min_height
+      raw.points.push_back(q.cast<float>());
+    }
+  }
+  out.cloud = CleanCloud(raw).cloud;
+  return out;
+}
+
+}  // namespace test
+}  // namespace perception
