@@ -9,6 +9,8 @@ add_library(primgrasp_perception
   clusters.cc
   object_mesh.cc
   obstacle_map.cc
+  fit_primitives.cc
+  scene_fit.cc
 )
 target_include_directories(primgrasp_perception PUBLIC ${PRIMGRASP_SOURCE_ROOT})
 find_package(octomap REQUIRED)

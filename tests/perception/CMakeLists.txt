@@ -11,3 +11,6 @@ find_package(octomap REQUIRED)
 primgrasp_test(obstacle_map_test SOURCES obstacle_map_test.cc
                LIBS primgrasp_perception ${OCTOMAP_LIBRARIES})
 target_include_directories(obstacle_map_test SYSTEM PRIVATE ${OCTOMAP_INCLUDE_DIRS})
+# Primitive fitting: synthetic single views (single_view.h) and the recorded clouds.
+primgrasp_test(fit_primitives_test SOURCES fit_primitives_test.cc LIBS primgrasp_perception)
+primgrasp_test(fit_recorded_test SOURCES fit_recorded_test.cc LIBS primgrasp_perception)
