@@ -10,10 +10,13 @@ add_library(primgrasp_app_commands STATIC
   pictures.cc
   cloud_pictures.cc
   cmd_generate.cc
+  cmd_fit.cc
+  cloud_common.cc
+  plan_cloud.cc
 )
 target_include_directories(primgrasp_app_commands PUBLIC ${PRIMGRASP_SOURCE_ROOT})
 target_link_libraries(primgrasp_app_commands PUBLIC CLI11::CLI11 primgrasp_model primgrasp_hand primgrasp_arm
-                      primgrasp_quality primgrasp_planning primgrasp_viz primgrasp_sim
+                      primgrasp_quality primgrasp_planning primgrasp_viz primgrasp_sim primgrasp_perception
                       nlohmann_json::nlohmann_json)
 
 add_executable(primgrasp main.cc)

@@ -40,7 +40,8 @@ perception::SceneFitOptions MakeFitOptions(const CloudSettings& s, unsigned seed
 
 bool IsCloudPath(const std::string& path) {
   std::string ext = std::filesystem::path(path).extension().string();
-  std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return std::tolower(c); });
+  std::transform(ext.begin(), ext.end(), ext.begin(),
+                 [](unsigned char c) { return std::tolower(c); });
   return ext == ".pcd" || ext == ".ply";
 }
 

@@ -1,10 +1,9 @@
 #pragma once
 // What `fit` and `plan CLOUD` share: the perception options a user can set.
 
+#include <CLI/CLI.hpp>
 #include <string>
 #include <vector>
-
-#include <CLI/CLI.hpp>
 
 #include "perception/scene_fit.h"
 

@@ -1,4 +1,5 @@
-// `primgrasp fit CLOUD [-o scene.yaml]`: a recorded cloud to a primitive scene (docs/perception.md).
+// `primgrasp fit CLOUD [-o scene.yaml]`: a recorded cloud to a primitive scene
+// (docs/perception.md).
 
 #include <iomanip>
 #include <iostream>

@@ -13,6 +13,7 @@
 
 #include "app/commands.h"
 #include "app/grasps_json.h"
+#include "app/plan_cloud.h"
 #include "app/plan_common.h"
 #include "hand/hand_model.h"
 #include "model/atomic_file.h"
@@ -25,9 +26,11 @@ namespace {
 struct PlanArgs {
   std::string model_path;
   PlanSettings settings;
+  CloudPlanSettings cloud;
 };
 
 int RunPlan(const PlanArgs& args) {
+  if (IsCloudPath(args.model_path)) return PlanCloud(args.model_path, args.settings, args.cloud);
   const model::Scene scene = model::LoadScene(args.model_path);
   return PlanScene(scene, args.model_path, args.settings);
 }
@@ -38,11 +41,15 @@ void AddPlanCommand(CLI::App& app, Runner* runner) {
   auto args = std::make_shared<PlanArgs>();
   auto* sub = app.add_subcommand(
       "plan",
-      "Plan grasps of the objects of a primitive model (YAML, docs/model_format.md): generate "
-      "candidates by the paper's rules, test each against the object's mesh and the obstacles, "
-      "rank by epsilon. Writes DIR/grasps.json and pictures; prints a Table I style summary.");
-  sub->add_option("model", args->model_path, "Model file (YAML)")->required();
+      "Plan grasps of the objects of a primitive model (YAML, docs/model_format.md) or of a "
+      "recorded cloud (PCD/PLY, fitted first): generate candidates by the paper's rules, test each "
+      "against the object's mesh and the obstacles, rank by epsilon. Writes DIR/grasps.json and "
+      "pictures (and for a cloud DIR/scene.yaml, DIR/obstacles.bt, DIR/<object>.ply); prints a "
+      "Table I style summary.");
+  sub->add_option("input", args->model_path, "Model file (.yaml) or cloud (.pcd, .ply)")
+      ->required();
   AddPlanSettings(sub, &args->settings);
+  AddCloudPlanSettings(sub, &args->cloud);
   sub->callback([args, runner] { *runner = [args] { return RunPlan(*args); }; });
 }
 

@@ -15,6 +15,7 @@ int main(int argc, char** argv) {
   app::AddHandCommand(app, &runner);
   app::AddQualityCommand(app, &runner);
   app::AddPlanCommand(app, &runner);
+  app::AddFitCommand(app, &runner);
   app::AddEvaluateCommand(app, &runner);
   app::AddGenerateCommand(app, &runner);
   try {

@@ -1,0 +1,27 @@
+#pragma once
+// `primgrasp plan CLOUD`: fit the cloud, then plan every object against its reconstructed mesh,
+// the table and the octree of everything else (docs/planner.md, "Planning from a cloud").
+
+#include <string>
+
+#include "app/cloud_common.h"
+#include "app/plan_common.h"
+
+namespace app {
+
+struct CloudPlanSettings {
+  CloudSettings cloud;
+  double octree_resolution = 0.005;  ///< m.
+  std::string unknown = "occupied";  ///< What the octree's unknown space behind obstacles is.
+  /// m around the target's mesh in which the octree's voxels are collided with (the hand's reach).
+  double roi_margin = 0.35;
+};
+
+/// Adds --octree-resolution and --unknown (and the cloud settings) to `sub`.
+void AddCloudPlanSettings(CLI::App* sub, CloudPlanSettings* settings);
+
+/// Plans grasps of the objects in the cloud at `path`. Returns the exit code.
+int PlanCloud(const std::string& path, const PlanSettings& settings,
+              const CloudPlanSettings& cloud_settings);
+
+}  // namespace app

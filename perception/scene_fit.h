@@ -1,0 +1,93 @@
+#pragma once
+/// @file
+/// The whole perception pipeline on one recorded cloud: load, clean, support, objects,
+/// primitives and meshes (stages 1-6 of docs/perception.md), as one call that keeps what every
+/// stage said. The obstacle map (stage 7) is built per target from its `cloud` and `labels`
+/// (perception/obstacle_map.h).
+
+#include <string>
+#include <vector>
+
+#include "model/mesh.h"
+#include "model/scene.h"
+#include "perception/clean_cloud.h"
+#include "perception/clusters.h"
+#include "perception/fit_primitives.h"
+#include "perception/load_cloud.h"
+#include "perception/object_mesh.h"
+#include "perception/point_cloud.h"
+#include "perception/support_plane.h"
+
+namespace perception {
+
+/// Every stage's options. Lengths in metres, in the sensor frame C.
+struct SceneFitOptions {
+  LoadOptions load;
+  CleanOptions clean;
+  SupportOptions support;
+  ClusterOptions cluster;
+  FitOptions fit;
+  ObjectMeshOptions mesh;
+  /// The support plane becomes an obstacle box this thick, its top face on the plane.
+  double table_thickness = 0.02;
+  /// Skip the meshes (stage 6), e.g. for `primgrasp fit`, which does not need them.
+  bool build_meshes = true;
+
+  /// False (with the stage, the field and the bad value in `error`, if not null) unless every
+  /// stage's options are valid and table_thickness is finite and > 0.
+  bool IsValid(std::string* error) const;
+};
+
+/// What each point of SceneFitResult::cloud is (labels).
+enum CloudLabel : int {
+  kUnassigned = -1,  ///< Above the support but in no cluster (noise), or beyond max_height.
+  kSupport = -2,     ///< An inlier of the support plane.
+  kObstacle = -3,    ///< In a cluster too large to grasp.
+  // >= 0: in the object of that index.
+};
+
+/// One object found in the cloud.
+struct FittedObject {
+  /// Its points (p_C, with normals facing the sensor).
+  PointCloud cloud;
+  FitResult fit;
+  ObjectMeshResult mesh;
+};
+
+struct SceneFitResult {
+  /// The fitted scene, frame "sensor", metres: objects "object_1", "object_2", ... (in
+  /// ClusterObjects' order: largest first) with their primitives and fit statistics; obstacles:
+  /// "table" (the support plane as a box, when found). Objects whose fit found no primitive are
+  /// left out (counted in `message`).
+  model::Scene scene;
+  /// scene.objects[i] is objects[i].
+  std::vector<FittedObject> objects;
+  /// The cleaned cloud (all points, with normals) and what each point is: a CloudLabel, or the
+  /// index of its object in `objects`.
+  PointCloud cloud;
+  std::vector<int> labels;
+  LoadResult load;         ///< Its cloud moved out (empty); counts, units and message kept.
+  CleanResult clean;       ///< Its cloud moved into `cloud`.
+  SupportResult support;   ///< `above` emptied (see labels).
+  ClusterResult clusters;  ///< Clouds emptied (see objects).
+  /// Wall time of each stage, s.
+  double seconds_load = 0, seconds_clean = 0, seconds_support = 0, seconds_cluster = 0,
+         seconds_fit = 0, seconds_mesh = 0;
+  /// One line per stage for people.
+  std::string message;
+};
+
+/// Runs stages 2-6 on a loaded cloud (LoadResult::cloud, sensor frame, metres).
+/// Deterministic. Throws std::invalid_argument for invalid options.
+SceneFitResult FitCloud(const PointCloud& cloud, const SceneFitOptions& options = {});
+
+/// Loads `path` (LoadCloud) and runs FitCloud. Throws what LoadCloud throws for a bad file.
+SceneFitResult FitSceneFile(const std::string& path, const SceneFitOptions& options = {});
+
+/// The support plane (nhat_C, d) as an obstacle box `thickness` thick whose top face lies on the
+/// plane, covering the inliers' extent in the plane (their principal axes). Returns a box named
+/// "top" in C.
+model::Primitive SupportBox(const PointCloud& cloud, const std::vector<int>& inliers,
+                            const Eigen::Vector4d& plane, double thickness);
+
+}  // namespace perception
