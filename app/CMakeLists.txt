@@ -1,6 +1,7 @@
 # The command line: parses, runs the pipeline, prints, writes files. The only place that catches.
 add_library(primgrasp_app_commands STATIC
   cmd_hand.cc
+  cmd_arm.cc
   cmd_quality.cc
   cmd_plan.cc
   plan_common.cc
@@ -9,6 +10,7 @@ add_library(primgrasp_app_commands STATIC
 )
 target_include_directories(primgrasp_app_commands PUBLIC ${PRIMGRASP_SOURCE_ROOT})
 target_link_libraries(primgrasp_app_commands PUBLIC CLI11::CLI11 primgrasp_model primgrasp_hand
+                      primgrasp_arm
                       primgrasp_quality primgrasp_planning primgrasp_viz
                       nlohmann_json::nlohmann_json)
 

@@ -12,6 +12,7 @@ namespace app {
 using Runner = std::function<int()>;
 
 void AddHandCommand(CLI::App& app, Runner* runner);
+void AddArmCommand(CLI::App& app, Runner* runner);
 void AddQualityCommand(CLI::App& app, Runner* runner);
 void AddPlanCommand(CLI::App& app, Runner* runner);
 

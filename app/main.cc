@@ -13,6 +13,7 @@ int main(int argc, char** argv) {
   app.require_subcommand(1);
   app::Runner runner;
   app::AddHandCommand(app, &runner);
+  app::AddArmCommand(app, &runner);
   app::AddQualityCommand(app, &runner);
   app::AddPlanCommand(app, &runner);
   try {
