@@ -19,3 +19,8 @@ add_executable(perception_bench perception_bench.cc)
 target_link_libraries(perception_bench PRIVATE primgrasp_perception benchmark::benchmark)
 get_filename_component(_perception_shared ${PRIMGRASP_SOURCE_ROOT}/../shared ABSOLUTE)
 target_compile_definitions(perception_bench PRIVATE PRIMGRASP_BENCH_SHARED_DIR="${_perception_shared}")
+
+# The arm: closed-form IK, and reachability queries among obstacles.
+add_executable(arm_bench arm_bench.cc)
+target_link_libraries(arm_bench PRIVATE primgrasp_planning primgrasp_arm benchmark::benchmark)
+target_compile_definitions(arm_bench PRIVATE PRIMGRASP_BENCH_DATA_DIR="${PRIMGRASP_SOURCE_ROOT}/data")
