@@ -86,12 +86,12 @@ class ArmModel {
   /// Each joint value is moved by a multiple of 2π into its limits where possible; a joint whose
   /// range spans more than 2π (the Puma's joint 6, ±266°) can hold two such values, and then the
   /// solution is returned once with each (the smaller first), so up to 16 vectors come back for up
-  /// to 8 arm configurations. A joint that fits its limits in no way keeps its value in (−π, π]:
-  /// such solutions are returned too; filter them with WithinLimits.
+  /// to 8 arm configurations. When some joint fits its limits in no way, the solution is
+  /// returned once with every value in (−π, π]; filter such solutions with WithinLimits.
   /// Degenerate cases, deterministic: at a wrist singularity (|sin θ_5| < 1e-9) q_4 = 0 (or the
   /// nearest limit) and joint 6 takes the whole rotation about the wrist axis, one solution per
   /// arm configuration; at a shoulder singularity (the wrist centre on the joint-1 axis offset
-  /// circle) the two shoulder branches coincide and duplicates (all joints within 1e-12) are
+  /// circle) the two shoulder branches coincide and duplicates (all joints within 1e-9 rad) are
   /// dropped. An unreachable pose, or a non-finite one, gives an empty vector.
   std::vector<JointVector> InverseKinematics(const Eigen::Isometry3d& X_BF) const;
 
