@@ -193,6 +193,27 @@ std::optional<ArmSolution> ArmReach::Reach(const Eigen::Isometry3d& X_WH,
   return best;
 }
 
+std::optional<std::vector<ArmSolution>> ArmReach::ReachPath(
+    const std::vector<Eigen::Isometry3d>& X_WH_path, const Eigen::VectorXd* q_start,
+    double max_joint_step) const {
+  if (!(max_joint_step > 0)) {
+    throw std::invalid_argument("ArmReach::ReachPath: max_joint_step must be > 0; got " +
+                                std::to_string(max_joint_step));
+  }
+  std::vector<ArmSolution> path;
+  Eigen::VectorXd previous;
+  const Eigen::VectorXd* last = q_start;
+  for (const Eigen::Isometry3d& X_WH : X_WH_path) {
+    const std::optional<ArmSolution> s = Reach(X_WH, last);
+    if (!s) return std::nullopt;
+    if (last && ((s->q - *last).cwiseAbs().maxCoeff() > max_joint_step)) return std::nullopt;
+    path.push_back(*s);
+    previous = s->q;
+    last = &previous;
+  }
+  return path;
+}
+
 std::vector<arm::JointVector> ArmReach::FreeSolutions(const Eigen::Isometry3d& X_WH) const {
   std::vector<arm::JointVector> free;
   for (const auto& q : impl_->WithinLimits(X_WH, nullptr)) {

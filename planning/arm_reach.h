@@ -15,6 +15,7 @@
 /// number of threads at once.
 
 #include <Eigen/Geometry>
+#include <limits>
 #include <memory>
 #include <optional>
 #include <vector>
@@ -57,6 +58,16 @@ class ArmReach {
   /// counted). Throws std::invalid_argument if q_previous does not hold 6 finite values.
   std::optional<ArmSolution> Reach(const Eigen::Isometry3d& X_WH, const Eigen::VectorXd* q_previous,
                                    ReachStats* stats = nullptr) const;
+
+  /// A continuous motion through the palm poses `X_WH_path` (e.g. the steps of an approach):
+  /// each pose by Reach(), nearest the solution of the pose before (the first nearest
+  /// *q_start, or in IK order when q_start is null). nullopt as soon as a pose has no solution, or
+  /// the nearest one moves some joint by more than `max_joint_step` (rad) from the one before
+  /// (a jump to another configuration is not a continuous motion). Throws as Reach does, and
+  /// std::invalid_argument unless max_joint_step > 0.
+  std::optional<std::vector<ArmSolution>> ReachPath(
+      const std::vector<Eigen::Isometry3d>& X_WH_path, const Eigen::VectorXd* q_start,
+      double max_joint_step = std::numeric_limits<double>::infinity()) const;
 
   /// Every IK solution for X_WH within the limits and free of collisions, in IK order.
   std::vector<arm::JointVector> FreeSolutions(const Eigen::Isometry3d& X_WH) const;

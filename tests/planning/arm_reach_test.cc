@@ -137,6 +137,48 @@ TEST_P(WallTest, WallThroughTheArmRemovesTheCollidingSolutions) {
 INSTANTIATE_TEST_SUITE_P(BoxOrMesh, WallTest, ::testing::Values(false, true),
                          [](const auto& info) { return info.param ? "Mesh" : "Primitive"; });
 
+// The approach of a grasp: 21 palm poses 0.1 m back along -z_H to the final one.
+std::vector<Eigen::Isometry3d> Approach(const Eigen::Isometry3d& X_WH_final) {
+  std::vector<Eigen::Isometry3d> path;
+  for (int k = 20; k >= 0; --k) {
+    Eigen::Isometry3d X = X_WH_final;
+    X.translate(Eigen::Vector3d(0, 0, -0.1 * k / 20));
+    path.push_back(X);
+  }
+  return path;
+}
+
+TEST(ArmReachTest, ApproachPathIsContinuousAndEndsAtTheGrasp) {
+  const ArmReach reach(Puma(), BasePose(), ToolPose(), {});
+  const auto path = Approach(PalmAt(Q0()));
+  // Start in Q0's configuration at the first pose of the approach.
+  const Eigen::VectorXd q0 = Q0();
+  const auto first = reach.Reach(path.front(), &q0);
+  ASSERT_TRUE(first.has_value());
+  const Eigen::VectorXd start = first->q;
+  constexpr double kMaxStep = 0.1;  // rad per 5 mm step: far more than this is a jump
+  const auto motion = reach.ReachPath(path, &start, kMaxStep);
+  ASSERT_TRUE(motion.has_value());
+  ASSERT_EQ(motion->size(), path.size());
+  for (size_t k = 0; k < path.size(); ++k) {
+    EXPECT_TRUE(
+        testing_util::IsometryNear((*motion)[k].X_WF * ToolPose(), path[k], kPoseTol, kPoseTol));
+    if (k > 0) {
+      EXPECT_LT(((*motion)[k].q - (*motion)[k - 1].q).cwiseAbs().maxCoeff(), kMaxStep);
+    }
+  }
+  // It stays in Q0's configuration and arrives at Q0.
+  EXPECT_TRUE(SameConfiguration(motion->back().q, Q0()));
+  // A path that starts out of reach fails, and so does one whose steps move a joint by more
+  // than the allowed step.
+  std::vector<Eigen::Isometry3d> far = path;
+  far.front().translation() += Eigen::Vector3d(2, 0, 0);
+  EXPECT_FALSE(reach.ReachPath(far, &start).has_value());
+  EXPECT_FALSE(reach.ReachPath(path, &start, 1e-6).has_value());
+  EXPECT_TRUE(reach.ReachPath(path, nullptr).has_value());
+  EXPECT_THROW_MESSAGE(reach.ReachPath(path, &start, 0), "max_joint_step must be > 0");
+}
+
 TEST(ArmReachTest, ObstacleAroundTheWristBlocksEverySolution) {
   const Eigen::Isometry3d X_WH = PalmAt(Q0());
   const Eigen::Isometry3d X_WF = BasePose() * Puma().ForwardKinematics(Q0());
