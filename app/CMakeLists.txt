@@ -1,6 +1,7 @@
 # The command line: parses, runs the pipeline, prints, writes files. The only place that catches.
 add_library(primgrasp_app_commands STATIC
   cmd_hand.cc
+  cmd_arm.cc
   cmd_quality.cc
   cmd_plan.cc
   cmd_evaluate.cc

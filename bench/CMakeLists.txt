@@ -24,3 +24,8 @@ target_compile_definitions(perception_bench PRIVATE PRIMGRASP_BENCH_SHARED_DIR="
 # The synthetic scene generator: ray casting a 640x480 frame of four objects, drawing scenes.
 add_executable(sim_bench sim_bench.cc)
 target_link_libraries(sim_bench PRIVATE primgrasp_sim benchmark::benchmark)
+
+# The arm: closed-form IK, and reachability queries among obstacles.
+add_executable(arm_bench arm_bench.cc)
+target_link_libraries(arm_bench PRIVATE primgrasp_planning primgrasp_arm benchmark::benchmark)
+target_compile_definitions(arm_bench PRIVATE PRIMGRASP_BENCH_DATA_DIR="${PRIMGRASP_SOURCE_ROOT}/data")
