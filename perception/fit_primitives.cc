@@ -49,10 +49,11 @@ int Dof(Type t) {
 // One primitive hypothesis in frame C. Infinite surfaces while fitting; finite after Extent().
 struct Model {
   Type type = Type::kSphere;
-  Vector3d c = Vector3d::Zero();  // sphere centre, point on the cylinder axis, cone apex, box centre
-  Vector3d a = Vector3d::UnitZ();  // cylinder axis; cone axis from the apex toward the base
-  double r = 0;                    // sphere or cylinder radius
-  double theta = 0;                // cone half-angle
+  Vector3d c =
+      Vector3d::Zero();  // sphere centre, point on the cylinder axis, cone apex, box centre
+  Vector3d a = Vector3d::UnitZ();     // cylinder axis; cone axis from the apex toward the base
+  double r = 0;                       // sphere or cylinder radius
+  double theta = 0;                   // cone half-angle
   Matrix3d R = Matrix3d::Identity();  // box axes (columns)
   Vector3d half = Vector3d::Zero();   // box half sizes
   double t0 = 0, t1 = 0;  // cylinder: extent along a from c; cone: base distance from the apex
@@ -338,9 +339,19 @@ Model Refine(Model m, bool finite, const Points& pts, const std::vector<int>& id
   // Cauchy weights 1 / (1 + (d / c)^2), fixed within a round (iteratively reweighted), so
   // points of a neighbouring part near the surface pull little.
   const double c = 0.5 * o.distance_threshold;
+  const double cos_incidence = std::cos(o.max_incidence_angle);
   for (int round = 0; round < o.refine_rounds; ++round) {
     const double gate = o.distance_threshold * std::max(1.0, 3.0 - round);
-    const std::vector<int> sel = Select(m, finite, pts, idx, gate, cos_max);
+    std::vector<int> sel = Select(m, finite, pts, idx, gate, cos_max);
+    // Points seen at grazing incidence (at silhouettes) are the noisiest and, with mixed-depth
+    // pixels, biased away from the sensor: least squares leaves them out.
+    sel.erase(std::remove_if(sel.begin(), sel.end(),
+                             [&](int i) {
+                               const double len = pts.p[i].norm();
+                               return len > 0 &&
+                                      std::abs(pts.n[i].dot(pts.p[i])) < cos_incidence * len;
+                             }),
+              sel.end());
     if (sel.size() < static_cast<size_t>(Dof(m.type)) + 5) break;
     VectorXd sqrt_w(static_cast<Eigen::Index>(sel.size()));
     Vector3d nm;
@@ -442,8 +453,10 @@ std::optional<Model> CylinderFrom2(const Vector3d& p1, const Vector3d& n1, const
   if (a.norm() < 0.1) return std::nullopt;
   a.normalize();
   const Matrix3d F = FrameFromZ(a);
-  const Eigen::Vector2d q1(F.col(0).dot(p1), F.col(1).dot(p1)), q2(F.col(0).dot(p2), F.col(1).dot(p2));
-  const Eigen::Vector2d m1(F.col(0).dot(n1), F.col(1).dot(n1)), m2(F.col(0).dot(n2), F.col(1).dot(n2));
+  const Eigen::Vector2d q1(F.col(0).dot(p1), F.col(1).dot(p1)),
+      q2(F.col(0).dot(p2), F.col(1).dot(p2));
+  const Eigen::Vector2d m1(F.col(0).dot(n1), F.col(1).dot(n1)),
+      m2(F.col(0).dot(n2), F.col(1).dot(n2));
   Eigen::Matrix2d M;
   M << m1, -m2;
   if (std::abs(M.determinant()) < 1e-3) return std::nullopt;
@@ -638,7 +651,8 @@ std::optional<Model> Ransac(const Points& pts, const std::vector<int>& idx, int 
 
 // PCL's sample-consensus models (their own fixed seed) on the sample.
 std::optional<Model> PclSeed(Type type, const pcl::PointCloud<pcl::PointXYZ>::Ptr& cloud,
-                             const pcl::PointCloud<pcl::Normal>::Ptr& normals, const FitOptions& o) {
+                             const pcl::PointCloud<pcl::Normal>::Ptr& normals,
+                             const FitOptions& o) {
   pcl::SACSegmentationFromNormals<pcl::PointXYZ, pcl::Normal> seg;
   seg.setOptimizeCoefficients(false);  // refined below on the true distance
   seg.setModelType(type == Type::kSphere     ? pcl::SACMODEL_SPHERE
@@ -732,6 +746,22 @@ void ClampBox(Model* m, const Points& pts, const std::vector<int>& idx, const Fi
   m->half = 0.5 * (bhi - blo);
 }
 
+// The same along a cylinder's or cone's axis: its ends may not lie beyond the points near its
+// side by more than the threshold (a hidden end is unconstrained in least squares).
+void ClampAxial(Model* m, const Points& pts, const std::vector<int>& idx, const FitOptions& o) {
+  double lo = kInf, hi = -kInf;
+  Vector3d nm;
+  for (int i : idx) {
+    if (std::abs(Distance(*m, false, pts.p[i], &nm)) >= o.distance_threshold) continue;
+    const double t = (pts.p[i] - m->c).dot(m->a);
+    lo = std::min(lo, t);
+    hi = std::max(hi, t);
+  }
+  if (!(hi > lo)) return;
+  if (m->type == Type::kCylinder) m->t0 = std::max(m->t0, lo - o.distance_threshold);
+  m->t1 = std::min(m->t1, hi + o.distance_threshold);
+}
+
 // Stands an upright cylinder, an apex-up cone or a box with a face down on the support when its
 // bottom is near it: the bottom moves to the plane, the top stays.
 void Snap(Model* m, const std::optional<Eigen::Vector4d>& plane, const FitOptions& o) {
@@ -785,7 +815,8 @@ std::string Invalid(const Model& m, const Vector3d& centroid, double span, const
       if (radius_bad(m.r)) why << "radius " << m.r << " m out of bounds";
       break;
     case Type::kCylinder:
-      if (radius_bad(m.r)) why << "radius " << m.r << " m out of bounds";
+      if (radius_bad(m.r))
+        why << "radius " << m.r << " m out of bounds";
       else if (!InRange(m.t1 - m.t0, 1e-3, o.max_extent))
         why << "height " << m.t1 - m.t0 << " m out of bounds";
       break;
@@ -804,8 +835,15 @@ std::string Invalid(const Model& m, const Vector3d& centroid, double span, const
         why << "sizes " << 2 * m.half.transpose() << " m out of bounds";
       break;
   }
-  if (why.str().empty() && (!m.c.allFinite() || (m.c - centroid).norm() > o.max_extent))
-    why << "centre far from the points";
+  // The solid's centre lies within the points' span of their centroid (a half view puts it at
+  // most a radius behind the visible surface); a large sphere or cone touching a small patch
+  // does not.
+  Vector3d centre = m.c;
+  if (m.type == Type::kCylinder) centre = m.c + 0.5 * (m.t0 + m.t1) * m.a;
+  if (m.type == Type::kCone) centre = m.c + 0.5 * m.t1 * m.a;
+  if (why.str().empty() && (!centre.allFinite() || (centre - centroid).norm() > 0.75 * span))
+    why << "centre " << (centre - centroid).norm() << " m from the points' centroid (span " << span
+        << " m)";
   return why.str();
 }
 
@@ -845,9 +883,20 @@ std::vector<Scored> Hypotheses(const Points& pts, const std::vector<int>& idx,
                                std::mt19937* rng) {
   // The sample: an even stride over the points.
   std::vector<int> sample;
-  const size_t stride =
-      (idx.size() + static_cast<size_t>(o.max_sample_points) - 1) / static_cast<size_t>(o.max_sample_points);
+  const size_t stride = (idx.size() + static_cast<size_t>(o.max_sample_points) - 1) /
+                        static_cast<size_t>(o.max_sample_points);
   for (size_t k = 0; k < idx.size(); k += std::max<size_t>(1, stride)) sample.push_back(idx[k]);
+
+  const Vector3d centroid = Mean(pts.p, idx);
+  Vector3d lo = Vector3d::Constant(kInf), hi = -lo;
+  for (int i : idx) {
+    lo = lo.cwiseMin(pts.p[i]);
+    hi = hi.cwiseMax(pts.p[i]);
+  }
+  const double span = (hi - lo).norm();
+  // Generators search radii up to the span only (a larger one is a flat patch, e.g. a top face).
+  FitOptions og = o;
+  og.max_radius = std::max(std::min(o.max_radius, span), 2 * o.min_radius);
 
   std::vector<Seed> seeds;
   auto add = [&](const std::optional<Model>& m, const char* source) {
@@ -863,30 +912,26 @@ std::vector<Scored> Hypotheses(const Points& pts, const std::vector<int>& idx,
       (*normals)[k].getNormalVector3fMap() = pts.n[sample[k]].cast<float>();
     }
     for (Type t : {Type::kSphere, Type::kCylinder, Type::kCone})
-      add(PclSeed(t, cloud, normals, o), "pcl");
+      add(PclSeed(t, cloud, normals, og), "pcl");
   }
-  add(Ransac(pts, sample, 2, o, rng,
-             [&](const int* s) { return SphereFrom2(pts.p[s[0]], pts.n[s[0]], pts.p[s[1]], pts.n[s[1]]); }),
+  add(Ransac(pts, sample, 2, og, rng,
+             [&](const int* s) {
+               return SphereFrom2(pts.p[s[0]], pts.n[s[0]], pts.p[s[1]], pts.n[s[1]]);
+             }),
       "ransac");
   add(SphereAlgebraic(pts, sample), "closed_form");
-  add(Ransac(pts, sample, 2, o, rng,
+  add(Ransac(pts, sample, 2, og, rng,
              [&](const int* s) {
                return CylinderFrom2(pts.p[s[0]], pts.n[s[0]], pts.p[s[1]], pts.n[s[1]]);
              }),
       "ransac");
   add(CylinderClosedForm(pts, sample), "closed_form");
-  add(Ransac(pts, sample, 3, o, rng, [&](const int* s) { return ConeFrom3(pts, s[0], s[1], s[2]); }),
+  add(Ransac(pts, sample, 3, og, rng,
+             [&](const int* s) { return ConeFrom3(pts, s[0], s[1], s[2]); }),
       "ransac");
   add(ConeClosedForm(pts, sample), "closed_form");
   add(BoxFromNormals(pts, sample, plane), "normals_box");
 
-  const Vector3d centroid = Mean(pts.p, idx);
-  Vector3d lo = Vector3d::Constant(kInf), hi = -lo;
-  for (int i : idx) {
-    lo = lo.cwiseMin(pts.p[i]);
-    hi = hi.cwiseMax(pts.p[i]);
-  }
-  const double span = (hi - lo).norm();
   std::vector<Scored> out;
   for (const Seed& seed : seeds) {
     Scored s;
@@ -894,14 +939,18 @@ std::vector<Scored> Hypotheses(const Points& pts, const std::vector<int>& idx,
     s.model = Refine(seed.model, false, pts, sample, o);
     Extent(&s.model, pts, idx, plane, o);
     if (s.model.type == Type::kCylinder || s.model.type == Type::kCone) {
-      if (Invalid(s.model, centroid, span, o).empty()) s.model = Refine(s.model, true, pts, sample, o);
+      if (Invalid(s.model, centroid, span, o).empty())
+        s.model = Refine(s.model, true, pts, sample, o);
     }
     if (s.model.type == Type::kBox) ClampBox(&s.model, pts, idx, o);
+    if (s.model.type == Type::kCylinder || s.model.type == Type::kCone)
+      ClampAxial(&s.model, pts, idx, o);
     Snap(&s.model, plane, o);
     s.invalid = Invalid(s.model, centroid, span, o);
     if (s.invalid.empty()) Score(&s, pts, idx, o);
     if (s.invalid.empty()) {
-      const double fraction = static_cast<double>(s.inliers.size()) / static_cast<double>(idx.size());
+      const double fraction =
+          static_cast<double>(s.inliers.size()) / static_cast<double>(idx.size());
       if (static_cast<int>(s.inliers.size()) < o.min_inliers || fraction < o.min_inlier_fraction) {
         std::ostringstream why;
         why << s.inliers.size() << " inliers (" << fraction * 100 << "%) are too few";
@@ -979,35 +1028,48 @@ bool FitOptions::IsValid(std::string* error) const {
   using internal::Bad;
   std::string e;
   const auto pos = [](double v) { return std::isfinite(v) && v > 0; };
-  if (!pos(distance_threshold)) e = Bad("distance_threshold", distance_threshold, "finite and > 0");
+  if (!pos(distance_threshold))
+    e = Bad("distance_threshold", distance_threshold, "finite and > 0");
   else if (!(max_normal_angle > 0 && max_normal_angle <= M_PI / 2))
     e = Bad("max_normal_angle", max_normal_angle, "in (0, pi/2] rad");
-  else if (max_sample_points < 10) e = Bad("max_sample_points", max_sample_points, ">= 10");
-  else if (ransac_iterations < 1) e = Bad("ransac_iterations", ransac_iterations, ">= 1");
-  else if (pcl_iterations < 0) e = Bad("pcl_iterations", pcl_iterations, ">= 0");
+  else if (max_sample_points < 10)
+    e = Bad("max_sample_points", max_sample_points, ">= 10");
+  else if (ransac_iterations < 1)
+    e = Bad("ransac_iterations", ransac_iterations, ">= 1");
+  else if (pcl_iterations < 0)
+    e = Bad("pcl_iterations", pcl_iterations, ">= 0");
   else if (!(pcl_normal_distance_weight >= 0 && pcl_normal_distance_weight <= 1))
     e = Bad("pcl_normal_distance_weight", pcl_normal_distance_weight, "in [0, 1]");
-  else if (lm_iterations < 1) e = Bad("lm_iterations", lm_iterations, ">= 1");
-  else if (refine_rounds < 1) e = Bad("refine_rounds", refine_rounds, ">= 1");
-  else if (!pos(min_radius)) e = Bad("min_radius", min_radius, "finite and > 0");
+  else if (!(max_incidence_angle > 0 && max_incidence_angle <= M_PI / 2))
+    e = Bad("max_incidence_angle", max_incidence_angle, "in (0, pi/2] rad");
+  else if (lm_iterations < 1)
+    e = Bad("lm_iterations", lm_iterations, ">= 1");
+  else if (refine_rounds < 1)
+    e = Bad("refine_rounds", refine_rounds, ">= 1");
+  else if (!pos(min_radius))
+    e = Bad("min_radius", min_radius, "finite and > 0");
   else if (!pos(max_radius) || max_radius <= min_radius)
     e = Bad("max_radius", max_radius, "finite and > min_radius");
-  else if (!pos(max_extent)) e = Bad("max_extent", max_extent, "finite and > 0");
+  else if (!pos(max_extent))
+    e = Bad("max_extent", max_extent, "finite and > 0");
   else if (!pos(min_cone_half_angle))
     e = Bad("min_cone_half_angle", min_cone_half_angle, "finite and > 0");
   else if (!(max_cone_half_angle > min_cone_half_angle && max_cone_half_angle < M_PI / 2))
     e = Bad("max_cone_half_angle", max_cone_half_angle, "in (min_cone_half_angle, pi/2)");
-  else if (min_inliers < 1) e = Bad("min_inliers", min_inliers, ">= 1");
+  else if (min_inliers < 1)
+    e = Bad("min_inliers", min_inliers, ">= 1");
   else if (!(min_inlier_fraction > 0 && min_inlier_fraction <= 1))
     e = Bad("min_inlier_fraction", min_inlier_fraction, "in (0, 1]");
   else if (!(parameter_penalty >= 0 && std::isfinite(parameter_penalty)))
     e = Bad("parameter_penalty", parameter_penalty, "finite and >= 0");
   else if (!(leftover_fraction > 0 && leftover_fraction <= 1))
     e = Bad("leftover_fraction", leftover_fraction, "in (0, 1]");
-  else if (leftover_min_points < 1) e = Bad("leftover_min_points", leftover_min_points, ">= 1");
+  else if (leftover_min_points < 1)
+    e = Bad("leftover_min_points", leftover_min_points, ">= 1");
   else if (!pos(leftover_cluster_tolerance))
     e = Bad("leftover_cluster_tolerance", leftover_cluster_tolerance, "finite and > 0");
-  else if (max_primitives < 1) e = Bad("max_primitives", max_primitives, ">= 1");
+  else if (max_primitives < 1)
+    e = Bad("max_primitives", max_primitives, ">= 1");
   else if (!(support_snap_angle >= 0 && support_snap_angle <= M_PI / 2))
     e = Bad("support_snap_angle", support_snap_angle, "in [0, pi/2] rad");
   else if (!(std::isfinite(support_snap_distance) && support_snap_distance >= 0))
@@ -1017,7 +1079,8 @@ bool FitOptions::IsValid(std::string* error) const {
   return false;
 }
 
-FitResult FitPrimitives(const PointCloud& object, const std::optional<Eigen::Vector4d>& support_plane,
+FitResult FitPrimitives(const PointCloud& object,
+                        const std::optional<Eigen::Vector4d>& support_plane,
                         const FitOptions& options) {
   using namespace internal;
   std::string error;
@@ -1038,8 +1101,8 @@ FitResult FitPrimitives(const PointCloud& object, const std::optional<Eigen::Vec
   const size_t n = object.size();
   const size_t min_points = static_cast<size_t>(std::max(options.min_inliers, 10));
   if (n < min_points) {
-    result.message = "too few points to fit: " + std::to_string(n) + " (need >= " +
-                     std::to_string(min_points) + ")";
+    result.message = "too few points to fit: " + std::to_string(n) +
+                     " (need >= " + std::to_string(min_points) + ")";
     result.leftover = Iota(n);
     return result;
   }
@@ -1055,8 +1118,8 @@ FitResult FitPrimitives(const PointCloud& object, const std::optional<Eigen::Vec
   const size_t min_part = std::max(static_cast<size_t>(options.leftover_min_points),
                                    static_cast<size_t>(std::ceil(options.leftover_fraction * n)));
 
-  std::vector<int> work = Iota(n);     // the points the next primitive is fitted to
-  std::vector<char> explained(n, 0);   // covered by some primitive
+  std::vector<int> work = Iota(n);    // the points the next primitive is fitted to
+  std::vector<char> explained(n, 0);  // covered by some primitive
   std::ostringstream msg;
   msg.precision(4);
   for (int k = 0; k < options.max_primitives; ++k) {
@@ -1068,22 +1131,27 @@ FitResult FitPrimitives(const PointCloud& object, const std::optional<Eigen::Vec
         fh.type = Name(h[j].model.type);
         fh.source = h[j].source;
         fh.valid = h[j].invalid.empty();
-        fh.inlier_fraction = static_cast<double>(h[j].inliers.size()) / static_cast<double>(work.size());
+        fh.inlier_fraction =
+            static_cast<double>(h[j].inliers.size()) / static_cast<double>(work.size());
         fh.rms = h[j].rms;
         fh.score = h[j].score;
         std::ostringstream why;
         why.precision(5);
-        if (!fh.valid) why << "invalid: " << h[j].invalid;
-        else if (static_cast<int>(j) == best) why << "best score";
-        else why << "score " << h[j].score << " > best " << h[best].score << " ("
-                 << Describe(h[best]) << ")";
+        if (!fh.valid)
+          why << "invalid: " << h[j].invalid;
+        else if (static_cast<int>(j) == best)
+          why << "best score";
+        else
+          why << "score " << h[j].score << " > best " << h[best].score << " (" << Describe(h[best])
+              << ")";
         fh.why = why.str();
         result.hypotheses.push_back(fh);
       }
     }
     if (best < 0) {
-      msg << (k == 0 ? "" : "; ") << (k == 0 ? "no valid primitive for " : "no valid primitive for part of ")
-          << work.size() << " points";
+      msg << (k == 0 ? "" : "; ")
+          << (k == 0 ? "no valid primitive for " : "no valid primitive for part of ") << work.size()
+          << " points";
       break;
     }
     const Scored& s = h[best];
@@ -1094,8 +1162,8 @@ FitResult FitPrimitives(const PointCloud& object, const std::optional<Eigen::Vec
     std::vector<int> inl = s.inliers;
     std::sort(inl.begin(), inl.end());
     msg << (k == 0 ? "" : "; ") << name << ": " << model::ToString(prim.shape) << " from "
-        << s.source << ", " << inl.size() << "/" << work.size() << " inliers, rms "
-        << s.rms * 1000 << " mm";
+        << s.source << ", " << inl.size() << "/" << work.size() << " inliers, rms " << s.rms * 1000
+        << " mm";
     result.primitives.push_back(std::move(prim));
     result.primitive_inliers.push_back(std::move(inl));
 

@@ -31,6 +31,9 @@ struct FitOptions {
   /// PCL's normal distance weight for its cylinder and cone (0: distance only; PCL 1.13 mixes
   /// radians with metres through it).
   double pcl_normal_distance_weight = 0.0;
+  /// Least squares leaves out points whose normal is more than this from their view ray (seen
+  /// at grazing incidence: at silhouettes, the noisiest, and pushed back by mixed-depth pixels).
+  double max_incidence_angle = 70.0 * 3.14159265358979323846 / 180.0;
   /// Levenberg-Marquardt iterations per refinement round, and rounds (each re-selects inliers).
   int lm_iterations = 25;
   int refine_rounds = 3;
@@ -128,7 +131,8 @@ struct FitResult {
 /// valid hypothesis, is not an error: no primitives, and `message` says why. Throws
 /// std::invalid_argument for invalid options, a non-empty cloud without one normal per point, or
 /// a support plane that is not finite with a unit normal.
-FitResult FitPrimitives(const PointCloud& object, const std::optional<Eigen::Vector4d>& support_plane,
+FitResult FitPrimitives(const PointCloud& object,
+                        const std::optional<Eigen::Vector4d>& support_plane,
                         const FitOptions& options = {});
 
 }  // namespace perception

@@ -27,23 +27,24 @@ namespace perception {
 namespace test {
 
 struct ViewSpec {
-  double distance = 0.8;                  // m, camera to target
+  double distance = 0.8;                   // m, camera to target
   double elevation = 50.0 * M_PI / 180.0;  // rad above the table
-  double azimuth = 0.0;                   // rad about +z of W
+  double azimuth = 0.0;                    // rad about +z of W
   Eigen::Vector3d target_W{0, 0, 0.05};
   bool noise = true;
   uint32_t seed = 0;
 };
 
 struct SingleView {
-  PointCloud cloud;                          // frame C, after CleanCloud
-  Eigen::Vector4d plane_C;                   // the table (nhat_C, d), d > 0
-  Eigen::Isometry3d X_CW;                    // world in camera
-  std::vector<model::Primitive> truth_C;     // the shapes, posed in C
+  PointCloud cloud;                       // frame C, after CleanCloud
+  Eigen::Vector4d plane_C;                // the table (nhat_C, d), d > 0
+  Eigen::Isometry3d X_CW;                 // world in camera
+  std::vector<model::Primitive> truth_C;  // the shapes, posed in C
 };
 
 // Smallest t > 0 with o + t d on the primitive's surface (frame P), or +inf.
-inline double RayHitP(const model::Shape& shape, const Eigen::Vector3d& o, const Eigen::Vector3d& d) {
+inline double RayHitP(const model::Shape& shape, const Eigen::Vector3d& o,
+                      const Eigen::Vector3d& d) {
   constexpr double kInf = std::numeric_limits<double>::infinity();
   double best = kInf;
   auto take = [&](double t, bool ok) {
@@ -116,9 +117,10 @@ inline SingleView RenderSingleView(const std::vector<model::Primitive>& shapes_W
                                    const ViewSpec& view) {
   SingleView out;
   const Eigen::Vector3d p_WC =
-      view.target_W + view.distance * Eigen::Vector3d(std::cos(view.elevation) * std::cos(view.azimuth),
-                                                      std::cos(view.elevation) * std::sin(view.azimuth),
-                                                      std::sin(view.elevation));
+      view.target_W +
+      view.distance * Eigen::Vector3d(std::cos(view.elevation) * std::cos(view.azimuth),
+                                      std::cos(view.elevation) * std::sin(view.azimuth),
+                                      std::sin(view.elevation));
   // Optical frame: z toward the target, x right, y down.
   const Eigen::Vector3d z = (view.target_W - p_WC).normalized();
   const Eigen::Vector3d x = z.cross(Eigen::Vector3d::UnitZ()).normalized();
