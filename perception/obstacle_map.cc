@@ -3,7 +3,9 @@
 #include <octomap/OcTree.h>
 
 #include <algorithm>
+#include <array>
 #include <cmath>
+#include <cstdint>
 #include <filesystem>
 #include <sstream>
 #include <stdexcept>
@@ -37,11 +39,63 @@ octomap::point3d ToOcto(const Eigen::Vector3d& p) {
 }
 Eigen::Vector3d FromOcto(const octomap::point3d& p) { return {p.x(), p.y(), p.z()}; }
 
+// (z, y, x) order, as KeyMarks reads its bitmap.
 bool KeyLess(const octomap::OcTreeKey& a, const octomap::OcTreeKey& b) {
-  for (int i = 0; i < 3; ++i)
+  for (int i = 2; i >= 0; --i)
     if (a[i] != b[i]) return a[i] < b[i];
   return false;
 }
+
+// A set of keys inside a box of keys: a bitmap when the box is small enough (no hashing, and
+// read out in key order for free), else a hash set sorted on read.
+class KeyMarks {
+ public:
+  KeyMarks(const octomap::OcTreeKey& lo, const octomap::OcTreeKey& hi) : lo_(lo) {
+    for (int i = 0; i < 3; ++i) dims_[i] = static_cast<int64_t>(hi[i]) - lo[i] + 1;
+    const int64_t total = dims_[0] * dims_[1] * dims_[2];
+    dense_ = total <= kMaxDenseKeys;
+    if (dense_) bits_.assign(static_cast<size_t>((total + 63) / 64), 0);
+  }
+  void Insert(const octomap::OcTreeKey& k) {
+    if (!dense_) {
+      set_.insert(k);
+      return;
+    }
+    const int64_t v = Index(k);
+    bits_[v >> 6] |= uint64_t{1} << (v & 63);
+  }
+  // In (z, y, x) order.
+  std::vector<octomap::OcTreeKey> Sorted() const {
+    std::vector<octomap::OcTreeKey> out;
+    if (!dense_) {
+      out.assign(set_.begin(), set_.end());
+      std::sort(out.begin(), out.end(), KeyLess);
+      return out;
+    }
+    for (size_t w = 0; w < bits_.size(); ++w) {
+      for (uint64_t b = bits_[w]; b != 0; b &= b - 1) {
+        const int64_t v = static_cast<int64_t>(w) * 64 + __builtin_ctzll(b);
+        const int64_t x = v % dims_[0], y = (v / dims_[0]) % dims_[1],
+                      z = v / (dims_[0] * dims_[1]);
+        out.emplace_back(static_cast<octomap::key_type>(lo_[0] + x),
+                         static_cast<octomap::key_type>(lo_[1] + y),
+                         static_cast<octomap::key_type>(lo_[2] + z));
+      }
+    }
+    return out;
+  }
+
+ private:
+  static constexpr int64_t kMaxDenseKeys = int64_t{1} << 28;  // 32 MB of bits
+  int64_t Index(const octomap::OcTreeKey& k) const {
+    return (k[0] - lo_[0]) + dims_[0] * ((k[1] - lo_[1]) + dims_[1] * (k[2] - lo_[2]));
+  }
+  octomap::OcTreeKey lo_;
+  std::array<int64_t, 3> dims_{};
+  bool dense_ = false;
+  std::vector<uint64_t> bits_;
+  octomap::KeySet set_;
+};
 
 // The occupied leaves of `tree`, each split into cubes of the finest resolution, centres in
 // `out`, filtered by `roi` when set.
@@ -148,9 +202,12 @@ ObstacleMapResult BuildObstacleMap(const PointCloud& scene_C, const std::vector<
   };
   std::unordered_map<octomap::OcTreeKey, End, octomap::OcTreeKey::KeyHash> ends;
   std::vector<octomap::OcTreeKey> order;  // first-seen order, for determinism
-  octomap::KeySet free_keys;
-  octomap::KeyRay ray;
   const octomap::point3d origin(0, 0, 0);
+  // Each ray's end (clipped to max_range), or nothing for a point at the origin or off the tree.
+  std::vector<std::optional<octomap::point3d>> ray_end(scene_C.size());
+  octomap::OcTreeKey lo, hi;
+  if (!tree.coordToKeyChecked(origin, lo)) throw std::logic_error("origin off the octree");
+  hi = lo;
   for (size_t i = 0; i < scene_C.size(); ++i) {
     const PointLabel label = labels.empty() ? PointLabel::kObstacle : labels[i];
     r.target_points += label == PointLabel::kTarget;
@@ -158,15 +215,19 @@ ObstacleMapResult BuildObstacleMap(const PointCloud& scene_C, const std::vector<
     const Eigen::Vector3d p = scene_C.points[i].cast<double>();
     const double range = p.norm();
     if (!(range > 0)) continue;
-    if (range > options.max_range) {
+    const bool beyond = range > options.max_range;
+    const octomap::point3d end = internal::ToOcto(beyond ? p * (options.max_range / range) : p);
+    octomap::OcTreeKey key;
+    if (!tree.coordToKeyChecked(end, key)) continue;
+    ray_end[i] = end;
+    for (int a = 0; a < 3; ++a) {
+      lo[a] = std::min(lo[a], key[a]);
+      hi[a] = std::max(hi[a], key[a]);
+    }
+    if (beyond) {
       ++r.beyond_range;
-      if (tree.computeRayKeys(origin, internal::ToOcto(p * (options.max_range / range)), ray)) {
-        free_keys.insert(ray.begin(), ray.end());
-      }
       continue;
     }
-    octomap::OcTreeKey key;
-    if (!tree.coordToKeyChecked(internal::ToOcto(p), key)) continue;
     auto [it, inserted] = ends.try_emplace(key);
     if (inserted) {
       it->second.p = p;
@@ -175,21 +236,21 @@ ObstacleMapResult BuildObstacleMap(const PointCloud& scene_C, const std::vector<
     (label == PointLabel::kTarget    ? it->second.target
      : label == PointLabel::kSupport ? it->second.support
                                      : it->second.obstacle) = true;
-    if (tree.computeRayKeys(origin, internal::ToOcto(p), ray)) {
-      free_keys.insert(ray.begin(), ray.end());
-    }
-    ++r.rays;
   }
-  r.rays += r.beyond_range;
+  internal::KeyMarks free_keys(lo, hi);
+  octomap::KeyRay ray;
+  for (const auto& end : ray_end) {
+    if (!end) continue;
+    ++r.rays;
+    if (!tree.computeRayKeys(origin, *end, ray)) continue;
+    for (const auto& k : ray) free_keys.Insert(k);
+  }
 
   // Free first, then occupied (occupied wins); target-only end voxels stay unknown. Keys are
   // sorted so that the tree is built the same way every time.
-  std::vector<octomap::OcTreeKey> free_sorted;
-  free_sorted.reserve(free_keys.size());
-  for (const auto& k : free_keys)
-    if (ends.find(k) == ends.end()) free_sorted.push_back(k);
-  std::sort(free_sorted.begin(), free_sorted.end(), internal::KeyLess);
-  for (const auto& k : free_sorted) tree.updateNode(k, false, /*lazy_eval=*/true);
+  for (const auto& k : free_keys.Sorted()) {
+    if (ends.find(k) == ends.end()) tree.updateNode(k, false, /*lazy_eval=*/true);
+  }
   std::vector<octomap::OcTreeKey> occupied_sorted;
   for (const auto& key : order) {
     const End& e = ends.at(key);

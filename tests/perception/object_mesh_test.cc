@@ -120,6 +120,22 @@ TEST(BuildObjectMeshTest, MugWithHandleIsOneClosedAccurateMesh) {
   ExpectGoodMesh(s, BuildObjectMesh(s.cloud_C, s.truth_C, s.plane_C));
 }
 
+TEST(BuildObjectMeshTest, FittedPrimitivesSomewhatOffStillGiveAnAccurateMesh) {
+  // What a fitter might return for the mug: radius 2 mm large, centre 2 mm off sideways, axis
+  // tilted 2°, 5 mm short at the bottom; the handle box 3 mm off.
+  const std::vector<model::Primitive> truth{
+      Prim("body", model::Cylinder(0.04, 0.10), {0, 0, 0.05}),
+      Prim("handle", model::Box(0.03, 0.012, 0.07), {0.052, 0, 0.05})};
+  const Scenario s = MakeScenario(truth, {0.01, 0, 0.05}, 0.09, 1.0, 8);
+  std::vector<model::Primitive> fitted_W{
+      Prim("body", model::Cylinder(0.042, 0.095), {0, 0.002, 0.0525}),
+      Prim("handle", model::Box(0.03, 0.012, 0.07), {0.055, 0, 0.05})};
+  fitted_W[0].X_WP.linear() =
+      Eigen::AngleAxisd(2 * kPi / 180, Eigen::Vector3d::UnitX()).toRotationMatrix();
+  const Eigen::Isometry3d X_CW = s.truth_C[0].X_WP * truth[0].X_WP.inverse();
+  ExpectGoodMesh(s, BuildObjectMesh(s.cloud_C, testing::Transformed(fitted_W, X_CW), s.plane_C));
+}
+
 TEST(BuildObjectMeshTest, SameInputGivesTheSameMesh) {
   const std::vector<model::Primitive> truth{Prim("ball", model::Sphere(0.04), {0, 0, 0.04})};
   const Scenario s = MakeScenario(truth, {0, 0, 0.04}, 0.05, 0.0, 5);
