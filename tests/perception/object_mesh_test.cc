@@ -3,11 +3,16 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <filesystem>
 #include <random>
 #include <string>
 #include <vector>
 
 #include "model/mesh_properties.h"
+#include "perception/clean_cloud.h"
+#include "perception/clusters.h"
+#include "perception/load_cloud.h"
+#include "perception/support_plane.h"
 #include "tests/common/test_util.h"
 #include "tests/perception/synthetic_view.h"
 
@@ -190,6 +195,73 @@ TEST(BuildObjectMeshTest, BadInputThrowsNamingTheField) {
   EXPECT_FALSE(o.IsValid(&error));
   EXPECT_NE(error.find("blend_radius"), std::string::npos) << error;
   EXPECT_TRUE(ObjectMeshOptions{}.IsValid(nullptr));
+}
+
+// An upright cylinder for a cluster standing on `plane`: the axis along the plane's normal, the
+// circle fitted (algebraic least squares) to the points projected on the plane, the height the
+// highest point's. What a fitter would give, made here so this test does not need one.
+model::Primitive UprightCylinder(const PointCloud& cluster, const Eigen::Vector4d& plane) {
+  const Eigen::Vector3d n = plane.head<3>();
+  const Eigen::Vector3d u = n.unitOrthogonal(), v = n.cross(u);
+  std::vector<Eigen::Vector2d> xy;
+  double top = 0;
+  for (const auto& q : cluster.points) {
+    const Eigen::Vector3d p = q.cast<double>();
+    xy.emplace_back(u.dot(p), v.dot(p));
+    top = std::max(top, n.dot(p) + plane[3]);
+  }
+  // Refit on the points within 5 mm of the last circle, so that the handle drops out.
+  Eigen::Vector2d centre = Eigen::Vector2d::Zero();
+  double r = -1;
+  for (int iteration = 0; iteration < 5; ++iteration) {
+    std::vector<Eigen::Vector2d> in;
+    for (const auto& q : xy)
+      if (r < 0 || std::abs((q - centre).norm() - r) < 0.005) in.push_back(q);
+    Eigen::MatrixXd A(in.size(), 3);
+    Eigen::VectorXd b(in.size());
+    for (size_t i = 0; i < in.size(); ++i) {
+      A.row(i) << in[i].x(), in[i].y(), 1;
+      b[i] = in[i].squaredNorm();
+    }
+    const Eigen::Vector3d c = A.colPivHouseholderQr().solve(b);
+    centre = c.head<2>() / 2;
+    r = std::sqrt(c[2] + centre.squaredNorm());
+  }
+  model::Primitive body{"body", model::Cylinder(r, top), Eigen::Isometry3d::Identity(), {}, {}};
+  body.X_WP.linear() << u, v, n;
+  body.X_WP.translation() = centre.x() * u + centre.y() * v + (0.5 * top - plane[3]) * n;
+  return body;
+}
+
+TEST(BuildObjectMeshRecordedTest, PclMugSceneGivesAClosedMeshHuggingTheCylinder) {
+  const std::string path =
+      std::string(PRIMGRASP_SHARED_DIR) + "/data/clouds/pcl_table_scene_mug_stereo_textured.pcd";
+  if (!std::filesystem::exists(path)) GTEST_SKIP() << path << " is absent (shared clouds)";
+  const CleanResult clean = CleanCloud(LoadCloud(path).cloud);
+  const SupportResult support = FindSupport(clean.cloud);
+  ASSERT_TRUE(support.found) << support.message;
+  const ClusterResult clusters = ClusterObjects(support.above);
+  ASSERT_FALSE(clusters.objects.empty()) << clusters.message;
+  const PointCloud& mug = clusters.objects[0];
+  const model::Primitive body = UprightCylinder(mug, support.plane);
+  // PROVENANCE.md: r = 39.6 mm (PCL's tutorial), about 0.11 m tall.
+  const double r = std::get<model::Cylinder>(body.shape).radius();
+  ASSERT_NEAR(r, 0.0396, 0.005);
+  const ObjectMeshResult m = BuildObjectMesh(mug, {body}, support.plane);
+  ASSERT_TRUE(m.reconstructed) << m.message;
+  EXPECT_TRUE(model::AnalyzeTopology(m.mesh_C).closed());
+  std::vector<double> d;
+  for (const auto& p : m.mesh_C.vertices) d.push_back(std::abs(model::SignedDistance(body, p)));
+  // Most of the mesh is the body. Looser than the synthetic bound: stereo noise, the inside seen
+  // through the opening, and the handle, which is not in the primitive.
+  constexpr double kRecordedMedianTol = 5e-3;
+  EXPECT_LT(testing::Quantile(d, 0.5), kRecordedMedianTol);
+  EXPECT_NEAR(m.volume / model::Volume(body), 1.0, 0.3);
+  std::printf(
+      "  %s\n  r %.1f mm; vertices to the cylinder median %.2f mm, p90 %.2f mm; volume "
+      "%.0f%% of the cylinder\n",
+      m.message.c_str(), r * 1e3, testing::Quantile(d, 0.5) * 1e3, testing::Quantile(d, 0.9) * 1e3,
+      100 * m.volume / model::Volume(body));
 }
 
 }  // namespace
