@@ -6,3 +6,6 @@ add_dependencies(evaluate_cli_test primgrasp)
 primgrasp_test(world_plan_test SOURCES world_plan_test.cc
                LIBS nlohmann_json::nlohmann_json primgrasp_model primgrasp_arm)
 add_dependencies(world_plan_test primgrasp)
+primgrasp_test(cloud_cli_test SOURCES cloud_cli_test.cc
+               LIBS nlohmann_json::nlohmann_json primgrasp_model primgrasp_hand primgrasp_perception)
+add_dependencies(cloud_cli_test primgrasp)

@@ -1,0 +1,136 @@
+// `primgrasp fit` and `primgrasp plan CLOUD` end to end, on a scene from the project's generator
+// and on the recorded clouds in ../shared/data/clouds.
+
+#include <filesystem>
+#include <string>
+
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+
+#include "hand/hand_model.h"
+#include "model/scene.h"
+#include "perception/obstacle_map.h"
+#include "tests/common/cli_runner.h"
+
+namespace {
+
+namespace fs = std::filesystem;
+using CloudCliTest = testing_util::CliTest;
+
+// How far (m) the closed hand of each grasp reaches below the top face of the table box of
+// `scene` (0 when no vertex of its collision meshes is below it). The box's +z is the plane's
+// normal, toward the objects.
+double DeepestBelowTable(const nlohmann::json& grasps, const model::Scene& scene) {
+  const model::SceneObject* table = nullptr;
+  for (const auto& o : scene.obstacles) table = o.name == "table" ? &o : table;
+  EXPECT_NE(table, nullptr);
+  if (!table) return 1;
+  const model::Primitive& top = table->primitives.at(0);
+  const Eigen::Vector3d n = top.X_WP.linear().col(2);
+  const Eigen::Vector3d p_top =
+      top.X_WP.translation() + 0.5 * std::get<model::Box>(top.shape).size().z() * n;
+  const hand::HandModel hand = hand::HandModel::Load(hand::BundledHandDir());
+  double deepest = 0;
+  for (const auto& o : grasps["objects"]) {
+    for (const auto& g : o["grasps"]) {
+      hand::HandState s = hand::StateFromDofs(hand, Eigen::VectorXd::Zero(hand.dofs().size()));
+      for (const auto& [joint, value] : g["joints"].items()) {
+        s.q[hand.JointIndex(joint)] = value.get<double>();
+      }
+      const auto& p = g["pose"]["position"];
+      const auto& q = g["pose"]["orientation"];
+      Eigen::Isometry3d X_WH = Eigen::Isometry3d::Identity();
+      X_WH.linear() = Eigen::Quaterniond(q[3].get<double>(), q[0].get<double>(),
+                                         q[1].get<double>(), q[2].get<double>())
+                          .normalized()
+                          .toRotationMatrix();
+      X_WH.translation() = Eigen::Vector3d(p[0], p[1], p[2]);
+      for (const auto& v : hand::PosedHandMesh(hand, s).Transformed(X_WH).vertices) {
+        deepest = std::max(deepest, -n.dot(v - p_top));
+      }
+    }
+  }
+  return deepest;
+}
+
+TEST_F(CloudCliTest, PlanOnAGeneratedSceneWritesEverythingAndNoGraspGoesThroughTheTable) {
+  ASSERT_EQ(Primgrasp("generate --seed 11 --objects 2 --out scene").exit_code, 0);
+  const auto r =
+      Primgrasp("plan scene/cloud.pcd --out out --threads 2 --reproducible --no-volume --top 3");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_NE(r.out.find("F-C found"), std::string::npos);
+  const auto grasps = nlohmann::json::parse(ReadText(dir_ / "out/grasps.json"));
+  EXPECT_EQ(grasps["frame"], "sensor");
+  EXPECT_EQ(grasps["source"], "scene/cloud.pcd");
+  const model::Scene fitted = model::LoadScene((dir_ / "out/scene.yaml").string());
+  EXPECT_EQ(fitted.frame, "sensor");
+  ASSERT_EQ(grasps["objects"].size(), fitted.objects.size());
+  ASSERT_GE(fitted.objects.size(), 1u);
+  int force_closure = 0;
+  for (const auto& o : fitted.objects) {
+    EXPECT_TRUE(fs::exists(dir_ / "out" / (o.name + ".ply"))) << o.name;
+    EXPECT_EQ(o.mesh_path, fs::absolute(dir_ / "out" / (o.name + ".ply")).lexically_normal());
+  }
+  for (const auto& o : grasps["objects"]) force_closure += o["stats"]["force_closure"].get<int>();
+  EXPECT_GT(force_closure, 0);
+  EXPECT_GT(fs::file_size(dir_ / "out/fit.png"), 1000u);
+  EXPECT_GT(fs::file_size(dir_ / "out/object_1_best.png"), 1000u);
+  // The octree reads back, and holds the table.
+  EXPECT_GT(perception::LoadObstacleVoxels((dir_ / "out/obstacles.bt").string()).size(), 1000u);
+  // The table is a box in the scene and voxels in the octree: the closed hands stay above it
+  // (the octree's cells are 5 mm, centred on the table's points: the hand can touch them).
+  EXPECT_LT(DeepestBelowTable(grasps, fitted), 1e-3);
+
+  // The same plan on one thread is byte-identical.
+  ASSERT_EQ(Primgrasp("plan scene/cloud.pcd --out one --threads 1 --reproducible --no-volume "
+                      "--no-pictures")
+                .exit_code,
+            0);
+  EXPECT_EQ(ReadText(dir_ / "one/grasps.json"), ReadText(dir_ / "out/grasps.json"));
+}
+
+TEST_F(CloudCliTest, FitPrintsOrWritesTheSceneAndBadCloudsNameTheFile) {
+  ASSERT_EQ(Primgrasp("generate --seed 4 --objects 1 --out scene").exit_code, 0);
+  const auto printed = Primgrasp("fit scene/cloud.pcd");
+  ASSERT_EQ(printed.exit_code, 0) << printed.err;
+  Write("printed.yaml", printed.out);
+  const model::Scene s = model::LoadScene((dir_ / "printed.yaml").string());
+  EXPECT_EQ(s.frame, "sensor");
+  ASSERT_EQ(s.objects.size(), 1u);
+  ASSERT_FALSE(s.objects[0].primitives.empty());
+  EXPECT_TRUE(s.objects[0].primitives[0].inliers.has_value());
+  EXPECT_TRUE(s.objects[0].primitives[0].rms.has_value());
+  ASSERT_EQ(s.obstacles.size(), 1u);
+  EXPECT_EQ(s.obstacles[0].name, "table");
+  const auto written = Primgrasp("fit scene/cloud.pcd -o fitted.yaml");
+  ASSERT_EQ(written.exit_code, 0) << written.err;
+  EXPECT_EQ(ReadText(dir_ / "fitted.yaml"), printed.out);  // deterministic
+
+  Write("garbled.pcd", "# .PCD v0.7\nVERSION 0.7\nFIELDS x y z\nSIZE 4 4\n");
+  for (const std::string bad : {"missing.pcd", "garbled.pcd"}) {
+    const auto r = Primgrasp("plan " + bad + " --out bad");
+    EXPECT_NE(r.exit_code, 0);
+    EXPECT_NE(r.err.find(bad), std::string::npos) << r.err;
+    EXPECT_FALSE(fs::exists(dir_ / "bad/grasps.json"));
+    EXPECT_NE(Primgrasp("fit " + bad + " -o bad.yaml").exit_code, 0);
+    EXPECT_FALSE(fs::exists(dir_ / "bad.yaml"));
+  }
+  const auto units = Primgrasp("fit scene/cloud.pcd --units inch");
+  EXPECT_NE(units.exit_code, 0);
+  EXPECT_NE(units.err.find("--units"), std::string::npos) << units.err;
+}
+
+TEST_F(CloudCliTest, PlanOnTheRecordedMugSceneGraspsTheMugAboveTheTable) {
+  const fs::path cloud =
+      fs::path(PRIMGRASP_SHARED_DIR) / "data/clouds/pcl_table_scene_mug_stereo_textured.pcd";
+  if (!fs::exists(cloud)) GTEST_SKIP() << cloud << " is absent (shared clouds)";
+  const auto r = Primgrasp("plan '" + cloud.string() + "' --out out --no-pictures --no-volume");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const auto grasps = nlohmann::json::parse(ReadText(dir_ / "out/grasps.json"));
+  const model::Scene fitted = model::LoadScene((dir_ / "out/scene.yaml").string());
+  ASSERT_GE(grasps["objects"].size(), 1u);
+  EXPECT_GT(grasps["objects"][0]["stats"]["force_closure"].get<int>(), 0);
+  EXPECT_LT(DeepestBelowTable(grasps, fitted), 1e-3);
+}
+
+}  // namespace
