@@ -12,6 +12,7 @@
 
 #include "perception/clean_cloud.h"
 #include "perception/clusters.h"
+#include "perception/fit_primitives.h"
 #include "perception/load_cloud.h"
 #include "perception/object_mesh.h"
 #include "perception/obstacle_map.h"
@@ -133,6 +134,33 @@ void BM_ObstacleMapMugScene(benchmark::State& state) {
   state.counters["target"] = r.target_points;
 }
 BENCHMARK(BM_ObstacleMapMugScene)->Arg(1)->Arg(0)->Unit(benchmark::kMillisecond);
+
+// FitPrimitives on the mug's cluster (load, clean, support and clusters run once, untimed).
+void BM_FitMugCluster(benchmark::State& state) {
+  if (!std::filesystem::exists(kMug)) {
+    state.SkipWithError(("missing " + kMug).c_str());
+    return;
+  }
+  const perception::PointCloud cloud =
+      perception::CleanCloud(perception::LoadCloud(kMug).cloud).cloud;
+  const perception::SupportResult support = perception::FindSupport(cloud);
+  const perception::ClusterResult clusters = perception::ClusterObjects(support.above);
+  if (!support.found || clusters.objects.empty()) {
+    state.SkipWithError("no support or no cluster in the mug scene");
+    return;
+  }
+  perception::FitOptions options;
+  options.pcl_iterations = static_cast<int>(state.range(0));
+  perception::FitResult r;
+  for (auto _ : state) {
+    r = perception::FitPrimitives(clusters.objects[0], support.plane, options);
+    benchmark::DoNotOptimize(r);
+  }
+  state.counters["points"] = static_cast<double>(clusters.objects[0].size());
+  state.counters["primitives"] = static_cast<double>(r.primitives.size());
+}
+// The defaults (PCL's models with 200 iterations), and without PCL's models.
+BENCHMARK(BM_FitMugCluster)->Arg(200)->Arg(0)->Unit(benchmark::kMillisecond);
 
 }  // namespace
 
