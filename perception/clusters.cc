@@ -22,6 +22,7 @@ std::string Bad(const std::string& field, double value, const std::string& rule)
 
 struct Cluster {
   std::vector<int> indices;  // ascending
+  bool on_border = false;
   double centroid_x = 0;
   double extent = 0;
 };
@@ -49,6 +50,19 @@ double Extent(const PointCloud& cloud, const std::vector<int>& indices) {
   return (hi - lo).maxCoeff();
 }
 
+bool OnBorder(const PointCloud& cloud, const std::vector<int>& indices, const Eigen::Vector4d& b,
+              double margin) {
+  for (int i : indices) {
+    const Eigen::Vector3f& p = cloud.points[i];
+    if (!(p.z() > 0)) continue;
+    const double u = p.x() / p.z(), v = p.y() / p.z();
+    if (u < b[0] + margin || v < b[1] + margin || u > b[2] - margin || v > b[3] - margin) {
+      return true;
+    }
+  }
+  return false;
+}
+
 PointCloud Subset(const PointCloud& cloud, const std::vector<int>& indices) {
   PointCloud out;
   out.points.reserve(indices.size());
@@ -74,10 +88,28 @@ bool ClusterOptions::IsValid(std::string* error) const {
     e = Bad("max_size", max_size, ">= min_size (" + std::to_string(min_size) + ")");
   } else if (!std::isfinite(max_object_extent) || max_object_extent <= 0) {
     e = Bad("max_object_extent", max_object_extent, "finite and > 0");
+  } else if (!std::isfinite(border_margin) || border_margin < 0) {
+    e = Bad("border_margin", border_margin, "finite and >= 0");
+  } else if (view_bounds && !view_bounds->allFinite()) {
+    e = "view_bounds must be finite";
   }
   if (e.empty()) return true;
   if (error != nullptr) *error = e;
   return false;
+}
+
+std::optional<Eigen::Vector4d> ViewBounds(const PointCloud& cloud) {
+  std::optional<Eigen::Vector4d> b;
+  for (const auto& p : cloud.points) {
+    if (!(p.z() > 0)) continue;
+    const double u = p.x() / p.z(), v = p.y() / p.z();
+    if (!b) b = Eigen::Vector4d(u, v, u, v);
+    (*b)[0] = std::min((*b)[0], u);
+    (*b)[1] = std::min((*b)[1], v);
+    (*b)[2] = std::max((*b)[2], u);
+    (*b)[3] = std::max((*b)[3], v);
+  }
+  return b;
 }
 
 ClusterResult ClusterObjects(const PointCloud& above, const ClusterOptions& options) {
@@ -122,7 +154,9 @@ ClusterResult ClusterObjects(const PointCloud& above, const ClusterOptions& opti
     c.extent = internal::Extent(above, c.indices);
     const bool too_many = c.indices.size() > static_cast<size_t>(options.max_size);
     const bool too_large = c.extent > options.max_object_extent;
-    (too_many || too_large ? obstacles : objects).push_back(std::move(c));
+    c.on_border = options.view_bounds && internal::OnBorder(above, c.indices, *options.view_bounds,
+                                                             options.border_margin);
+    (too_many || too_large || c.on_border ? obstacles : objects).push_back(std::move(c));
   }
   auto order = [](const internal::Cluster& a, const internal::Cluster& b) {
     if (a.indices.size() != b.indices.size()) return a.indices.size() > b.indices.size();
@@ -147,7 +181,9 @@ ClusterResult ClusterObjects(const PointCloud& above, const ClusterOptions& opti
       why += (why.empty() ? "" : "; ") + std::string("extent ") + std::to_string(c.extent) +
              " m > max_object_extent " + std::to_string(options.max_object_extent) + " m";
     }
-    r.obstacle_reasons.push_back("too large to grasp: " + why);
+    std::string reason = why.empty() ? "" : "too large to grasp: " + why;
+    if (c.on_border) reason += std::string(reason.empty() ? "" : "; ") + "cut by the image border";
+    r.obstacle_reasons.push_back(reason);
   }
   r.message = std::to_string(above.size()) + " points -> " + std::to_string(r.objects.size()) +
               " objects, " + std::to_string(r.obstacles.size()) + " obstacles, " +

@@ -3,8 +3,11 @@
 /// Stage 4 of perception: split the points above the support into objects and obstacles.
 
 #include <cstddef>
+#include <optional>
 #include <string>
 #include <vector>
+
+#include <Eigen/Core>
 
 #include "perception/point_cloud.h"
 
@@ -12,8 +15,9 @@ namespace perception {
 
 /// Settings of ClusterObjects. Lengths in metres, in the cloud's frame.
 struct ClusterOptions {
-  /// Points closer than this are in one cluster (pcl::EuclideanClusterExtraction).
-  double tolerance = 0.01;
+  /// Points closer than this are in one cluster (pcl::EuclideanClusterExtraction). 15 mm keeps
+  /// a mug handle with its body under sensor noise (10 mm split it in generated views).
+  double tolerance = 0.015;
   /// Clusters with fewer points are noise and dropped (counted in the message).
   int min_size = 100;
   /// Clusters with more points become obstacles (too many points to be one graspable object).
@@ -21,11 +25,21 @@ struct ClusterOptions {
   /// Clusters whose extent (the longest edge of their principal-axes bounding box) exceeds this
   /// are too large to grasp and become obstacles.
   double max_object_extent = 0.35;
+  /// The edge of the view: a cluster with a point within border_margin (in units of x/z and y/z,
+  /// about radians) of it is cut by the image border, so it may be larger than it looks, and
+  /// becomes an obstacle. (min x/z, min y/z, max x/z, max y/z) of the whole cloud, e.g. from
+  /// ViewBounds(); not set: no border rule.
+  std::optional<Eigen::Vector4d> view_bounds;
+  double border_margin = 0.01;
 
   /// False (with the field and the bad value in `error`, if not null) unless tolerance and
   /// max_object_extent are finite and > 0 and 1 <= min_size <= max_size.
   bool IsValid(std::string* error) const;
 };
+
+/// (min x/z, min y/z, max x/z, max y/z) over the points of `cloud` in front of the sensor
+/// (z > 0): the image's extent in the cloud's frame C. nullopt for no such point.
+std::optional<Eigen::Vector4d> ViewBounds(const PointCloud& cloud);
 
 /// The clusters, split by size.
 struct ClusterResult {

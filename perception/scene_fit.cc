@@ -101,7 +101,9 @@ SceneFitResult FitCloud(const PointCloud& input, const SceneFitOptions& options)
   for (int i : r.support.inliers) r.labels[i] = kSupport;
 
   t0 = std::chrono::steady_clock::now();
-  r.clusters = ClusterObjects(r.support.above, options.cluster);
+  ClusterOptions cluster = options.cluster;
+  if (!cluster.view_bounds) cluster.view_bounds = ViewBounds(r.cloud);
+  r.clusters = ClusterObjects(r.support.above, cluster);
   r.seconds_cluster = internal::Since(t0);
   msg << "objects: " << r.clusters.message << "\n";
   for (const auto& indices : r.clusters.obstacle_indices) {

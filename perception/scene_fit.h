@@ -25,6 +25,8 @@ struct SceneFitOptions {
   LoadOptions load;
   CleanOptions clean;
   SupportOptions support;
+  /// view_bounds, when not set, is taken from the cleaned cloud (ViewBounds): clusters cut by
+  /// the image border become obstacles.
   ClusterOptions cluster;
   FitOptions fit;
   ObjectMeshOptions mesh;

@@ -24,8 +24,11 @@ struct SupportOptions {
   int max_planes = 3;
   /// A plane qualifies only with at least this fraction of all input points as inliers ...
   double min_inlier_fraction = 0.1;
-  /// ... and with its normal within max_tilt of up_C.
-  double max_tilt = 45.0 * 3.14159265358979323846 / 180.0;
+  /// ... and with its normal within max_tilt of up_C. A camera looking down at a table at
+  /// elevation e sees its normal e away from the optical frame's -y, so this must exceed the
+  /// steepest view (70 degrees in the scenes primgrasp generates); a wall facing the camera is
+  /// 90 degrees off and still refused.
+  double max_tilt = 80.0 * 3.14159265358979323846 / 180.0;
   /// The rough "up" direction in C (need not be unit; normalized before use). The default is the
   /// optical frame's −y (y points down in the image) for a camera looking at a table.
   Eigen::Vector3d up_C{0.0, -1.0, 0.0};

@@ -61,6 +61,30 @@ TEST(ClusterObjectsTest, EqualSizesAreOrderedByCentroidX) {
   EXPECT_GT(r.objects[2].points[0].x(), 0.1f);
 }
 
+TEST(ClusterObjectsTest, ClusterCutByTheImageBorderIsAnObstacle) {
+  std::mt19937 rng(29);
+  PointCloud c;
+  AddBlock({0.2f, 0.f, 0.8f}, 6, 6, 6, 0.005f, &rng, &c);   // 216 points, x/z up to ~0.28
+  AddBlock({-0.1f, 0.f, 0.8f}, 5, 5, 5, 0.005f, &rng, &c);  // 125 points, well inside
+  const std::optional<Eigen::Vector4d> view = ViewBounds(c);
+  ASSERT_TRUE(view.has_value());
+  // The view is the whole cloud here, so the first block touches its right edge; widen the view
+  // on the left so the second does not touch the left edge.
+  Eigen::Vector4d bounds = *view;
+  bounds[0] -= 0.1;
+  bounds[1] -= 0.1;
+  bounds[3] += 0.1;
+  ClusterOptions o;
+  o.view_bounds = bounds;
+  const ClusterResult r = ClusterObjects(c, o);
+  ASSERT_EQ(r.objects.size(), 1u) << r.message;
+  EXPECT_EQ(r.objects[0].size(), 125u);
+  ASSERT_EQ(r.obstacles.size(), 1u);
+  EXPECT_EQ(r.obstacle_reasons[0], "cut by the image border");
+  // Without the view, both are objects.
+  EXPECT_EQ(ClusterObjects(c).objects.size(), 2u);
+}
+
 TEST(ClusterObjectsTest, ClusterTooLargeToGraspIsAnObstacleWithItsReason) {
   std::mt19937 rng(23);
   PointCloud c;
