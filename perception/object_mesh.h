@@ -19,7 +19,7 @@ namespace perception {
 struct ObjectMeshOptions {
   /// Edge of the grid the implicit surface is sampled on; the mesh's detail. Raised (and said in
   /// the message) when the object would need more than max_grid_vertices grid vertices.
-  double cell_size = 0.003;
+  double cell_size = 0.004;
   /// Upper bound on the grid's vertex count (time and memory grow with it).
   int max_grid_vertices = 400000;
   /// The implicit function at a grid vertex blends the oriented planes of the completed points

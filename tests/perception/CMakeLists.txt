@@ -7,7 +7,6 @@ target_include_directories(perception_test SYSTEM PRIVATE ${PCL_INCLUDE_DIRS})
 
 # Stages 6 and 7: the object mesh and the obstacle map, on synthetic single-view clouds.
 primgrasp_test(object_mesh_test SOURCES object_mesh_test.cc LIBS primgrasp_perception)
-target_include_directories(object_mesh_test PRIVATE ${PRIMGRASP_SOURCE_ROOT})
 find_package(octomap REQUIRED)
 primgrasp_test(obstacle_map_test SOURCES obstacle_map_test.cc
                LIBS primgrasp_perception ${OCTOMAP_LIBRARIES})
