@@ -393,8 +393,10 @@ ObjectMeshResult BuildObjectMesh(const PointCloud& cluster_C,
   std::vector<Oriented> pts;
   for (size_t i = 0; i < cluster_C.size(); ++i) {
     const Eigen::Vector3d p = cluster_C.points[i].cast<double>();
-    if (height(p) < 0.0) continue;
-    pts.push_back({p, cluster_C.normals[i].cast<double>().normalized()});
+    const Eigen::Vector3d n = cluster_C.normals[i].cast<double>();
+    // Below the support, or without a usable normal: not part of the surface.
+    if (height(p) < 0.0 || !p.allFinite() || !n.allFinite() || n.norm() < 0.5) continue;
+    pts.push_back({p, n.normalized()});
   }
   r.cloud_points = static_cast<int>(pts.size());
   if (r.cloud_points < options.min_points) {

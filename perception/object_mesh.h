@@ -62,7 +62,7 @@ struct ObjectMeshResult {
   /// True when mesh_C was reconstructed from the points; false for the fallback.
   bool reconstructed = false;
   /// Counts of the points the surface was fitted to.
-  int cloud_points = 0;     ///< Of the cluster, above the support.
+  int cloud_points = 0;     ///< Of the cluster, above the support, with a usable normal.
   int mirrored_points = 0;  ///< Mirror images kept.
   int filled_points = 0;    ///< Samples of the primitives where no point was near.
   /// The grid's cell edge actually used (>= options.cell_size).

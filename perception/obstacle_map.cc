@@ -126,7 +126,13 @@ void SortCentres(std::vector<Eigen::Vector3d>* c) {
 }  // namespace
 }  // namespace internal
 
-ObstacleMap::ObstacleMap(double resolution) : impl_(std::make_unique<Impl>(resolution)) {}
+ObstacleMap::ObstacleMap(double resolution) {
+  if (!std::isfinite(resolution) || resolution <= 0) {
+    throw std::invalid_argument("ObstacleMap: resolution must be finite and > 0; got " +
+                                std::to_string(resolution));
+  }
+  impl_ = std::make_unique<Impl>(resolution);
+}
 ObstacleMap::~ObstacleMap() = default;
 ObstacleMap::ObstacleMap(ObstacleMap&&) noexcept = default;
 ObstacleMap& ObstacleMap::operator=(ObstacleMap&&) noexcept = default;

@@ -51,7 +51,8 @@ enum class Occupancy { kUnknown, kFree, kOccupied };
 /// The observed octree (an octomap::OcTree, binary: every node free or occupied). Movable.
 class ObstacleMap {
  public:
-  /// An empty map (every point unknown) of the given resolution.
+  /// An empty map (every point unknown) of the given resolution (m); throws
+  /// std::invalid_argument unless it is finite and > 0.
   explicit ObstacleMap(double resolution = 0.005);
   ~ObstacleMap();
   ObstacleMap(ObstacleMap&&) noexcept;

@@ -175,6 +175,13 @@ TEST(BuildObjectMeshTest, TooFewPointsFallsBackToThePrimitives) {
   EXPECT_NEAR(r.volume, kPi * 0.03 * 0.03 * 0.08, 0.01 * kPi * 0.03 * 0.03 * 0.08);  // 48 facets
   EXPECT_NE(r.message.find("fell back"), std::string::npos) << r.message;
 
+  // Zero normals are not used: as good as no points.
+  PointCloud flat = s.cloud_C;
+  for (auto& n : flat.normals) n.setZero();
+  const ObjectMeshResult unusable = BuildObjectMesh(flat, s.truth_C, s.plane_C);
+  EXPECT_EQ(unusable.cloud_points, 0);
+  EXPECT_FALSE(unusable.reconstructed);
+
   const ObjectMeshResult none = BuildObjectMesh(PointCloud{}, {}, std::nullopt);
   EXPECT_FALSE(none.reconstructed);
   EXPECT_TRUE(none.mesh_C.empty());

@@ -241,6 +241,8 @@ TEST(BuildObstacleMapTest, FarPointsOnlyClearSpaceAndBadInputThrows) {
   EXPECT_FALSE(o.IsValid(&error));
   EXPECT_NE(error.find("roi_C"), std::string::npos) << error;
 
+  EXPECT_THROW_MESSAGE(ObstacleMap(-0.01), "resolution.*-0.01");
+
   const ObstacleMapResult empty = BuildObstacleMap(PointCloud{}, {});
   EXPECT_TRUE(empty.voxels_C.empty());
   EXPECT_EQ(empty.map.num_leaves(), 0u);
