@@ -19,7 +19,7 @@ namespace perception {
 struct ObjectMeshOptions {
   /// Edge of the grid the implicit surface is sampled on; the mesh's detail. Raised (and said in
   /// the message) when the object would need more than max_grid_vertices grid vertices.
-  double cell_size = 0.003;
+  double cell_size = 0.004;
   /// Upper bound on the grid's vertex count (time and memory grow with it).
   int max_grid_vertices = 400000;
   /// The implicit function at a grid vertex blends the oriented planes of the completed points
@@ -62,7 +62,7 @@ struct ObjectMeshResult {
   /// True when mesh_C was reconstructed from the points; false for the fallback.
   bool reconstructed = false;
   /// Counts of the points the surface was fitted to.
-  int cloud_points = 0;     ///< Of the cluster, above the support.
+  int cloud_points = 0;     ///< Of the cluster, above the support, with a usable normal.
   int mirrored_points = 0;  ///< Mirror images kept.
   int filled_points = 0;    ///< Samples of the primitives where no point was near.
   /// The grid's cell edge actually used (>= options.cell_size).
