@@ -267,6 +267,36 @@ class MarchingTetrahedra {
 };
 
 // The connected piece (by shared vertices) with the most triangles; ties: the one found first.
+// The blended tangent planes overshoot at sharp rims (a cylinder's cap edge bulges out by up to
+// the blend radius). Vertices between max_bulge_inset and max_bulge outside every primitive are
+// moved back to max_bulge_inset outside the nearest one (along the distance's gradient); farther
+// vertices are parts the primitives do not cover and stay. Returns how many moved.
+int PullInBulges(const std::vector<model::Primitive>& primitives, const ObjectMeshOptions& o,
+                 model::TriangleMesh* mesh) {
+  if (primitives.empty() || !(o.max_bulge > o.max_bulge_inset)) return 0;
+  auto sd = [&](const Eigen::Vector3d& p) {
+    double d = std::numeric_limits<double>::infinity();
+    for (const auto& prim : primitives) d = std::min(d, model::SignedDistance(prim, p));
+    return d;
+  };
+  int moved = 0;
+  for (auto& v : mesh->vertices) {
+    const double d = sd(v);
+    if (!(d > o.max_bulge_inset && d < o.max_bulge)) continue;
+    constexpr double kH = 1e-5;
+    Eigen::Vector3d g;
+    for (int k = 0; k < 3; ++k) {
+      Eigen::Vector3d e = Eigen::Vector3d::Zero();
+      e[k] = kH;
+      g[k] = (sd(v + e) - sd(v - e)) / (2 * kH);
+    }
+    if (!(g.norm() > 0.5)) continue;  // on a ridge of the distance: leave it
+    v -= (d - o.max_bulge_inset) * g.normalized();
+    ++moved;
+  }
+  return moved;
+}
+
 model::TriangleMesh LargestPiece(const model::TriangleMesh& mesh, int* pieces) {
   std::vector<int> parent(mesh.vertices.size());
   std::iota(parent.begin(), parent.end(), 0);
@@ -346,6 +376,9 @@ bool ObjectMeshOptions::IsValid(std::string* error) const {
     e = Bad("fill_radius", fill_radius, "finite and > 0");
   } else if (min_points < 1) {
     e = Bad("min_points", min_points, ">= 1");
+  } else if (!std::isfinite(max_bulge) || !std::isfinite(max_bulge_inset) || max_bulge_inset < 0 ||
+             max_bulge < 0) {
+    e = Bad("max_bulge", max_bulge, "finite and >= 0, as max_bulge_inset");
   } else if (fallback_segments < 8) {
     e = Bad("fallback_segments", fallback_segments, ">= 8");
   }
@@ -568,6 +601,7 @@ ObjectMeshResult BuildObjectMesh(const PointCloud& cluster_C,
   const model::TriangleMesh raw = mt.Extract();
   int pieces = 0;
   model::TriangleMesh mesh = internal::LargestPiece(raw, &pieces);
+  const int pulled = internal::PullInBulges(primitives_C, options, &mesh);
   std::ostringstream os;
   os << r.cloud_points << " cloud + " << r.mirrored_points << " mirrored + " << r.filled_points
      << " filled points; grid " << dims.x() << "x" << dims.y() << "x" << dims.z() << " of "
@@ -594,6 +628,7 @@ ObjectMeshResult BuildObjectMesh(const PointCloud& cluster_C,
   os << " -> " << r.mesh_C.vertices.size() << " vertices, " << r.mesh_C.triangles.size()
      << " triangles, volume " << volume * 1e6 << " cm^3";
   if (pieces > 1) os << " (largest of " << pieces << " pieces)";
+  if (pulled > 0) os << "; " << pulled << " vertices of rim bulges pulled in";
   r.message = os.str();
   return r;
 }

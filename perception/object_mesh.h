@@ -39,6 +39,11 @@ struct ObjectMeshOptions {
   double fill_spacing = 0.003;
   /// A primitive sample is added only when no cloud or mirrored point is closer than this.
   double fill_radius = 0.0045;
+  /// Rim bulges: mesh vertices more than max_bulge_inset but less than max_bulge outside every
+  /// primitive are moved back to max_bulge_inset outside the nearest (the blended planes
+  /// overshoot at a cap's edge by up to the blend radius). max_bulge <= max_bulge_inset: off.
+  double max_bulge_inset = 0.002;
+  double max_bulge = 0.015;
   /// Fewer cloud points than this: no reconstruction, the primitives' tessellation is returned.
   int min_points = 30;
   /// Segments around curved surfaces of the fallback tessellation (model::PrimitivesMesh).

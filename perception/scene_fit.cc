@@ -6,6 +6,7 @@
 #include <stdexcept>
 
 #include "model/shapes.h"
+#include "model/signed_distance.h"
 
 namespace perception {
 namespace internal {
@@ -27,6 +28,12 @@ bool SceneFitOptions::IsValid(std::string* error) const {
   if (!stage("load", load.IsValid(&e)) || !stage("clean", clean.IsValid(&e)) ||
       !stage("support", support.IsValid(&e)) || !stage("cluster", cluster.IsValid(&e)) ||
       !stage("fit", fit.IsValid(&e)) || !stage("mesh", mesh.IsValid(&e))) {
+    return false;
+  }
+  if (!(relabel_distance >= 0) || !std::isfinite(relabel_distance)) {
+    if (error) {
+      *error = "relabel_distance must be finite and >= 0; got " + std::to_string(relabel_distance);
+    }
     return false;
   }
   if (!(table_thickness > 0) || !std::isfinite(table_thickness)) {
@@ -127,6 +134,27 @@ SceneFitResult FitCloud(const PointCloud& input, const SceneFitOptions& options)
     }
     const int index = static_cast<int>(r.objects.size());
     for (int k : r.clusters.object_indices[i]) r.labels[r.support.above_indices[k]] = index;
+    // The object's foot: points within relabel_distance of its primitives that the support's
+    // RANSAC took as table inliers (those within its distance threshold of the plane) or that no
+    // cluster took. As obstacles they would wall the object's base in.
+    {
+      Eigen::AlignedBox3d box;
+      for (const auto& p : o.cloud.points) box.extend(p.cast<double>());
+      box.min().array() -= 2 * options.relabel_distance;
+      box.max().array() += 2 * options.relabel_distance;
+      for (size_t k = 0; k < r.cloud.size(); ++k) {
+        if (r.labels[k] != kSupport && r.labels[k] != kUnassigned) continue;
+        const Eigen::Vector3d p = r.cloud.points[k].cast<double>();
+        if (!box.contains(p)) continue;
+        for (const auto& prim : o.fit.primitives) {
+          if (model::SignedDistance(prim, p) < options.relabel_distance) {
+            r.labels[k] = index;
+            ++o.relabelled;
+            break;
+          }
+        }
+      }
+    }
     model::SceneObject so;
     so.name = "object_" + std::to_string(index + 1);
     so.primitives = o.fit.primitives;

@@ -32,6 +32,10 @@ struct SceneFitOptions {
   ObjectMeshOptions mesh;
   /// The support plane becomes an obstacle box this thick, its top face on the plane.
   double table_thickness = 0.02;
+  /// Points of the support's inliers (or of no cluster) within this distance of an object's
+  /// fitted primitives are labelled as that object: the RANSAC plane takes the bottom centimetre
+  /// of everything standing on it, and as obstacles those points would wall the object's base in.
+  double relabel_distance = 0.005;
   /// Skip the meshes (stage 6), e.g. for `primgrasp fit`, which does not need them.
   bool build_meshes = true;
 
@@ -54,6 +58,8 @@ struct FittedObject {
   PointCloud cloud;
   FitResult fit;
   ObjectMeshResult mesh;
+  /// Support or unclustered points relabelled as this object (SceneFitOptions::relabel_distance).
+  int relabelled = 0;
 };
 
 struct SceneFitResult {
