@@ -29,3 +29,9 @@ target_link_libraries(sim_bench PRIVATE primgrasp_sim benchmark::benchmark)
 add_executable(arm_bench arm_bench.cc)
 target_link_libraries(arm_bench PRIVATE primgrasp_planning primgrasp_arm benchmark::benchmark)
 target_compile_definitions(arm_bench PRIVATE PRIMGRASP_BENCH_DATA_DIR="${PRIMGRASP_SOURCE_ROOT}/data")
+
+# The whole job on a 640x480 frame: perception, octrees, planning.
+add_executable(pipeline_bench pipeline_bench.cc)
+target_link_libraries(pipeline_bench PRIVATE primgrasp_app_commands primgrasp_perception
+                      primgrasp_sim benchmark::benchmark)
+target_compile_definitions(pipeline_bench PRIVATE PRIMGRASP_BENCH_SHARED_DIR="${_perception_shared}")

@@ -12,7 +12,7 @@ namespace perception {
 /// Settings of CleanCloud. Lengths in metres, in the sensor frame C (the sensor at the origin).
 struct CleanOptions {
   /// Keep points with min_range <= |p_CQ| <= max_range (distance from the sensor origin).
-  double min_range = 0.1;
+  double min_range = 0.0;  // 0: keep clouds centred on their object (a scan, not a view)
   double max_range = 2.0;
   /// Voxel-grid leaf edge (pcl::VoxelGrid: one centroid per occupied voxel); 0 skips the step.
   double voxel_size = 0.003;

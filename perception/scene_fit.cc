@@ -109,7 +109,7 @@ SceneFitResult FitCloud(const PointCloud& input, const SceneFitOptions& options)
 
   t0 = std::chrono::steady_clock::now();
   ClusterOptions cluster = options.cluster;
-  if (!cluster.view_bounds) cluster.view_bounds = ViewBounds(r.cloud);
+  if (!cluster.view_bounds && options.border_rule) cluster.view_bounds = ViewBounds(r.cloud);
   r.clusters = ClusterObjects(r.support.above, cluster);
   r.seconds_cluster = internal::Since(t0);
   msg << "objects: " << r.clusters.message << "\n";
@@ -191,7 +191,11 @@ SceneFitResult FitSceneFile(const std::string& path, const SceneFitOptions& opti
   const auto t0 = std::chrono::steady_clock::now();
   LoadResult load = LoadCloud(path, options.load);
   const double seconds_load = internal::Since(t0);
-  SceneFitResult r = FitCloud(load.cloud, options);
+  // Only an image has a border: a scan centred on its object (unorganized) touches its own
+  // bounds everywhere.
+  SceneFitOptions o = options;
+  o.border_rule = options.border_rule && load.organized;
+  SceneFitResult r = FitCloud(load.cloud, o);
   r.scene.source_path = path;
   load.cloud = PointCloud{};
   r.load = std::move(load);

@@ -25,9 +25,11 @@ struct SceneFitOptions {
   LoadOptions load;
   CleanOptions clean;
   SupportOptions support;
-  /// view_bounds, when not set, is taken from the cleaned cloud (ViewBounds): clusters cut by
-  /// the image border become obstacles.
+  /// view_bounds, when not set and border_rule is true, is taken from the cleaned cloud
+  /// (ViewBounds): clusters cut by the image border become obstacles.
   ClusterOptions cluster;
+  /// FitSceneFile turns it off for unorganized files (scans, not camera images).
+  bool border_rule = true;
   FitOptions fit;
   ObjectMeshOptions mesh;
   /// The support plane becomes an obstacle box this thick, its top face on the plane.

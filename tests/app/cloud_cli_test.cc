@@ -120,17 +120,32 @@ TEST_F(CloudCliTest, FitPrintsOrWritesTheSceneAndBadCloudsNameTheFile) {
   EXPECT_NE(units.err.find("--units"), std::string::npos) << units.err;
 }
 
-TEST_F(CloudCliTest, PlanOnTheRecordedMugSceneGraspsTheMugAboveTheTable) {
-  const fs::path cloud =
-      fs::path(PRIMGRASP_SHARED_DIR) / "data/clouds/pcl_table_scene_mug_stereo_textured.pcd";
+class RecordedCloudPlan : public CloudCliTest,
+                          public ::testing::WithParamInterface<std::string> {};
+
+// Every recorded cloud plans; each with a table has it as an obstacle, and no closed hand reaches
+// below its top.
+TEST_P(RecordedCloudPlan, PlansAndNoHandGoesThroughTheTable) {
+  const fs::path cloud = fs::path(PRIMGRASP_SHARED_DIR) / "data/clouds" / GetParam();
   if (!fs::exists(cloud)) GTEST_SKIP() << cloud << " is absent (shared clouds)";
   const auto r = Primgrasp("plan '" + cloud.string() + "' --out out --no-pictures --no-volume");
   ASSERT_EQ(r.exit_code, 0) << r.err;
   const auto grasps = nlohmann::json::parse(ReadText(dir_ / "out/grasps.json"));
   const model::Scene fitted = model::LoadScene((dir_ / "out/scene.yaml").string());
   ASSERT_GE(grasps["objects"].size(), 1u);
-  EXPECT_GT(grasps["objects"][0]["stats"]["force_closure"].get<int>(), 0);
-  EXPECT_LT(DeepestBelowTable(grasps, fitted), 1e-3);
+  int force_closure = 0;
+  for (const auto& o : grasps["objects"]) force_closure += o["stats"]["force_closure"].get<int>();
+  EXPECT_GT(force_closure, 0);
+  if (GetParam().rfind("gpd_krylon", 0) == 0) {
+    EXPECT_TRUE(fitted.obstacles.empty());  // a single scanned object: no table
+  } else {
+    EXPECT_LT(DeepestBelowTable(grasps, fitted), 1e-3);
+  }
 }
+
+INSTANTIATE_TEST_SUITE_P(Clouds, RecordedCloudPlan,
+                         ::testing::Values("pcl_table_scene_mug_stereo_textured.pcd",
+                                           "mosd_learn33_cylinders.pcd",
+                                           "mosd_learn10_boxes.pcd", "gpd_krylon_spray_can.pcd"));
 
 }  // namespace

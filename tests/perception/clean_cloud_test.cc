@@ -80,6 +80,7 @@ TEST(CleanCloudTest, CropKeepsTheClosedRangeInterval) {
   c.points.emplace_back(1.2f, 0.f, 1.2f);  // range 1.697: inside
   c.points.emplace_back(1.5f, 0.f, 1.5f);  // range 2.121: outside
   CleanOptions o;
+  o.min_range = 0.1;  // the default 0 keeps everything near the origin
   o.voxel_size = 0;
   o.outlier_mean_k = 0;
   o.normal_k = 3;  // every kept point gets neighbours, however far

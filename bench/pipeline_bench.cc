@@ -1,0 +1,110 @@
+// The whole job on one 640x480 frame: perception (every stage), the obstacle octrees and the
+// planner. Each case reports its stages' times as counters (seconds, wall clock, last iteration).
+//
+// BM_FitMugFrame: FitSceneFile on the PCL mug scene (../shared/data/clouds), meshes included.
+// BM_WholeJob/N: a generated frame with N objects (sim::GenerateScene, fixed seed): FitCloud, then
+// per object its octree and its plan on one thread, as `primgrasp plan CLOUD` does.
+
+#include <benchmark/benchmark.h>
+
+#include <chrono>
+#include <filesystem>
+#include <string>
+
+#include "app/plan_common.h"
+#include "hand/hand_model.h"
+#include "perception/obstacle_map.h"
+#include "perception/scene_fit.h"
+#include "planning/planner.h"
+#include "sim/scene_generator.h"
+
+namespace {
+
+const std::string kMug =
+    std::string(PRIMGRASP_BENCH_SHARED_DIR) + "/data/clouds/pcl_table_scene_mug_stereo_textured.pcd";
+
+double Since(std::chrono::steady_clock::time_point t0) {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+}
+
+void StageCounters(const perception::SceneFitResult& r, benchmark::State* state) {
+  state->counters["load_s"] = r.seconds_load;
+  state->counters["clean_s"] = r.seconds_clean;
+  state->counters["support_s"] = r.seconds_support;
+  state->counters["clusters_s"] = r.seconds_cluster;
+  state->counters["primitives_s"] = r.seconds_fit;
+  state->counters["meshes_s"] = r.seconds_mesh;
+  state->counters["objects"] = static_cast<double>(r.objects.size());
+}
+
+void BM_FitMugFrame(benchmark::State& state) {
+  if (!std::filesystem::exists(kMug)) {
+    state.SkipWithError(("missing " + kMug).c_str());
+    return;
+  }
+  perception::SceneFitResult r;
+  for (auto _ : state) {
+    r = perception::FitSceneFile(kMug);
+    benchmark::DoNotOptimize(r);
+  }
+  StageCounters(r, &state);
+}
+BENCHMARK(BM_FitMugFrame)->Unit(benchmark::kMillisecond)->Iterations(3);
+
+void BM_WholeJob(benchmark::State& state) {
+  sim::GeneratorOptions g;
+  g.min_objects = g.max_objects = static_cast<int>(state.range(0));
+  const sim::GeneratedScene scene = sim::GenerateScene(g, 7);
+  perception::PointCloud cloud;
+  for (const auto& p : scene.cloud.points) {
+    if (p.allFinite()) cloud.points.push_back(p);
+  }
+  const hand::HandModel hand = hand::HandModel::Load(hand::BundledHandDir());
+  planning::PlannerOptions options;
+  options.threads = 1;
+  double fit_s = 0, maps_s = 0, plan_s = 0;
+  int force_closure = 0, objects = 0;
+  for (auto _ : state) {
+    auto t0 = std::chrono::steady_clock::now();
+    perception::SceneFitResult fit = perception::FitCloud(cloud);
+    fit_s = Since(t0);
+    maps_s = plan_s = 0;
+    force_closure = 0;
+    objects = static_cast<int>(fit.objects.size());
+    for (int t = 0; t < objects; ++t) {
+      fit.scene.objects[t].mesh_path.clear();
+      planning::GraspScene gs = app::MakeGraspScene(fit.scene, fit.scene.objects[t]);
+      gs.object_W = fit.objects[t].mesh.mesh_C;
+      std::vector<perception::PointLabel> labels(fit.labels.size(),
+                                                 perception::PointLabel::kObstacle);
+      for (size_t i = 0; i < labels.size(); ++i) {
+        if (fit.labels[i] == perception::kSupport) labels[i] = perception::PointLabel::kSupport;
+        if (fit.labels[i] == t) labels[i] = perception::PointLabel::kTarget;
+      }
+      perception::ObstacleMapOptions mo;
+      Eigen::AlignedBox3d roi = gs.object_W.Bounds();
+      roi.min().array() -= 0.35;
+      roi.max().array() += 0.35;
+      mo.roi_C = roi;
+      t0 = std::chrono::steady_clock::now();
+      gs.obstacle_voxels_W = perception::BuildObstacleMap(fit.cloud, labels, mo).voxels_C;
+      maps_s += Since(t0);
+      t0 = std::chrono::steady_clock::now();
+      const planning::ObjectPlan plan = planning::PlanObject(
+          fit.scene.objects[t].name, fit.scene.objects[t].primitives, hand, gs, options);
+      plan_s += Since(t0);
+      force_closure += plan.stats.force_closure;
+    }
+    StageCounters(fit, &state);
+  }
+  state.counters["fit_s"] = fit_s;
+  state.counters["octrees_s"] = maps_s;
+  state.counters["planning_s"] = plan_s;
+  state.counters["force_closure"] = force_closure;
+  state.counters["points"] = static_cast<double>(cloud.size());
+}
+BENCHMARK(BM_WholeJob)->Arg(3)->Unit(benchmark::kMillisecond)->Iterations(2);
+
+}  // namespace
+
+BENCHMARK_MAIN();
