@@ -18,5 +18,6 @@ void AddPlanCommand(CLI::App& app, Runner* runner);
 void AddEvaluateCommand(CLI::App& app, Runner* runner);
 void AddFitCommand(CLI::App& app, Runner* runner);
 void AddGenerateCommand(CLI::App& app, Runner* runner);
+void AddEvalCommand(CLI::App& app, Runner* runner);
 
 }  // namespace app

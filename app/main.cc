@@ -19,6 +19,7 @@ int main(int argc, char** argv) {
   app::AddFitCommand(app, &runner);
   app::AddEvaluateCommand(app, &runner);
   app::AddGenerateCommand(app, &runner);
+  app::AddEvalCommand(app, &runner);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

@@ -1,18 +1,16 @@
 #include "app/plan_common.h"
 
-#include <unistd.h>
-
 #include <cstdio>
 #include <filesystem>
 #include <iomanip>
 #include <iostream>
-#include <mutex>
 #include <sstream>
 #include <stdexcept>
 #include <thread>
 
 #include "app/grasps_json.h"
 #include "app/pictures.h"
+#include "app/progress.h"
 #include "arm/arm_model.h"
 #include "hand/hand_model.h"
 #include "model/atomic_file.h"
@@ -20,25 +18,6 @@
 
 namespace app {
 namespace {
-
-// A one-line progress bar on stderr, only when it is a terminal.
-class Progress {
- public:
-  explicit Progress(std::string label) : label_(std::move(label)), tty_(::isatty(2) != 0) {}
-  void operator()(int done, int total) {
-    if (!tty_) return;
-    std::lock_guard<std::mutex> lock(mutex_);
-    const int width = 30, filled = total > 0 ? width * done / total : width;
-    std::cerr << "\r" << label_ << " [" << std::string(filled, '#')
-              << std::string(width - filled, ' ') << "] " << done << "/" << total << std::flush;
-    if (done == total) std::cerr << "\r" << std::string(label_.size() + width + 16, ' ') << "\r";
-  }
-
- private:
-  std::string label_;
-  bool tty_;
-  std::mutex mutex_;
-};
 
 std::string Seconds(double s) {
   std::ostringstream os;

@@ -6,3 +6,7 @@ add_dependencies(evaluate_cli_test primgrasp)
 primgrasp_test(world_plan_test SOURCES world_plan_test.cc
                LIBS nlohmann_json::nlohmann_json primgrasp_model primgrasp_arm)
 add_dependencies(world_plan_test primgrasp)
+# The evaluation's matching and metrics, and `primgrasp eval` end to end.
+primgrasp_test(fit_eval_test SOURCES fit_eval_test.cc LIBS primgrasp_app_commands)
+primgrasp_test(eval_cli_test SOURCES eval_cli_test.cc LIBS nlohmann_json::nlohmann_json primgrasp_model)
+add_dependencies(eval_cli_test primgrasp)

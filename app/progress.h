@@ -1,0 +1,32 @@
+#pragma once
+// A one-line progress bar on stderr, drawn only when stderr is a terminal (`plan`, `eval`).
+
+#include <unistd.h>
+
+#include <iostream>
+#include <mutex>
+#include <string>
+#include <utility>
+
+namespace app {
+
+/// Call progress(done, total) from any thread; the bar is erased when done == total.
+class Progress {
+ public:
+  explicit Progress(std::string label) : label_(std::move(label)), tty_(::isatty(2) != 0) {}
+  void operator()(int done, int total) {
+    if (!tty_) return;
+    std::lock_guard<std::mutex> lock(mutex_);
+    const int width = 30, filled = total > 0 ? width * done / total : width;
+    std::cerr << "\r" << label_ << " [" << std::string(filled, '#')
+              << std::string(width - filled, ' ') << "] " << done << "/" << total << std::flush;
+    if (done == total) std::cerr << "\r" << std::string(label_.size() + width + 16, ' ') << "\r";
+  }
+
+ private:
+  std::string label_;
+  bool tty_;
+  std::mutex mutex_;
+};
+
+}  // namespace app
