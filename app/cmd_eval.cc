@@ -244,6 +244,13 @@ void AddEvalCommand(CLI::App& app, Runner* runner) {
       "per scene (docs/perception.md, Evaluation).");
   sub->add_option("--count", args->count, "Number of scenes")->capture_default_str();
   sub->add_option("--seed", args->seed, "Seed of the first scene (scene i uses S+i)")
+      ->check(CLI::Validator(
+          [](std::string& text) {
+            return text.find_first_not_of("0123456789") == std::string::npos && !text.empty()
+                       ? std::string()
+                       : "expected a whole number in [0, 2^64); got '" + text + "'";
+          },
+          "UINT64"))
       ->capture_default_str();
   sub->add_option("--out", args->out_dir,
                   "Folder for each scene's cloud.pcd, truth.yaml, fitted.yaml and summary.json");

@@ -72,6 +72,9 @@ TEST_F(EvalCliTest, BadOptionsFailNamingThem) {
   const auto kinds = Primgrasp("eval --count 1 --kinds cube");
   EXPECT_NE(kinds.exit_code, 0);
   EXPECT_NE(kinds.err.find("cube"), std::string::npos) << kinds.err;
+  const auto seed = Primgrasp("eval --count 1 --seed -1");
+  EXPECT_NE(seed.exit_code, 0);
+  EXPECT_NE(seed.err.find("--seed"), std::string::npos) << seed.err;
   Write("file", "x");
   const auto out = Primgrasp("eval --count 1 --out file");
   EXPECT_NE(out.exit_code, 0);
