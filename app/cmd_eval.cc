@@ -212,16 +212,19 @@ int RunEval(const EvalArgs& args) {
     if (e) std::rethrow_exception(e);
 
   std::vector<SceneEvaluation> evaluations;
+  std::vector<std::vector<std::string>> kinds;
   std::vector<double> seconds;
   for (const SceneRun& r : runs) {
     evaluations.push_back(r.evaluation);
+    kinds.push_back(r.kinds);
     seconds.push_back(r.seconds);
   }
   const EvalSummary summary = Summarize(evaluations);
   const Quantiles time = ComputeQuantiles(seconds);
   std::cout << "eval: seeds " << args.seed << ".." << args.seed + args.count - 1
             << " (scene i is `primgrasp generate --seed S+i`)\n"
-            << FormatSummary(summary);
+            << FormatSummary(summary) << "by object kind (main primitive):\n"
+            << FormatKinds(SummarizeKinds(evaluations, kinds));
   std::cout << std::fixed << std::setprecision(3) << "time per scene (fit): median " << time.median
             << " s, 90th percentile " << time.p90 << " s\n";
   if (!args.out_dir.empty()) {

@@ -4,6 +4,7 @@
 #include <cmath>
 #include <iomanip>
 #include <limits>
+#include <map>
 #include <optional>
 #include <sstream>
 #include <stdexcept>
@@ -311,6 +312,57 @@ EvalSummary Summarize(const std::vector<SceneEvaluation>& scenes) {
     s.objects.fitted_matched += static_cast<int>(e.object_matches.size());
   }
   return s;
+}
+
+std::vector<KindSummary> SummarizeKinds(const std::vector<SceneEvaluation>& scenes,
+                                        const std::vector<std::vector<std::string>>& kinds) {
+  if (kinds.size() != scenes.size())
+    throw std::invalid_argument("SummarizeKinds: " + std::to_string(kinds.size()) +
+                                " kind lists for " + std::to_string(scenes.size()) + " scenes");
+  std::map<std::string, KindSummary> by_kind;
+  std::map<std::string, std::vector<double>> centers;
+  for (size_t s = 0; s < scenes.size(); ++s) {
+    size_t k = 0;
+    for (const auto& p : scenes[s].truth) {
+      if (!p.main) continue;
+      if (k >= kinds[s].size())
+        throw std::invalid_argument("SummarizeKinds: scene " + std::to_string(s) + " has more " +
+                                    "objects than its " + std::to_string(kinds[s].size()) +
+                                    " kinds");
+      KindSummary& ks = by_kind[kinds[s][k]];
+      ks.kind = kinds[s][k++];
+      ++ks.objects;
+      if (!p.object_found) continue;
+      ++ks.found;
+      if (p.found && p.fitted_type == p.type) ++ks.main_type_correct;
+      if (p.found) centers[ks.kind].push_back(p.center_error * 1e3);
+    }
+    if (k != kinds[s].size())
+      throw std::invalid_argument("SummarizeKinds: scene " + std::to_string(s) + " has " +
+                                  std::to_string(k) + " objects but " +
+                                  std::to_string(kinds[s].size()) + " kinds");
+  }
+  std::vector<KindSummary> out;
+  for (auto& [kind, ks] : by_kind) {
+    ks.center_mm = ComputeQuantiles(centers[kind]);
+    out.push_back(ks);
+  }
+  return out;
+}
+
+std::string FormatKinds(const std::vector<KindSummary>& kinds) {
+  std::ostringstream out;
+  out << std::left << std::setw(16) << "kind" << std::right << std::setw(8) << "objects"
+      << std::setw(8) << "found" << std::setw(12) << "main type" << std::setw(20)
+      << "main centre (mm)"
+      << "\n";
+  for (const auto& k : kinds) {
+    out << std::left << std::setw(16) << k.kind << std::right << std::setw(8) << k.objects
+        << std::setw(8) << internal::Percent(internal::Ratio(k.found, k.objects)) << std::setw(12)
+        << internal::Percent(internal::Ratio(k.main_type_correct, k.found)) << std::setw(20)
+        << internal::Pair(k.center_mm, 1) << "\n";
+  }
+  return out.str();
 }
 
 std::string FormatSummary(const EvalSummary& s) {

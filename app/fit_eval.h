@@ -137,6 +137,24 @@ struct EvalSummary {
 /// Sums the evaluations of many scenes.
 EvalSummary Summarize(const std::vector<SceneEvaluation>& scenes);
 
+/// How the objects of one kind (a generator kind such as "lying_cone" or "mug") fared.
+struct KindSummary {
+  std::string kind;
+  int objects = 0;            ///< True objects of this kind.
+  int found = 0;              ///< ... matched to a fitted object.
+  int main_type_correct = 0;  ///< ... whose main primitive was fitted with its true type.
+  Quantiles center_mm;        ///< The main primitive's centre error over the found ones.
+};
+
+/// Per kind, in alphabetical order; kinds[s][k] is the kind of scene s's true object k (the
+/// k-th true main primitive of scenes[s].truth). Throws std::invalid_argument when the counts
+/// differ.
+std::vector<KindSummary> SummarizeKinds(const std::vector<SceneEvaluation>& scenes,
+                                        const std::vector<std::vector<std::string>>& kinds);
+
+/// A row per kind: objects, found, main type right, main centre error.
+std::string FormatKinds(const std::vector<KindSummary>& kinds);
+
 /// The table (one row per type, then the objects) and the target lines, for people. No timing, so
 /// the same scenes give the same text.
 std::string FormatSummary(const EvalSummary& summary);

@@ -208,6 +208,29 @@ TEST(FitEvalTest, ObjectsFartherThanTheLimitDoNotMatchAndMatchingIsOneToOne) {
   EXPECT_EQ(matched, 1);
 }
 
+TEST(FitEvalTest, KindsCountObjectsFoundAndMainTypes) {
+  const model::Scene truth = TrueScene();
+  model::Scene fitted = truth;
+  fitted.objects[0].primitives[0] = Prim("body", model::Cone(0.03, 0.1), {0.002, 0, 0.8});
+  fitted.objects.erase(fitted.objects.begin() + 1);  // the box is missed
+  const app::SceneEvaluation e = app::EvaluateFit(truth, fitted);
+  const std::vector<app::KindSummary> kinds =
+      app::SummarizeKinds({e, app::EvaluateFit(truth, truth)},
+                          {{"cylinder", "box", "mug"}, {"cylinder", "box", "mug"}});
+  ASSERT_EQ(kinds.size(), 3u);
+  EXPECT_EQ(kinds[0].kind, "box");  // alphabetical
+  EXPECT_EQ(kinds[0].objects, 2);
+  EXPECT_EQ(kinds[0].found, 1);
+  EXPECT_EQ(kinds[1].kind, "cylinder");
+  EXPECT_EQ(kinds[1].found, 2);
+  EXPECT_EQ(kinds[1].main_type_correct, 1);
+  EXPECT_NEAR(kinds[1].center_mm.median, 1.0, 1e-9);  // 2 mm and 0 mm
+  EXPECT_EQ(kinds[2].main_type_correct, 2);
+  EXPECT_NE(app::FormatKinds(kinds).find("cylinder"), std::string::npos);
+  EXPECT_THROW_MESSAGE(app::SummarizeKinds({e}, {{"cylinder"}}), "more objects");
+  EXPECT_THROW_MESSAGE(app::SummarizeKinds({e}, {}), "0 kind lists for 1 scenes");
+}
+
 TEST(FitEvalTest, QuantilesInterpolateAndIgnoreNaN) {
   const app::Quantiles q = app::ComputeQuantiles({5, 1, NAN, 3, 2, 4});
   EXPECT_EQ(q.count, 5);
