@@ -57,13 +57,11 @@ perception::PointCloud ToPointCloud(const sim::OrganizedCloud& organized) {
   return cloud;
 }
 
-// The fitter's options for a generated scene: defaults, except that the rough up direction is
-// the table's normal in C (the camera's tilt is known, as on a robot): the camera looks down at
-// 30-70 deg, beyond FindSupport's default 45 deg from the optical frame's -y.
-perception::SceneFitOptions FitOptionsFor(const sim::GeneratedScene& scene) {
+// The fitter's options for a generated scene: the defaults of `primgrasp fit` (the scene's own
+// up direction is not given: FindSupport's default takes views down to 80 degrees), no meshes.
+perception::SceneFitOptions FitOptionsFor(const sim::GeneratedScene&) {
   perception::SceneFitOptions o;
   o.build_meshes = false;
-  o.support.up_C = scene.X_TC.rotation().transpose() * Eigen::Vector3d::UnitZ();
   return o;
 }
 

@@ -60,6 +60,11 @@ void AddCloudPlanSettings(CLI::App* sub, CloudPlanSettings* s) {
          "free")
       ->check(CLI::IsMember({"occupied", "free"}))
       ->capture_default_str();
+  sub->add_option("--object-mesh", s->object_mesh,
+                  "For clouds: test grasps on the reconstructed mesh (default) or on the fitted "
+                  "primitives")
+      ->check(CLI::IsMember({"reconstructed", "primitives"}))
+      ->capture_default_str();
 }
 
 int PlanCloud(const std::string& path, const PlanSettings& s, const CloudPlanSettings& cs) {
@@ -96,8 +101,12 @@ int PlanCloud(const std::string& path, const PlanSettings& s, const CloudPlanSet
   std::vector<planning::ObjectPlan> plans;
   std::vector<planning::GraspScene> grasp_scenes;
   double seconds_maps = 0;
+  model::Scene tested = fit.scene;
+  if (cs.object_mesh == "primitives") {
+    for (auto& o : tested.objects) o.mesh_path.clear();
+  }
   for (int t : targets) {
-    planning::GraspScene gs = MakeGraspScene(fit.scene, fit.scene.objects[t]);
+    planning::GraspScene gs = MakeGraspScene(tested, tested.objects[t]);
     perception::ObstacleMapOptions o = map_options;
     Eigen::AlignedBox3d roi = gs.object_W.Bounds();
     roi.min().array() -= cs.roi_margin;

@@ -15,6 +15,9 @@ struct CloudPlanSettings {
   std::string unknown = "occupied";  ///< What the octree's unknown space behind obstacles is.
   /// m around the target's mesh in which the octree's voxels are collided with (the hand's reach).
   double roi_margin = 0.35;
+  /// What grasps are tested on: "reconstructed" (the completed mesh) or "primitives" (the fitted
+  /// primitives' tessellation).
+  std::string object_mesh = "reconstructed";
 };
 
 /// Adds --octree-resolution and --unknown (and the cloud settings) to `sub`.

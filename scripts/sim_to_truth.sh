@@ -14,7 +14,7 @@ mkdir -p "$out"
 for seed in $(seq "$first" "$last"); do
   d="$out/$seed"
   "$bin" generate --seed "$seed" --objects 1-3 --out "$d/scene" > /dev/null
-  "$bin" plan "$d/scene/cloud.pcd" --out "$d/plan" --seed "$seed" --no-pictures --reproducible \
+  "$bin" plan "$d/scene/cloud.pcd" --out "$d/plan" --seed "$seed" --no-pictures --reproducible ${PLAN_ARGS:-} \
     > "$d/plan.txt" 2>&1 || { echo "seed $seed: plan failed: $(tail -1 "$d/plan.txt")"; continue; }
   "$bin" evaluate "$d/plan/grasps.json" --model "$d/scene/truth.yaml" --json > "$d/evaluate.json"
 done

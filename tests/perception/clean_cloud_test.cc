@@ -149,7 +149,8 @@ TEST(CleanCloudTest, InvalidOptionsNameTheField) {
   cases[0] = {"min_range", {}};
   cases[0].options.min_range = -1;
   cases[1] = {"max_range", {}};
-  cases[1].options.max_range = 0.05;
+  cases[1].options.min_range = 0.1;
+  cases[1].options.max_range = 0.05;  // below min_range
   cases[2] = {"voxel_size", {}};
   cases[2].options.voxel_size = std::nan("");
   cases[3] = {"outlier_mean_k", {}};
