@@ -1,6 +1,7 @@
 #include "perception/scene_fit.h"
 
 #include <Eigen/Eigenvalues>
+#include <algorithm>
 #include <chrono>
 #include <sstream>
 #include <stdexcept>
@@ -28,6 +29,13 @@ bool SceneFitOptions::IsValid(std::string* error) const {
   if (!stage("load", load.IsValid(&e)) || !stage("clean", clean.IsValid(&e)) ||
       !stage("support", support.IsValid(&e)) || !stage("cluster", cluster.IsValid(&e)) ||
       !stage("fit", fit.IsValid(&e)) || !stage("mesh", mesh.IsValid(&e))) {
+    return false;
+  }
+  if (!(min_object_height >= 0) || !std::isfinite(min_object_height)) {
+    if (error) {
+      *error =
+          "min_object_height must be finite and >= 0; got " + std::to_string(min_object_height);
+    }
     return false;
   }
   if (!(relabel_distance >= 0) || !std::isfinite(relabel_distance)) {
@@ -120,10 +128,26 @@ SceneFitResult FitCloud(const PointCloud& input, const SceneFitOptions& options)
       r.support.found ? std::optional<Eigen::Vector4d>(r.support.plane) : std::nullopt;
 
   r.scene.frame = "sensor";
-  int unfitted = 0;
+  int unfitted = 0, flat = 0;
   for (size_t i = 0; i < r.clusters.objects.size(); ++i) {
     FittedObject o;
     o.cloud = std::move(r.clusters.objects[i]);
+    if (plane) {
+      // Too flat to grasp (a sheet on the table, the table's noisy edge): an obstacle.
+      std::vector<double> heights;
+      for (const auto& p : o.cloud.points)
+        heights.push_back(plane->head<3>().dot(p.cast<double>()) + (*plane)[3]);
+      const size_t k = heights.size() * 95 / 100;
+      std::nth_element(heights.begin(), heights.begin() + k, heights.end());
+      if (heights[k] < options.min_object_height) {
+        ++flat;
+        for (int idx : r.clusters.object_indices[i])
+          r.labels[r.support.above_indices[idx]] = kObstacle;
+        msg << "cluster " << i + 1 << " (" << o.cloud.size() << " points): too flat to grasp ("
+            << heights[k] * 1e3 << " mm high)\n";
+        continue;
+      }
+    }
     t0 = std::chrono::steady_clock::now();
     o.fit = FitPrimitives(o.cloud, plane, options.fit);
     r.seconds_fit += internal::Since(t0);
@@ -181,6 +205,7 @@ SceneFitResult FitCloud(const PointCloud& input, const SceneFitOptions& options)
   r.support.above = PointCloud{};
   msg << r.scene.objects.size() << " objects fitted";
   if (unfitted > 0) msg << ", " << unfitted << " clusters without a primitive";
+  if (flat > 0) msg << ", " << flat << " too flat to grasp";
   r.message = msg.str();
   return r;
 }

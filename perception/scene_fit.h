@@ -34,6 +34,9 @@ struct SceneFitOptions {
   ObjectMeshOptions mesh;
   /// The support plane becomes an obstacle box this thick, its top face on the plane.
   double table_thickness = 0.02;
+  /// With a support plane, a cluster whose 95th-percentile height above it is below this is too
+  /// flat to grasp (a sheet lying on the table, a ragged table edge) and becomes an obstacle.
+  double min_object_height = 0.015;
   /// Points of the support's inliers (or of no cluster) within this distance of an object's
   /// fitted primitives are labelled as that object: the RANSAC plane takes the bottom centimetre
   /// of everything standing on it, and as obstacles those points would wall the object's base in.
