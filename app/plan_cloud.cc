@@ -16,18 +16,6 @@ namespace {
 
 namespace fs = std::filesystem;
 
-// The perception labels of the obstacle map for `target` (an index into the fitted objects, or
-// -1: every object is a target, i.e. the map of what is not an object).
-std::vector<perception::PointLabel> MapLabels(const perception::SceneFitResult& fit, int target) {
-  std::vector<perception::PointLabel> out(fit.labels.size(), perception::PointLabel::kObstacle);
-  for (size_t i = 0; i < fit.labels.size(); ++i) {
-    const int l = fit.labels[i];
-    if (l == perception::kSupport) out[i] = perception::PointLabel::kSupport;
-    if (l >= 0 && (target < 0 || l == target)) out[i] = perception::PointLabel::kTarget;
-  }
-  return out;
-}
-
 CloudView ViewOf(const perception::SceneFitResult& fit) {
   CloudView v;
   v.points_C.reserve(fit.cloud.size());
@@ -114,7 +102,7 @@ int PlanCloud(const std::string& path, const PlanSettings& s, const CloudPlanSet
     o.roi_C = roi;
     const auto t0 = std::chrono::steady_clock::now();
     perception::ObstacleMapResult map =
-        perception::BuildObstacleMap(fit.cloud, MapLabels(fit, t), o);
+        perception::BuildObstacleMap(fit.cloud, perception::ObstacleLabels(fit, t), o);
     seconds_maps += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     std::cout << fit.scene.objects[t].name << " obstacles: " << map.message << "\n";
     gs.obstacle_voxels_W = std::move(map.voxels_C);
@@ -124,7 +112,7 @@ int PlanCloud(const std::string& path, const PlanSettings& s, const CloudPlanSet
   }
   if (targets.size() > 1) {
     // One file for all: the map of everything that is not an object.
-    perception::BuildObstacleMap(fit.cloud, MapLabels(fit, -1), map_options)
+    perception::BuildObstacleMap(fit.cloud, perception::ObstacleLabels(fit, -1), map_options)
         .map.WriteBt((fs::path(s.out_dir) / "obstacles.bt").string());
   }
   std::cout << std::fixed << std::setprecision(3) << "\nfit "

@@ -3,10 +3,8 @@
 
 #include <benchmark/benchmark.h>
 
-#include <array>
 #include <filesystem>
 #include <random>
-#include <set>
 #include <string>
 #include <vector>
 
@@ -24,20 +22,21 @@ namespace {
 const std::string kMug = std::string(PRIMGRASP_BENCH_SHARED_DIR) +
                          "/data/clouds/pcl_table_scene_mug_stereo_textured.pcd";
 
+// Marks the benchmark skipped, naming the file, when the PCL mug scene is absent.
+bool SkipWithoutMug(benchmark::State& state) {
+  if (std::filesystem::exists(kMug)) return false;
+  state.SkipWithError(("missing " + kMug).c_str());
+  return true;
+}
+
 void BM_LoadMugScene(benchmark::State& state) {
-  if (!std::filesystem::exists(kMug)) {
-    state.SkipWithError(("missing " + kMug).c_str());
-    return;
-  }
+  if (SkipWithoutMug(state)) return;
   for (auto _ : state) benchmark::DoNotOptimize(perception::LoadCloud(kMug));
 }
 BENCHMARK(BM_LoadMugScene)->Unit(benchmark::kMillisecond);
 
 void BM_CleanMugScene(benchmark::State& state) {
-  if (!std::filesystem::exists(kMug)) {
-    state.SkipWithError(("missing " + kMug).c_str());
-    return;
-  }
+  if (SkipWithoutMug(state)) return;
   const perception::PointCloud cloud = perception::LoadCloud(kMug).cloud;
   perception::CleanResult r;
   for (auto _ : state) {
@@ -53,10 +52,7 @@ BENCHMARK(BM_CleanMugScene)->Unit(benchmark::kMillisecond);
 
 // The same with 8 neighbours for the normals instead of the 1.5 cm radius.
 void BM_CleanMugSceneNormalK8(benchmark::State& state) {
-  if (!std::filesystem::exists(kMug)) {
-    state.SkipWithError(("missing " + kMug).c_str());
-    return;
-  }
+  if (SkipWithoutMug(state)) return;
   const perception::PointCloud cloud = perception::LoadCloud(kMug).cloud;
   perception::CleanOptions o;
   o.normal_k = 8;
@@ -101,10 +97,7 @@ BENCHMARK(BM_ObjectMeshMug)->Arg(3)->Arg(4)->Arg(5)->Unit(benchmark::kMillisecon
 // BuildObstacleMap of the cleaned PCL mug scene: the mug (the largest cluster) is the target, the
 // table's inliers the support, the rest obstacles.
 void BM_ObstacleMapMugScene(benchmark::State& state) {
-  if (!std::filesystem::exists(kMug)) {
-    state.SkipWithError(("missing " + kMug).c_str());
-    return;
-  }
+  if (SkipWithoutMug(state)) return;
   const perception::PointCloud cloud =
       perception::CleanCloud(perception::LoadCloud(kMug).cloud).cloud;
   const perception::SupportResult support = perception::FindSupport(cloud);
@@ -112,12 +105,8 @@ void BM_ObstacleMapMugScene(benchmark::State& state) {
   std::vector<perception::PointLabel> labels(cloud.size(), perception::PointLabel::kObstacle);
   for (int i : support.inliers) labels[i] = perception::PointLabel::kSupport;
   if (!clusters.objects.empty()) {
-    // Clusters copy their points: find them again by exact coordinates.
-    std::set<std::array<float, 3>> target;
-    for (const auto& p : clusters.objects[0].points) target.insert({p.x(), p.y(), p.z()});
-    for (size_t i = 0; i < cloud.size(); ++i) {
-      const auto& p = cloud.points[i];
-      if (target.count({p.x(), p.y(), p.z()})) labels[i] = perception::PointLabel::kTarget;
+    for (int k : clusters.object_indices[0]) {
+      labels[support.above_indices[k]] = perception::PointLabel::kTarget;
     }
   }
   perception::ObstacleMapOptions o;
@@ -137,10 +126,7 @@ BENCHMARK(BM_ObstacleMapMugScene)->Arg(1)->Arg(0)->Unit(benchmark::kMillisecond)
 
 // FitPrimitives on the mug's cluster (load, clean, support and clusters run once, untimed).
 void BM_FitMugCluster(benchmark::State& state) {
-  if (!std::filesystem::exists(kMug)) {
-    state.SkipWithError(("missing " + kMug).c_str());
-    return;
-  }
+  if (SkipWithoutMug(state)) return;
   const perception::PointCloud cloud =
       perception::CleanCloud(perception::LoadCloud(kMug).cloud).cloud;
   const perception::SupportResult support = perception::FindSupport(cloud);

@@ -20,8 +20,8 @@
 
 namespace {
 
-const std::string kMug =
-    std::string(PRIMGRASP_BENCH_SHARED_DIR) + "/data/clouds/pcl_table_scene_mug_stereo_textured.pcd";
+const std::string kMug = std::string(PRIMGRASP_BENCH_SHARED_DIR) +
+                         "/data/clouds/pcl_table_scene_mug_stereo_textured.pcd";
 
 double Since(std::chrono::steady_clock::time_point t0) {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
@@ -75,19 +75,14 @@ void BM_WholeJob(benchmark::State& state) {
       fit.scene.objects[t].mesh_path.clear();
       planning::GraspScene gs = app::MakeGraspScene(fit.scene, fit.scene.objects[t]);
       gs.object_W = fit.objects[t].mesh.mesh_C;
-      std::vector<perception::PointLabel> labels(fit.labels.size(),
-                                                 perception::PointLabel::kObstacle);
-      for (size_t i = 0; i < labels.size(); ++i) {
-        if (fit.labels[i] == perception::kSupport) labels[i] = perception::PointLabel::kSupport;
-        if (fit.labels[i] == t) labels[i] = perception::PointLabel::kTarget;
-      }
       perception::ObstacleMapOptions mo;
       Eigen::AlignedBox3d roi = gs.object_W.Bounds();
       roi.min().array() -= 0.35;
       roi.max().array() += 0.35;
       mo.roi_C = roi;
       t0 = std::chrono::steady_clock::now();
-      gs.obstacle_voxels_W = perception::BuildObstacleMap(fit.cloud, labels, mo).voxels_C;
+      gs.obstacle_voxels_W =
+          perception::BuildObstacleMap(fit.cloud, perception::ObstacleLabels(fit, t), mo).voxels_C;
       maps_s += Since(t0);
       t0 = std::chrono::steady_clock::now();
       const planning::ObjectPlan plan = planning::PlanObject(

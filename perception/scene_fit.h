@@ -15,6 +15,7 @@
 #include "perception/fit_primitives.h"
 #include "perception/load_cloud.h"
 #include "perception/object_mesh.h"
+#include "perception/obstacle_map.h"
 #include "perception/point_cloud.h"
 #include "perception/support_plane.h"
 
@@ -96,6 +97,12 @@ SceneFitResult FitCloud(const PointCloud& cloud, const SceneFitOptions& options 
 
 /// Loads `path` (LoadCloud) and runs FitCloud. Throws what LoadCloud throws for a bad file.
 SceneFitResult FitSceneFile(const std::string& path, const SceneFitOptions& options = {});
+
+/// The labels BuildObstacleMap takes for `fit.cloud` when `target` (an index into fit.objects) is
+/// to be grasped: its points kTarget, the support's kSupport, everything else (other objects,
+/// obstacles, unassigned points) kObstacle. target < 0 makes every object a target: the map of
+/// what is not an object.
+std::vector<PointLabel> ObstacleLabels(const SceneFitResult& fit, int target);
 
 /// The support plane (nhat_C, d) as an obstacle box `thickness` thick whose top face lies on the
 /// plane, covering the inliers' extent in the plane (their principal axes). Returns a box named

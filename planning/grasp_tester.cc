@@ -136,7 +136,7 @@ struct GraspTester::Impl {
     const fcl::CollisionRequestd request;
     // Each primitive of the link against the mesh: near a face this is about 100 times faster
     // than FCL's mesh-versus-mesh test (0.3 µs against 30-60 µs).
-    auto collides = [&](const ObbBvh& other) {
+    auto collides = [&](const fcl::CollisionGeometryd& other) {
       for (const auto& [shape, X_LG] : link_shapes[link]) {
         fcl::CollisionResultd result;
         fcl::collide(shape.get(), X_WL * X_LG, &other, Eigen::Isometry3d::Identity(), request,
@@ -150,17 +150,8 @@ struct GraspTester::Impl {
       if (h.obstacle) break;
       h.obstacle = collides(*o);
     }
-    if (!h.obstacle && voxels) {
-      for (const auto& [shape, X_LG] : link_shapes[link]) {
-        fcl::CollisionResultd result;
-        fcl::collide(shape.get(), X_WL * X_LG, voxels.get(), Eigen::Isometry3d::Identity(), request,
-                     result);
-        if (result.isCollision()) {
-          h.obstacle = true;
-          break;
-        }
-      }
-    }
+    // The occupancy cells (an fcl::OcTree) collide through the same call.
+    if (!h.obstacle && voxels) h.obstacle = collides(*voxels);
     return h;
   }
 
