@@ -23,6 +23,7 @@
 #include "app/fit_eval.h"
 #include "app/progress.h"
 #include "model/atomic_file.h"
+#include "model/parallel_for.h"
 #include "model/scene.h"
 #include "perception/scene_fit.h"
 #include "sim/pcd_writer.h"
@@ -185,29 +186,14 @@ int RunEval(const EvalArgs& args) {
   // Scenes on threads; each result is stored at its index, so the output does not depend on
   // the number of threads. A worker's exception is rethrown here (main() reports it).
   std::vector<SceneRun> runs(args.count);
-  std::vector<std::exception_ptr> errors(args.count);
-  std::atomic<int> next{0}, done{0};
+  std::atomic<int> done{0};
   Progress progress("eval");
-  auto worker = [&] {
-    for (int i = next++; i < args.count; i = next++) {
-      try {
-        runs[i] = RunScene(args, generator, i);
-      } catch (...) {
-        errors[i] = std::current_exception();
-      }
-      progress(++done, args.count);
-    }
-  };
-  const int threads = std::max(
-      1, std::min<int>(args.threads > 0 ? args.threads
-                                        : static_cast<int>(std::thread::hardware_concurrency()),
-                       args.count));
-  std::vector<std::thread> pool;
-  for (int t = 1; t < threads; ++t) pool.emplace_back(worker);
-  worker();
-  for (auto& t : pool) t.join();
-  for (const auto& e : errors)
-    if (e) std::rethrow_exception(e);
+  const int threads =
+      args.threads > 0 ? args.threads : static_cast<int>(std::thread::hardware_concurrency());
+  model::ParallelFor(args.count, threads, [&](int i) {
+    runs[i] = RunScene(args, generator, i);
+    progress(++done, args.count);
+  });
 
   std::vector<SceneEvaluation> evaluations;
   std::vector<std::vector<std::string>> kinds;

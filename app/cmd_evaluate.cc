@@ -1,7 +1,6 @@
 // `primgrasp evaluate GRASPS.json --model MODEL.yaml`: re-executes planned grasps in another scene
 // (e.g. the true shapes of a synthetic scene) and says what each one closed on.
 
-#include <atomic>
 #include <iomanip>
 #include <iostream>
 #include <memory>
@@ -12,6 +11,7 @@
 #include "app/commands.h"
 #include "app/json_read.h"
 #include "app/plan_common.h"
+#include "model/parallel_for.h"
 #include "model/scene.h"
 #include "planning/grasp_tester.h"
 
@@ -129,39 +129,31 @@ int RunEvaluate(const EvaluateArgs& args) {
   // A grasp closes on the object whose run touches it with the fewest back-offs (the others' runs
   // back off from it as from an obstacle), then the most contacts, then the first in the file.
   std::vector<Verdict> verdicts(all.size());
-  std::atomic<size_t> next{0};
-  auto worker = [&] {
-    for (size_t i = next++; i < all.size(); i = next++) {
-      Verdict v;
-      int best = -1;
-      planning::GraspResult best_r;
-      for (size_t k = 0; k < testers.size(); ++k) {
-        planning::GraspResult r = testers[k]->Test(all[i]->candidate);
-        if (k == 0) v.outcome = planning::OutcomeName(r.outcome);
-        if (r.outcome != planning::Outcome::kEvaluated) continue;
-        if (best < 0 || r.backoffs < best_r.backoffs ||
-            (r.backoffs == best_r.backoffs && r.contacts.size() > best_r.contacts.size())) {
-          best = static_cast<int>(k);
-          best_r = std::move(r);
-        }
+  const int threads =
+      args.threads > 0 ? args.threads : static_cast<int>(std::thread::hardware_concurrency());
+  model::ParallelFor(static_cast<int>(all.size()), threads, [&](int i) {
+    Verdict v;
+    int best = -1;
+    planning::GraspResult best_r;
+    for (size_t k = 0; k < testers.size(); ++k) {
+      planning::GraspResult r = testers[k]->Test(all[i]->candidate);
+      if (k == 0) v.outcome = planning::OutcomeName(r.outcome);
+      if (r.outcome != planning::Outcome::kEvaluated) continue;
+      if (best < 0 || r.backoffs < best_r.backoffs ||
+          (r.backoffs == best_r.backoffs && r.contacts.size() > best_r.contacts.size())) {
+        best = static_cast<int>(k);
+        best_r = std::move(r);
       }
-      if (best >= 0) {
-        v.closed_on = scene.objects[best].name;
-        v.outcome = planning::OutcomeName(best_r.outcome);
-        v.force_closure = best_r.quality.force_closure;
-        v.epsilon = best_r.quality.epsilon;
-        v.contacts = static_cast<int>(best_r.contacts.size());
-      }
-      verdicts[i] = v;
     }
-  };
-  const int threads = std::max(
-      1, std::min<int>(args.threads > 0 ? args.threads : std::thread::hardware_concurrency(),
-                       static_cast<int>(all.size())));
-  std::vector<std::thread> pool;
-  for (int t = 1; t < threads; ++t) pool.emplace_back(worker);
-  worker();
-  for (auto& t : pool) t.join();
+    if (best >= 0) {
+      v.closed_on = scene.objects[best].name;
+      v.outcome = planning::OutcomeName(best_r.outcome);
+      v.force_closure = best_r.quality.force_closure;
+      v.epsilon = best_r.quality.epsilon;
+      v.contacts = static_cast<int>(best_r.contacts.size());
+    }
+    verdicts[i] = v;
+  });
 
   size_t i = 0;
   if (args.json) {

@@ -12,4 +12,4 @@ add_library(primgrasp_model
   signed_distance.cc
 )
 target_include_directories(primgrasp_model PUBLIC ${PRIMGRASP_SOURCE_ROOT})
-target_link_libraries(primgrasp_model PUBLIC Eigen3::Eigen PRIVATE yaml-cpp)
+target_link_libraries(primgrasp_model PUBLIC Eigen3::Eigen Threads::Threads PRIVATE yaml-cpp)

@@ -6,7 +6,8 @@
 #include <numeric>
 #include <sstream>
 #include <stdexcept>
-#include <thread>
+
+#include "model/parallel_for.h"
 
 namespace planning {
 
@@ -45,19 +46,12 @@ ObjectPlan PlanObject(const std::string& name, const std::vector<model::Primitiv
   }
   const int n = static_cast<int>(plan.candidates.size());
   std::vector<GraspResult> results(n);
-  std::atomic<int> next{0}, done{0};
-  auto worker = [&] {
-    for (int i = next++; i < n; i = next++) {
-      results[i] = tester.Test(plan.candidates[i]);
-      const int d = ++done;
-      if (progress) progress(d, n);
-    }
-  };
-  const int threads = std::max(1, std::min(options.threads, n));
-  std::vector<std::thread> pool;
-  for (int t = 1; t < threads; ++t) pool.emplace_back(worker);
-  worker();
-  for (auto& t : pool) t.join();
+  std::atomic<int> done{0};
+  model::ParallelFor(n, options.threads, [&](int i) {
+    results[i] = tester.Test(plan.candidates[i]);
+    const int d = ++done;
+    if (progress) progress(d, n);
+  });
 
   plan.stats.generated = n;
   plan.stats.tested = n;
@@ -78,8 +72,7 @@ ObjectPlan PlanObject(const std::string& name, const std::vector<model::Primitiv
   std::sort(order.begin(), order.end(),
             [&](int a, int b) { return RanksBefore(results[a], a, results[b], b); });
   for (int i : order) plan.ranked.push_back(std::move(results[i]));
-  plan.stats.seconds =
-      std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  plan.stats.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   return plan;
 }
 
