@@ -37,6 +37,13 @@ CloudView ViewOf(const perception::SceneFitResult& fit) {
 
 }  // namespace
 
+Eigen::AlignedBox3d RegionOfInterest(const planning::GraspScene& scene, double margin) {
+  Eigen::AlignedBox3d roi = scene.object_W.Bounds();
+  roi.min().array() -= margin;
+  roi.max().array() += margin;
+  return roi;
+}
+
 void AddCloudPlanSettings(CLI::App* sub, CloudPlanSettings* s) {
   AddCloudSettings(sub, &s->cloud);
   sub->add_option("--octree-resolution", s->octree_resolution,
@@ -88,21 +95,18 @@ int PlanCloud(const std::string& path, const PlanSettings& s, const CloudPlanSet
 
   std::vector<planning::ObjectPlan> plans;
   std::vector<planning::GraspScene> grasp_scenes;
-  double seconds_maps = 0;
   model::Scene tested = fit.scene;
   if (cs.object_mesh == "primitives") {
     for (auto& o : tested.objects) o.mesh_path.clear();
   }
+  // One cast of the scene's rays serves every target's obstacle map.
+  auto t0 = std::chrono::steady_clock::now();
+  const perception::SceneObstacleMap scene_map(fit.cloud, fit.labels, map_options);
+  double seconds_maps = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   for (int t : targets) {
     planning::GraspScene gs = MakeGraspScene(tested, tested.objects[t]);
-    perception::ObstacleMapOptions o = map_options;
-    Eigen::AlignedBox3d roi = gs.object_W.Bounds();
-    roi.min().array() -= cs.roi_margin;
-    roi.max().array() += cs.roi_margin;
-    o.roi_C = roi;
-    const auto t0 = std::chrono::steady_clock::now();
-    perception::ObstacleMapResult map =
-        perception::BuildObstacleMap(fit.cloud, perception::ObstacleLabels(fit, t), o);
+    t0 = std::chrono::steady_clock::now();
+    perception::ObstacleMapResult map = scene_map.For(t, RegionOfInterest(gs, cs.roi_margin));
     seconds_maps += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     std::cout << fit.scene.objects[t].name << " obstacles: " << map.message << "\n";
     gs.obstacle_voxels_W = std::move(map.voxels_C);
@@ -112,8 +116,7 @@ int PlanCloud(const std::string& path, const PlanSettings& s, const CloudPlanSet
   }
   if (targets.size() > 1) {
     // One file for all: the map of everything that is not an object.
-    perception::BuildObstacleMap(fit.cloud, perception::ObstacleLabels(fit, -1), map_options)
-        .map.WriteBt((fs::path(s.out_dir) / "obstacles.bt").string());
+    scene_map.MapFor(-1).WriteBt((fs::path(s.out_dir) / "obstacles.bt").string());
   }
   std::cout << std::fixed << std::setprecision(3) << "\nfit "
             << fit.seconds_load + fit.seconds_clean + fit.seconds_support + fit.seconds_cluster +

@@ -23,6 +23,10 @@ struct CloudPlanSettings {
 /// Adds --octree-resolution and --unknown (and the cloud settings) to `sub`.
 void AddCloudPlanSettings(CLI::App* sub, CloudPlanSettings* settings);
 
+/// The box around `scene`'s object (its bounds grown by `margin`, m) in which plan CLOUD collides
+/// the hand with the octree's voxels.
+Eigen::AlignedBox3d RegionOfInterest(const planning::GraspScene& scene, double margin);
+
 /// Plans grasps of the objects in the cloud at `path`. Returns the exit code.
 int PlanCloud(const std::string& path, const PlanSettings& settings,
               const CloudPlanSettings& cloud_settings);

@@ -11,6 +11,7 @@
 #include <filesystem>
 #include <string>
 
+#include "app/plan_cloud.h"
 #include "app/plan_common.h"
 #include "hand/hand_model.h"
 #include "perception/obstacle_map.h"
@@ -62,7 +63,7 @@ void BM_WholeJob(benchmark::State& state) {
   const hand::HandModel hand = hand::HandModel::Load(hand::BundledHandDir());
   planning::PlannerOptions options;
   options.threads = 1;
-  double fit_s = 0, maps_s = 0, plan_s = 0;
+  double fit_s = 0, maps_s = 0, cast_s = 0, plan_s = 0;
   int force_closure = 0, objects = 0;
   for (auto _ : state) {
     auto t0 = std::chrono::steady_clock::now();
@@ -71,18 +72,18 @@ void BM_WholeJob(benchmark::State& state) {
     maps_s = plan_s = 0;
     force_closure = 0;
     objects = static_cast<int>(fit.objects.size());
+    t0 = std::chrono::steady_clock::now();
+    const perception::SceneObstacleMap scene_map(fit.cloud, fit.labels);
+    cast_s = Since(t0);
+    maps_s += cast_s;
     for (int t = 0; t < objects; ++t) {
       fit.scene.objects[t].mesh_path.clear();
       planning::GraspScene gs = app::MakeGraspScene(fit.scene, fit.scene.objects[t]);
       gs.object_W = fit.objects[t].mesh.mesh_C;
-      perception::ObstacleMapOptions mo;
-      Eigen::AlignedBox3d roi = gs.object_W.Bounds();
-      roi.min().array() -= 0.35;
-      roi.max().array() += 0.35;
-      mo.roi_C = roi;
       t0 = std::chrono::steady_clock::now();
       gs.obstacle_voxels_W =
-          perception::BuildObstacleMap(fit.cloud, perception::ObstacleLabels(fit, t), mo).voxels_C;
+          scene_map.For(t, app::RegionOfInterest(gs, app::CloudPlanSettings{}.roi_margin))
+              .voxels_C;
       maps_s += Since(t0);
       t0 = std::chrono::steady_clock::now();
       const planning::ObjectPlan plan = planning::PlanObject(
@@ -94,6 +95,7 @@ void BM_WholeJob(benchmark::State& state) {
   }
   state.counters["fit_s"] = fit_s;
   state.counters["octrees_s"] = maps_s;
+  state.counters["octree_cast_s"] = cast_s;
   state.counters["planning_s"] = plan_s;
   state.counters["force_closure"] = force_closure;
   state.counters["points"] = static_cast<double>(cloud.size());

@@ -24,6 +24,12 @@ struct ObstacleMap::Impl {
 struct ObstacleMapBuilder {
   static octomap::OcTree& Tree(ObstacleMap& map) { return map.impl_->tree; }
   static const octomap::OcTree& Tree(const ObstacleMap& map) { return map.impl_->tree; }
+  // A deep copy (octomap trees are copied by their copy constructor, never assigned).
+  static ObstacleMap Copy(const ObstacleMap& map) {
+    ObstacleMap out(map.resolution());
+    out.impl_ = std::make_unique<ObstacleMap::Impl>(*map.impl_);
+    return out;
+  }
 };
 
 namespace internal {
@@ -189,95 +195,172 @@ bool ObstacleMapOptions::IsValid(std::string* error) const {
   return false;
 }
 
-ObstacleMapResult BuildObstacleMap(const PointCloud& scene_C, const std::vector<PointLabel>& labels,
+namespace internal {
+// What one end voxel holds.
+struct EndVoxel {
+  Eigen::Vector3d sum = Eigen::Vector3d::Zero();  // of its points, for their mean
+  int points = 0;
+  bool obstacle = false, support = false;
+  std::vector<int> objects;  // the objects with points in it, ascending
+  bool Holds(int object) const {
+    return std::binary_search(objects.begin(), objects.end(), object);
+  }
+};
+}  // namespace internal
+
+struct SceneObstacleMap::Impl {
+  explicit Impl(const ObstacleMapOptions& o) : options(o), base(o.resolution) {}
+  ObstacleMapOptions options;
+  std::vector<Eigen::Vector3f> points_C;
+  std::vector<int> owners;  // one per point (every point an obstacle when given empty)
+  ObstacleMap base;          // free space, and obstacle and support end voxels occupied
+  std::unordered_map<octomap::OcTreeKey, internal::EndVoxel, octomap::OcTreeKey::KeyHash> ends;
+  int rays = 0, support_points = 0, beyond_range = 0;
+};
+
+SceneObstacleMap::SceneObstacleMap(const PointCloud& scene_C, std::vector<int> owners,
                                    const ObstacleMapOptions& options) {
   std::string error;
   if (!options.IsValid(&error)) throw std::invalid_argument(error);
-  if (!labels.empty() && labels.size() != scene_C.size()) {
-    throw std::invalid_argument("BuildObstacleMap: labels must be empty or one per point; got " +
-                                std::to_string(labels.size()) + " labels for " +
+  if (!owners.empty() && owners.size() != scene_C.size()) {
+    throw std::invalid_argument("SceneObstacleMap: owners must be empty or one per point; got " +
+                                std::to_string(owners.size()) + " owners for " +
                                 std::to_string(scene_C.size()) + " points");
   }
-  ObstacleMapResult r{ObstacleMap(options.resolution), {}, 0, 0, 0, 0, 0, 0, {}};
-  octomap::OcTree& tree = ObstacleMapBuilder::Tree(r.map);
+  if (owners.empty()) owners.assign(scene_C.size(), -1);
+  impl_ = std::make_unique<Impl>(options);
+  Impl& m = *impl_;
+  m.points_C = scene_C.points;
+  m.owners = std::move(owners);
+  octomap::OcTree& tree = ObstacleMapBuilder::Tree(m.base);
 
-  // One ray per point; an end voxel is occupied when it holds an obstacle or support point.
-  struct End {
-    Eigen::Vector3d p;
-    bool obstacle = false, support = false, target = false;
-  };
-  std::unordered_map<octomap::OcTreeKey, End, octomap::OcTreeKey::KeyHash> ends;
-  std::vector<octomap::OcTreeKey> order;  // first-seen order, for determinism
+  // The end voxels, and the voxels the clipped rays of far points end in.
   const octomap::point3d origin(0, 0, 0);
-  // Each ray's end (clipped to max_range), or nothing for a point at the origin or off the tree.
-  std::vector<std::optional<octomap::point3d>> ray_end(scene_C.size());
   octomap::OcTreeKey lo, hi;
   if (!tree.coordToKeyChecked(origin, lo)) throw std::logic_error("origin off the octree");
   hi = lo;
-  for (size_t i = 0; i < scene_C.size(); ++i) {
-    const PointLabel label = labels.empty() ? PointLabel::kObstacle : labels[i];
-    r.target_points += label == PointLabel::kTarget;
-    r.support_points += label == PointLabel::kSupport;
-    const Eigen::Vector3d p = scene_C.points[i].cast<double>();
+  octomap::KeySet clipped;
+  for (size_t i = 0; i < m.points_C.size(); ++i) {
+    const int owner = m.owners[i];
+    m.support_points += owner == kSupportOwner;
+    const Eigen::Vector3d p = m.points_C[i].cast<double>();
     const double range = p.norm();
     if (!(range > 0)) continue;
     const bool beyond = range > options.max_range;
-    const octomap::point3d end = internal::ToOcto(beyond ? p * (options.max_range / range) : p);
     octomap::OcTreeKey key;
-    if (!tree.coordToKeyChecked(end, key)) continue;
-    ray_end[i] = end;
+    if (!tree.coordToKeyChecked(internal::ToOcto(beyond ? p * (options.max_range / range) : p),
+                                key)) {
+      continue;
+    }
     for (int a = 0; a < 3; ++a) {
       lo[a] = std::min(lo[a], key[a]);
       hi[a] = std::max(hi[a], key[a]);
     }
     if (beyond) {
-      ++r.beyond_range;
+      ++m.beyond_range;
+      clipped.insert(key);
       continue;
     }
-    auto [it, inserted] = ends.try_emplace(key);
-    if (inserted) {
-      it->second.p = p;
-      order.push_back(key);
+    internal::EndVoxel& e = m.ends[key];
+    e.sum += p;
+    ++e.points;
+    if (owner >= 0) {
+      if (!e.Holds(owner))
+        e.objects.insert(std::upper_bound(e.objects.begin(), e.objects.end(), owner), owner);
+    } else {
+      (owner == kSupportOwner ? e.support : e.obstacle) = true;
     }
-    (label == PointLabel::kTarget    ? it->second.target
-     : label == PointLabel::kSupport ? it->second.support
-                                     : it->second.obstacle) = true;
-  }
-  internal::KeyMarks free_keys(lo, hi);
-  octomap::KeyRay ray;
-  for (const auto& end : ray_end) {
-    if (!end) continue;
-    ++r.rays;
-    if (!tree.computeRayKeys(origin, *end, ray)) continue;
-    for (const auto& k : ray) free_keys.Insert(k);
   }
 
-  // Free first, then occupied (occupied wins); target-only end voxels stay unknown. Keys are
-  // sorted so that the tree is built the same way every time.
+  // One ray per end voxel, to the mean of its points (on the surface they sample: a ray to the
+  // voxel's centre would clear voxels inside the solid), or to the centre of a clipped ray's
+  // voxel. Keys are sorted so that the tree is built the same way every time.
+  std::vector<octomap::OcTreeKey> targets;
+  targets.reserve(m.ends.size() + clipped.size());
+  for (const auto& [key, e] : m.ends) targets.push_back(key);
+  for (const auto& key : clipped) {
+    if (m.ends.find(key) == m.ends.end()) targets.push_back(key);
+  }
+  std::sort(targets.begin(), targets.end(), internal::KeyLess);
+  internal::KeyMarks free_keys(lo, hi);
+  octomap::KeyRay ray;
+  for (const auto& key : targets) {
+    ++m.rays;
+    auto e = m.ends.find(key);
+    const octomap::point3d end = e != m.ends.end()
+                                     ? internal::ToOcto(e->second.sum / e->second.points)
+                                     : tree.keyToCoord(key);
+    if (!tree.computeRayKeys(origin, end, ray)) continue;
+    for (const auto& k : ray) free_keys.Insert(k);
+  }
+  // Free first, then occupied; end voxels are never free (objects' stay unknown).
   for (const auto& k : free_keys.Sorted()) {
-    if (ends.find(k) == ends.end()) tree.updateNode(k, false, /*lazy_eval=*/true);
+    if (m.ends.find(k) == m.ends.end()) tree.updateNode(k, false, /*lazy_eval=*/true);
   }
-  std::vector<octomap::OcTreeKey> occupied_sorted;
-  for (const auto& key : order) {
-    const End& e = ends.at(key);
-    if (e.obstacle || e.support) occupied_sorted.push_back(key);
+  for (const auto& key : targets) {
+    auto it = m.ends.find(key);
+    if (it != m.ends.end() && (it->second.obstacle || it->second.support))
+      tree.updateNode(key, true, /*lazy_eval=*/true);
   }
-  std::sort(occupied_sorted.begin(), occupied_sorted.end(), internal::KeyLess);
-  for (const auto& k : occupied_sorted) tree.updateNode(k, true, /*lazy_eval=*/true);
   tree.updateInnerOccupancy();
   tree.toMaxLikelihood();
   tree.prune();
+}
+
+SceneObstacleMap::~SceneObstacleMap() = default;
+SceneObstacleMap::SceneObstacleMap(SceneObstacleMap&&) noexcept = default;
+SceneObstacleMap& SceneObstacleMap::operator=(SceneObstacleMap&&) noexcept = default;
+
+ObstacleMap SceneObstacleMap::MapFor(int target) const {
+  const Impl& m = *impl_;
+  ObstacleMap map = ObstacleMapBuilder::Copy(m.base);
+  // The other objects' end voxels (those without obstacle or support points: those are occupied
+  // already) become occupied.
+  std::vector<octomap::OcTreeKey> others;
+  for (const auto& [key, e] : m.ends) {
+    if (e.obstacle || e.support || e.objects.empty()) continue;
+    if (target < 0 || (e.objects.size() == 1 && e.objects[0] == target)) continue;
+    others.push_back(key);
+  }
+  if (others.empty()) return map;
+  octomap::OcTree& tree = ObstacleMapBuilder::Tree(map);
+  std::sort(others.begin(), others.end(), internal::KeyLess);
+  for (const auto& k : others) tree.updateNode(k, true, /*lazy_eval=*/true);
+  tree.updateInnerOccupancy();
+  tree.toMaxLikelihood();
+  tree.prune();
+  return map;
+}
+
+ObstacleMapResult SceneObstacleMap::For(int target,
+                                        const std::optional<Eigen::AlignedBox3d>& roi_C) const {
+  const Impl& m = *impl_;
+  const ObstacleMapOptions& options = m.options;
+  if (roi_C && (!roi_C->min().allFinite() || !roi_C->max().allFinite() || roi_C->isEmpty())) {
+    std::ostringstream os;
+    os << "SceneObstacleMap::For: roi_C must be finite and not empty; got min ["
+       << roi_C->min().transpose() << "] max [" << roi_C->max().transpose() << "]";
+    throw std::invalid_argument(os.str());
+  }
+  ObstacleMapResult r{MapFor(target), {}, m.rays, 0, m.support_points, m.beyond_range, 0, 0, {}};
+  const octomap::OcTree& tree = ObstacleMapBuilder::Tree(r.map);
+  for (int owner : m.owners) r.target_points += target >= 0 && owner == target;
 
   std::vector<Eigen::Vector3d> centres;
-  internal::OccupiedCentres(tree, options.roi_C, &centres);
+  internal::OccupiedCentres(tree, roi_C, &centres);
   r.occupied_voxels = static_cast<int>(centres.size());
 
-  // Shadows: unknown voxels behind obstacle points.
+  // Shadows: unknown voxels behind obstacle points (obstacles, and other objects for a target).
   if (options.unknown_occupied && options.shadow_depth > 0) {
+    const double reach2 = options.shadow_depth * options.shadow_depth;
     octomap::KeySet shadow;
-    for (size_t i = 0; i < scene_C.size(); ++i) {
-      if (!labels.empty() && labels[i] != PointLabel::kObstacle) continue;
-      const Eigen::Vector3d start = scene_C.points[i].cast<double>();  // the hit
+    octomap::KeyRay ray;
+    for (size_t i = 0; i < m.points_C.size(); ++i) {
+      const int owner = m.owners[i];
+      if (owner == kSupportOwner || (owner >= 0 && (target < 0 || owner == target))) continue;
+      const Eigen::Vector3d start = m.points_C[i].cast<double>();  // the hit
+      // A shadow cannot reach an ROI farther than shadow_depth.
+      if (roi_C && roi_C->squaredExteriorDistance(start) > reach2) continue;
       const double range = start.norm();
       octomap::OcTreeKey key;
       if (!(range > 0) || range > options.max_range ||
@@ -289,15 +372,19 @@ ObstacleMapResult BuildObstacleMap(const PointCloud& scene_C, const std::vector<
       for (const auto& k : ray) {
         if (k == key) continue;
         const Eigen::Vector3d c = internal::FromOcto(tree.keyToCoord(k));
-        if (options.roi_C && !options.roi_C->contains(c)) {
+        if (roi_C && !roi_C->contains(c)) {
           // Leaving the ROI ends the shadow; not yet in it, keep going.
-          if (options.roi_C->contains(start)) break;
+          if (roi_C->contains(start)) break;
           continue;
         }
         // The target or the support ends a shadow (their own shadows are not counted); other
         // obstacles' voxels and voxels some ray has seen free are passed over.
-        auto hit = ends.find(k);
-        if (hit != ends.end() && (hit->second.target || hit->second.support)) break;
+        auto hit = m.ends.find(k);
+        if (hit != m.ends.end() &&
+            (hit->second.support ||
+             (target < 0 ? !hit->second.objects.empty() : hit->second.Holds(target)))) {
+          break;
+        }
         if (tree.search(k) == nullptr) shadow.insert(k);
       }
     }
@@ -309,13 +396,30 @@ ObstacleMapResult BuildObstacleMap(const PointCloud& scene_C, const std::vector<
   r.voxels_C.centers_W = std::move(centres);
 
   std::ostringstream os;
-  os << scene_C.size() << " points (" << r.target_points << " target, " << r.support_points
+  os << m.points_C.size() << " points (" << r.target_points << " target, " << r.support_points
      << " support, " << r.beyond_range << " beyond " << options.max_range << " m) -> " << r.rays
      << " rays; octree of " << tree.getNumLeafNodes() << " leaves at " << tree.getResolution() * 1e3
      << " mm; exported " << r.occupied_voxels << " occupied + " << r.shadow_voxels
-     << " shadow voxels" << (options.roi_C ? " in the ROI" : "");
+     << " shadow voxels" << (roi_C ? " in the ROI" : "");
   r.message = os.str();
   return r;
+}
+
+ObstacleMapResult BuildObstacleMap(const PointCloud& scene_C, const std::vector<PointLabel>& labels,
+                                   const ObstacleMapOptions& options) {
+  std::string error;
+  if (!options.IsValid(&error)) throw std::invalid_argument(error);
+  if (!labels.empty() && labels.size() != scene_C.size()) {
+    throw std::invalid_argument("BuildObstacleMap: labels must be empty or one per point; got " +
+                                std::to_string(labels.size()) + " labels for " +
+                                std::to_string(scene_C.size()) + " points");
+  }
+  std::vector<int> owners(scene_C.size(), -1);
+  for (size_t i = 0; i < labels.size(); ++i) {
+    if (labels[i] == PointLabel::kTarget) owners[i] = 0;
+    if (labels[i] == PointLabel::kSupport) owners[i] = kSupportOwner;
+  }
+  return SceneObstacleMap(scene_C, std::move(owners), options).For(0, options.roi_C);
 }
 
 model::OccupiedVoxels LoadObstacleVoxels(const std::string& path) {

@@ -83,7 +83,7 @@ struct ObstacleMapResult {
   /// unknown_occupied, the shadow voxels; only those in the ROI when one is set. Sorted by
   /// (x, y, z) of the centre.
   model::OccupiedVoxels voxels_C;
-  int rays = 0;             ///< Rays cast (one per point; truncated beyond max_range).
+  int rays = 0;             ///< Rays cast: one per end voxel (truncated beyond max_range).
   int target_points = 0;    ///< Points labelled kTarget.
   int support_points = 0;   ///< Points labelled kSupport.
   int beyond_range = 0;     ///< Points beyond max_range (rays truncated, no endpoint).
@@ -93,19 +93,57 @@ struct ObstacleMapResult {
   std::string message;
 };
 
-/// Builds the obstacle map of `scene_C` (points p_CQ in metres, the sensor at the origin of C;
-/// normals unused). `labels` is empty (every point an obstacle) or one per point.
-/// Every point in range casts a ray from the origin: the voxels it crosses are free; its end voxel
-/// is occupied unless the point is the target's: a voxel that holds any obstacle or support point
-/// is occupied, also when target points are in it (where the target stands on the table). Voxels
-/// holding only target points are left unknown (neither free nor occupied): the target's mesh
-/// stands for them. Where a ray's free voxels and another ray's end voxel meet, occupied wins (as
-/// in OctoMap). Shadows (when unknown_occupied): along each obstacle (not target, not support) ray
-/// beyond its end voxel, up to shadow_depth or the ROI's edge, the voxels the octree does not know;
-/// a shadow stops at an occupied voxel or one holding target points. The target's own shadow is not
-/// counted (fingers wrap behind the object; the mesh stands for it), nor the support's (it is
-/// under the table, which the fitted scene has as an obstacle box). Deterministic.
-/// Throws std::invalid_argument for invalid options or labels not empty and not one per point.
+/// The owner label SceneObstacleMap takes for a support-plane point. An object's points carry its
+/// index (>= 0); every other negative label is an obstacle (clutter, walls, unassigned points).
+/// Equal to perception::kSupport, so SceneFitResult::labels can be passed as they are.
+constexpr int kSupportOwner = -2;
+
+/// The octree of a whole scene, cast once, and from it the obstacle map of each of its objects
+/// (docs/perception.md, "Obstacles"). Casting is the cost; a target only decides which end voxels
+/// are occupied, so the maps of all targets cost one cast.
+/// One ray is cast from the sensor origin to the centre of each end voxel (a voxel holding a
+/// point; points beyond max_range clip their ray there and leave no end): the voxels it crosses are
+/// free. An end voxel is occupied when it holds an obstacle or support point, or (in the map of a
+/// target) a point of another object; an end voxel holding only the target's points is unknown
+/// (the target's mesh stands for it). Where a ray's free voxels and an end voxel meet, occupied
+/// wins (the end voxel is never free), as in OctoMap.
+class SceneObstacleMap {
+ public:
+  /// `owners`: empty (every point an obstacle) or one per point of `scene_C` (points p_CQ in
+  /// metres, the sensor at the origin of C; normals unused): an object index >= 0,
+  /// kSupportOwner, or another negative value for an obstacle. options.roi_C is ignored (each
+  /// target has its own). Deterministic. Throws std::invalid_argument for invalid options or
+  /// owners not empty and not one per point.
+  SceneObstacleMap(const PointCloud& scene_C, std::vector<int> owners,
+                   const ObstacleMapOptions& options = {});
+  ~SceneObstacleMap();
+  SceneObstacleMap(SceneObstacleMap&&) noexcept;
+  SceneObstacleMap& operator=(SceneObstacleMap&&) noexcept;
+
+  /// The obstacle map of object `target`: the scene's octree with every other object's end voxels
+  /// occupied, and its voxels (those in `roi_C`, when set) plus, when unknown_occupied, the
+  /// shadows: along each obstacle ray (not the target's, not the support's) beyond its end voxel,
+  /// up to shadow_depth or the ROI's edge, the voxels the octree does not know; a shadow stops at
+  /// an occupied voxel or one holding target points. The target's own shadow is not counted
+  /// (fingers wrap behind the object; the mesh stands for it), nor the support's (it is under the
+  /// table, which the fitted scene has as an obstacle box). target < 0 (or an index no point
+  /// has): no object is the target and every object's end voxels stay unknown, the map of what is
+  /// not an object.
+  ObstacleMapResult For(int target, const std::optional<Eigen::AlignedBox3d>& roi_C) const;
+  /// The octree alone of For(target), cheaper (no voxels exported, no shadows), e.g. to write.
+  ObstacleMap MapFor(int target) const;
+
+  struct Impl;
+
+ private:
+  std::unique_ptr<Impl> impl_;
+};
+
+/// The obstacle map of `scene_C` for one target: SceneObstacleMap(scene_C, owners,
+/// options).For(0, options.roi_C) with kTarget points owned by object 0, kSupport points by
+/// kSupportOwner and kObstacle points as obstacles. `labels` is empty (every point an obstacle)
+/// or one per point. Throws std::invalid_argument for invalid options or labels not empty and
+/// not one per point.
 ObstacleMapResult BuildObstacleMap(const PointCloud& scene_C, const std::vector<PointLabel>& labels,
                                    const ObstacleMapOptions& options = {});
 

@@ -96,15 +96,8 @@ model::Primitive SupportBox(const PointCloud& cloud, const std::vector<int>& inl
       static_cast<int>(inliers.size()), std::nullopt};
 }
 
-std::vector<PointLabel> ObstacleLabels(const SceneFitResult& fit, int target) {
-  std::vector<PointLabel> out(fit.labels.size(), PointLabel::kObstacle);
-  for (size_t i = 0; i < fit.labels.size(); ++i) {
-    const int l = fit.labels[i];
-    if (l == kSupport) out[i] = PointLabel::kSupport;
-    if (l >= 0 && (target < 0 || l == target)) out[i] = PointLabel::kTarget;
-  }
-  return out;
-}
+// The labels are SceneObstacleMap's owners as they are.
+static_assert(kSupport == kSupportOwner && kUnassigned < 0 && kObstacle < 0);
 
 SceneFitResult FitCloud(const PointCloud& input, const SceneFitOptions& options) {
   std::string error;

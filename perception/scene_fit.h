@@ -53,7 +53,7 @@ struct SceneFitOptions {
 /// What each point of SceneFitResult::cloud is (labels).
 enum CloudLabel : int {
   kUnassigned = -1,  ///< Above the support but in no cluster (noise), or beyond max_height.
-  kSupport = -2,     ///< An inlier of the support plane.
+  kSupport = -2,     ///< An inlier of the support plane (kSupportOwner of SceneObstacleMap).
   kObstacle = -3,    ///< In a cluster too large to grasp.
   // >= 0: in the object of that index.
 };
@@ -97,12 +97,6 @@ SceneFitResult FitCloud(const PointCloud& cloud, const SceneFitOptions& options 
 
 /// Loads `path` (LoadCloud) and runs FitCloud. Throws what LoadCloud throws for a bad file.
 SceneFitResult FitSceneFile(const std::string& path, const SceneFitOptions& options = {});
-
-/// The labels BuildObstacleMap takes for `fit.cloud` when `target` (an index into fit.objects) is
-/// to be grasped: its points kTarget, the support's kSupport, everything else (other objects,
-/// obstacles, unassigned points) kObstacle. target < 0 makes every object a target: the map of
-/// what is not an object.
-std::vector<PointLabel> ObstacleLabels(const SceneFitResult& fit, int target);
 
 /// The support plane (nhat_C, d) as an obstacle box `thickness` thick whose top face lies on the
 /// plane, covering the inliers' extent in the plane (their principal axes). Returns a box named

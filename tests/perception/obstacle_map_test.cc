@@ -91,15 +91,21 @@ TEST(BuildObstacleMapTest, ObstacleIsOccupiedTargetIsNotAndRaysClearFreeSpace) {
   ASSERT_GT(obstacle.size(), 200u) << r.message;
   ASSERT_GT(target.size(), 200u) << r.message;
 
+  // Between the sensor and the obstacle, space is known to be free. One ray per end voxel (to the
+  // mean of its points) leaves a few voxels unknown between neighbouring rays near the surface
+  // (8 cm in front of it at f = 0.9 here), none farther out.
+  int free_near = 0;
   for (const auto& p : obstacle) {
     ASSERT_EQ(r.map.At(p), Occupancy::kOccupied) << p.transpose();
     ASSERT_TRUE(exported.count(VoxelOf(p, res))) << p.transpose();
-    // Between the sensor and the obstacle, space is known to be free.
-    for (double f : {0.3, 0.6, 0.9}) {
+    for (double f : {0.3, 0.6}) {
       ASSERT_EQ(r.map.At(f * p), Occupancy::kFree)
           << f << " " << p.transpose() << " " << (f * p).transpose();
     }
+    free_near += r.map.At(0.9 * p) == Occupancy::kFree;
   }
+  EXPECT_GT(free_near, 0.97 * static_cast<double>(obstacle.size()))
+      << free_near << " of " << obstacle.size();
   // Target points are no obstacle (away from where it stands on the table: that voxel holds the
   // table too), and their rays clear space as well.
   const Eigen::Vector3d up_C = s.truth_C[0].X_WP.linear().col(2);
@@ -128,6 +134,51 @@ double ShadowFraction(const std::vector<Eigen::Vector3d>& points, double depth,
     in += exported.count(VoxelOf(p + depth * p.normalized(), r.voxels_C.resolution)) > 0;
   }
   return static_cast<double>(in) / static_cast<double>(points.size());
+}
+
+// The scene's two objects (the cylinder 0, the box 1) in one cast: each is the other's obstacle,
+// shadow included, and neither is an obstacle of the map of what is not an object.
+TEST(SceneObstacleMapTest, EachTargetSeesTheOtherObjectsAsObstacles) {
+  const Scene s = MakeScene();
+  std::vector<int> owners;
+  for (PointLabel l : s.labels) {
+    owners.push_back(l == PointLabel::kSupport  ? kSupportOwner
+                     : l == PointLabel::kTarget ? 0
+                                                : 1);
+  }
+  const SceneObstacleMap scene(s.cloud_C, owners);
+  const ObstacleMapResult for0 = scene.For(0, std::nullopt);
+  const ObstacleMapResult for1 = scene.For(1, std::nullopt);
+  const ObstacleMapResult none = scene.For(-1, std::nullopt);
+  // The box as object 1 gives the cylinder the map a box obstacle gives it.
+  const ObstacleMapResult single = BuildObstacleMap(s.cloud_C, s.labels);
+  EXPECT_EQ(VoxelSet(for0.voxels_C), VoxelSet(single.voxels_C));
+  EXPECT_EQ(for0.rays, single.rays);
+
+  const Eigen::Vector3d up_C = s.truth_C[0].X_WP.linear().col(2);
+  const double table_C = up_C.dot(s.truth_C[0].X_WP.translation()) + 0.01;
+  const std::set<Index> v0 = VoxelSet(for0.voxels_C), v1 = VoxelSet(for1.voxels_C),
+                        vn = VoxelSet(none.voxels_C);
+  const double res = for0.voxels_C.resolution;
+  int cylinder = 0, box = 0;
+  for (size_t i = 0; i < s.cloud_C.size(); ++i) {
+    const Eigen::Vector3d p = s.cloud_C.points[i].cast<double>();
+    if (owners[i] == kSupportOwner || up_C.dot(p) - table_C < 0.01) continue;  // off the table
+    const bool own = owners[i] == 0;
+    cylinder += own;
+    box += !own;
+    EXPECT_EQ(v0.count(VoxelOf(p, res)) > 0, !own) << p.transpose();
+    EXPECT_EQ(v1.count(VoxelOf(p, res)) > 0, own) << p.transpose();
+    EXPECT_FALSE(vn.count(VoxelOf(p, res))) << p.transpose();
+    EXPECT_EQ(for0.map.At(p), own ? Occupancy::kUnknown : Occupancy::kOccupied);
+    EXPECT_EQ(none.map.At(p), Occupancy::kUnknown);
+  }
+  EXPECT_GT(cylinder, 100);
+  EXPECT_GT(box, 100);
+  EXPECT_GT(ShadowFraction(PointsOf(s, PointLabel::kTarget), 0.02, for1), 0.9);
+  EXPECT_LT(ShadowFraction(PointsOf(s, PointLabel::kTarget), 0.02, for0), 0.01);
+  EXPECT_EQ(none.shadow_voxels, 0);
+  EXPECT_THROW_MESSAGE(SceneObstacleMap(s.cloud_C, {0, 1}), "one per point");
 }
 
 TEST(BuildObstacleMapTest, ObstacleShadowIsOccupiedOnlyWhenUnknownIsOccupied) {
