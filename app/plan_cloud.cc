@@ -8,6 +8,7 @@
 #include "app/cloud_pictures.h"
 #include "app/pictures.h"
 #include "model/atomic_file.h"
+#include "model/parallel_for.h"
 #include "perception/obstacle_map.h"
 #include "perception/scene_fit.h"
 
@@ -44,6 +45,21 @@ Eigen::AlignedBox3d RegionOfInterest(const planning::GraspScene& scene, double m
   return roi;
 }
 
+std::vector<perception::ObstacleMapResult> TargetObstacleMaps(
+    const perception::SceneObstacleMap& scene_map, const std::vector<int>& targets,
+    const std::vector<planning::GraspScene>& scenes, double margin, int threads) {
+  if (scenes.size() != targets.size()) {
+    throw std::invalid_argument("TargetObstacleMaps: one grasp scene per target; got " +
+                                std::to_string(scenes.size()) + " for " +
+                                std::to_string(targets.size()));
+  }
+  std::vector<perception::ObstacleMapResult> maps(targets.size());
+  model::ParallelFor(static_cast<int>(targets.size()), threads, [&](int i) {
+    maps[i] = scene_map.For(targets[i], RegionOfInterest(scenes[i], margin));
+  });
+  return maps;
+}
+
 void AddCloudPlanSettings(CLI::App* sub, CloudPlanSettings* s) {
   AddCloudSettings(sub, &s->cloud);
   sub->add_option("--octree-resolution", s->octree_resolution,
@@ -72,7 +88,9 @@ int PlanCloud(const std::string& path, const PlanSettings& s, const CloudPlanSet
   std::string error;
   if (!map_options.IsValid(&error)) throw std::invalid_argument("--octree-resolution: " + error);
 
-  perception::SceneFitResult fit = perception::FitSceneFile(path, MakeFitOptions(cs.cloud, s.seed));
+  perception::SceneFitOptions fit_options = MakeFitOptions(cs.cloud, s.seed);
+  fit_options.threads = options.threads;
+  perception::SceneFitResult fit = perception::FitSceneFile(path, fit_options);
   std::cout << fit.message << "\n";
   if (fit.scene.objects.empty()) {
     throw std::runtime_error(path + ": no graspable object found (" + fit.clusters.message + ")");
@@ -99,20 +117,20 @@ int PlanCloud(const std::string& path, const PlanSettings& s, const CloudPlanSet
   if (cs.object_mesh == "primitives") {
     for (auto& o : tested.objects) o.mesh_path.clear();
   }
-  // One cast of the scene's rays serves every target's obstacle map.
-  auto t0 = std::chrono::steady_clock::now();
+  // One cast of the scene's rays serves every target's obstacle map; the targets' maps on
+  // `threads` threads (each depends only on its target).
+  const auto t0 = std::chrono::steady_clock::now();
   const perception::SceneObstacleMap scene_map(fit.cloud, fit.labels, map_options);
-  double seconds_maps = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-  for (int t : targets) {
-    planning::GraspScene gs = MakeGraspScene(tested, tested.objects[t]);
-    t0 = std::chrono::steady_clock::now();
-    perception::ObstacleMapResult map = scene_map.For(t, RegionOfInterest(gs, cs.roi_margin));
-    seconds_maps += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-    std::cout << fit.scene.objects[t].name << " obstacles: " << map.message << "\n";
-    gs.obstacle_voxels_W = std::move(map.voxels_C);
-    if (targets.size() == 1) map.map.WriteBt((fs::path(s.out_dir) / "obstacles.bt").string());
-    grasp_scenes.push_back(std::move(gs));
-    plans.push_back(PlanOne(fit.scene.objects[t], grasp_scenes.back(), hand, options));
+  for (int t : targets) grasp_scenes.push_back(MakeGraspScene(tested, tested.objects[t]));
+  std::vector<perception::ObstacleMapResult> maps =
+      TargetObstacleMaps(scene_map, targets, grasp_scenes, cs.roi_margin, options.threads);
+  const double seconds_maps =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  for (size_t i = 0; i < targets.size(); ++i) {
+    std::cout << fit.scene.objects[targets[i]].name << " obstacles: " << maps[i].message << "\n";
+    grasp_scenes[i].obstacle_voxels_W = std::move(maps[i].voxels_C);
+    if (targets.size() == 1) maps[i].map.WriteBt((fs::path(s.out_dir) / "obstacles.bt").string());
+    plans.push_back(PlanOne(fit.scene.objects[targets[i]], grasp_scenes[i], hand, options));
   }
   if (targets.size() > 1) {
     // One file for all: the map of everything that is not an object.

@@ -3,18 +3,23 @@
 // the table and the octree of everything else (docs/planner.md, "Planning from a cloud").
 
 #include <string>
+#include <vector>
 
 #include "app/cloud_common.h"
 #include "app/plan_common.h"
+#include "perception/obstacle_map.h"
 
 namespace app {
+
+/// m around the target's mesh in which the octree's voxels are collided with (the hand's reach).
+constexpr double kDefaultRoiMargin = 0.35;
 
 struct CloudPlanSettings {
   CloudSettings cloud;
   double octree_resolution = 0.005;  ///< m.
   std::string unknown = "occupied";  ///< What the octree's unknown space behind obstacles is.
   /// m around the target's mesh in which the octree's voxels are collided with (the hand's reach).
-  double roi_margin = 0.35;
+  double roi_margin = kDefaultRoiMargin;
   /// What grasps are tested on: "reconstructed" (the completed mesh) or "primitives" (the fitted
   /// primitives' tessellation).
   std::string object_mesh = "reconstructed";
@@ -26,6 +31,12 @@ void AddCloudPlanSettings(CLI::App* sub, CloudPlanSettings* settings);
 /// The box around `scene`'s object (its bounds grown by `margin`, m) in which plan CLOUD collides
 /// the hand with the octree's voxels.
 Eigen::AlignedBox3d RegionOfInterest(const planning::GraspScene& scene, double margin);
+
+/// The obstacle map of each of `targets` (object indices; scenes[i] is the grasp scene of
+/// targets[i]) in its RegionOfInterest, on `threads` threads (the result does not depend on it).
+std::vector<perception::ObstacleMapResult> TargetObstacleMaps(
+    const perception::SceneObstacleMap& scene_map, const std::vector<int>& targets,
+    const std::vector<planning::GraspScene>& scenes, double margin, int threads);
 
 /// Plans grasps of the objects in the cloud at `path`. Returns the exit code.
 int PlanCloud(const std::string& path, const PlanSettings& settings,

@@ -2,8 +2,9 @@
 // planner. Each case reports its stages' times as counters (seconds, wall clock, last iteration).
 //
 // BM_FitMugFrame: FitSceneFile on the PCL mug scene (../shared/data/clouds), meshes included.
-// BM_WholeJob/N: a generated frame with N objects (sim::GenerateScene, fixed seed): FitCloud, then
-// per object its octree and its plan on one thread, as `primgrasp plan CLOUD` does.
+// BM_WholeJob/N/T: a generated frame with N objects (sim::GenerateScene, fixed seed) on T threads,
+// as `primgrasp plan CLOUD --threads T` does it: FitCloud, the scene's octree cast once and each
+// object's obstacle map from it, then each object's plan.
 
 #include <benchmark/benchmark.h>
 
@@ -31,6 +32,9 @@ double Since(std::chrono::steady_clock::time_point t0) {
 void StageCounters(const perception::SceneFitResult& r, benchmark::State* state) {
   state->counters["load_s"] = r.seconds_load;
   state->counters["clean_s"] = r.seconds_clean;
+  state->counters["voxel_s"] = r.clean.seconds_voxel;
+  state->counters["outliers_s"] = r.clean.seconds_outliers;
+  state->counters["normals_s"] = r.clean.seconds_normals;
   state->counters["support_s"] = r.seconds_support;
   state->counters["clusters_s"] = r.seconds_cluster;
   state->counters["primitives_s"] = r.seconds_fit;
@@ -55,6 +59,7 @@ BENCHMARK(BM_FitMugFrame)->Unit(benchmark::kMillisecond)->Iterations(3);
 void BM_WholeJob(benchmark::State& state) {
   sim::GeneratorOptions g;
   g.min_objects = g.max_objects = static_cast<int>(state.range(0));
+  const int threads = static_cast<int>(state.range(1));
   const sim::GeneratedScene scene = sim::GenerateScene(g, 7);
   perception::PointCloud cloud;
   for (const auto& p : scene.cloud.points) {
@@ -62,45 +67,51 @@ void BM_WholeJob(benchmark::State& state) {
   }
   const hand::HandModel hand = hand::HandModel::Load(hand::BundledHandDir());
   planning::PlannerOptions options;
-  options.threads = 1;
+  options.threads = threads;
+  perception::SceneFitOptions fit_options;
+  fit_options.threads = threads;
   double fit_s = 0, maps_s = 0, cast_s = 0, plan_s = 0;
   int force_closure = 0, objects = 0;
   for (auto _ : state) {
     auto t0 = std::chrono::steady_clock::now();
-    perception::SceneFitResult fit = perception::FitCloud(cloud);
+    perception::SceneFitResult fit = perception::FitCloud(cloud, fit_options);
     fit_s = Since(t0);
-    maps_s = plan_s = 0;
     force_closure = 0;
     objects = static_cast<int>(fit.objects.size());
     t0 = std::chrono::steady_clock::now();
     const perception::SceneObstacleMap scene_map(fit.cloud, fit.labels);
     cast_s = Since(t0);
-    maps_s += cast_s;
+    std::vector<int> targets;
+    std::vector<planning::GraspScene> scenes;
     for (int t = 0; t < objects; ++t) {
       fit.scene.objects[t].mesh_path.clear();
-      planning::GraspScene gs = app::MakeGraspScene(fit.scene, fit.scene.objects[t]);
-      gs.object_W = fit.objects[t].mesh.mesh_C;
-      t0 = std::chrono::steady_clock::now();
-      gs.obstacle_voxels_W =
-          scene_map.For(t, app::RegionOfInterest(gs, app::CloudPlanSettings{}.roi_margin))
-              .voxels_C;
-      maps_s += Since(t0);
-      t0 = std::chrono::steady_clock::now();
+      targets.push_back(t);
+      scenes.push_back(app::MakeGraspScene(fit.scene, fit.scene.objects[t]));
+      scenes.back().object_W = fit.objects[t].mesh.mesh_C;
+    }
+    std::vector<perception::ObstacleMapResult> maps = app::TargetObstacleMaps(
+        scene_map, targets, scenes, app::kDefaultRoiMargin, threads);
+    maps_s = Since(t0);
+    t0 = std::chrono::steady_clock::now();
+    for (int t = 0; t < objects; ++t) {
+      scenes[t].obstacle_voxels_W = std::move(maps[t].voxels_C);
       const planning::ObjectPlan plan = planning::PlanObject(
-          fit.scene.objects[t].name, fit.scene.objects[t].primitives, hand, gs, options);
-      plan_s += Since(t0);
+          fit.scene.objects[t].name, fit.scene.objects[t].primitives, hand, scenes[t], options);
       force_closure += plan.stats.force_closure;
     }
+    plan_s = Since(t0);
     StageCounters(fit, &state);
   }
   state.counters["fit_s"] = fit_s;
   state.counters["octrees_s"] = maps_s;
   state.counters["octree_cast_s"] = cast_s;
   state.counters["planning_s"] = plan_s;
+  state.counters["all_s"] = fit_s + maps_s + plan_s;
   state.counters["force_closure"] = force_closure;
   state.counters["points"] = static_cast<double>(cloud.size());
 }
-BENCHMARK(BM_WholeJob)->Arg(3)->Unit(benchmark::kMillisecond)->Iterations(2);
+// {objects, threads}: one thread, and both cores of the 2-core machines the issue names.
+BENCHMARK(BM_WholeJob)->Args({3, 1})->Args({3, 2})->Unit(benchmark::kMillisecond)->Iterations(2);
 
 }  // namespace
 

@@ -7,11 +7,16 @@
 #include <pcl/point_types.h>
 #include <pcl/search/kdtree.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdint>
 #include <limits>
+#include <memory>
 #include <stdexcept>
 #include <string>
+
+#include "model/parallel_for.h"
+#include "model/stopwatch.h"
 
 namespace perception {
 namespace internal {
@@ -61,12 +66,120 @@ void VoxelFilter(const Cloud::Ptr& in, double leaf, Cloud* out) {
   VoxelFilter(b, leaf, out);
 }
 
+// Work chunks for `threads` threads: a few per thread so that uneven chunks even out.
+int Chunks(size_t n, int threads) {
+  if (threads < 1) {
+    throw std::invalid_argument("CloudNeighbours: threads must be >= 1; got " +
+                                std::to_string(threads));
+  }
+  return static_cast<int>(std::min<size_t>(n, threads == 1 ? 1 : 4 * threads));
+}
+
 std::string Bad(const std::string& field, double value, const std::string& rule) {
   return "CleanOptions: " + field + " must be " + rule + "; got " + std::to_string(value);
 }
 
 }  // namespace
 }  // namespace internal
+
+struct CloudNeighbours::Impl {
+  internal::Cloud::Ptr cloud;
+  pcl::search::KdTree<pcl::PointXYZ>::Ptr tree;
+};
+
+CloudNeighbours::CloudNeighbours(std::vector<Eigen::Vector3f> points_C)
+    : points_(std::move(points_C)), impl_(std::make_unique<Impl>()) {
+  impl_->cloud = internal::ToPcl(points_);
+  // Unsorted neighbours: neither a covariance nor a mean needs them in order, and sorting them
+  // is costly.
+  impl_->tree = std::make_shared<pcl::search::KdTree<pcl::PointXYZ>>(/*sorted=*/false);
+  if (!points_.empty()) impl_->tree->setInputCloud(impl_->cloud);
+}
+
+CloudNeighbours::~CloudNeighbours() = default;
+
+void CloudNeighbours::CheckIndices(const std::vector<int>& indices, const char* caller) const {
+  const int n = static_cast<int>(points_.size());
+  for (int i : indices) {
+    if (i < 0 || i >= n) {
+      throw std::invalid_argument(std::string("CloudNeighbours::") + caller + ": index " +
+                                  std::to_string(i) + " is no point's (" + std::to_string(n) +
+                                  " points)");
+    }
+  }
+}
+
+std::vector<Eigen::Vector3f> CloudNeighbours::Normals(const std::vector<int>& indices,
+                                                      double radius, int k, int threads) const {
+  if (!std::isfinite(radius) || radius <= 0) {
+    throw std::invalid_argument("CloudNeighbours::Normals: radius must be finite and > 0; got " +
+                                std::to_string(radius));
+  }
+  if (k < 0 || k == 1 || k == 2) {
+    throw std::invalid_argument(
+        "CloudNeighbours::Normals: k must be 0 (use the radius) or >= 3; got " +
+        std::to_string(k));
+  }
+  CheckIndices(indices, "Normals");
+  std::vector<Eigen::Vector3f> out(indices.size(), Eigen::Vector3f::Zero());
+  // Contiguous chunks, one NormalEstimation each over the shared (read-only) tree.
+  const int chunks = internal::Chunks(indices.size(), threads);
+  model::ParallelFor(chunks, threads, [&](int c) {
+    const size_t begin = indices.size() * c / chunks, end = indices.size() * (c + 1) / chunks;
+    if (begin == end) return;
+    pcl::NormalEstimation<pcl::PointXYZ, pcl::Normal> ne;
+    ne.setInputCloud(impl_->cloud);
+    ne.setIndices(std::make_shared<pcl::Indices>(indices.begin() + begin, indices.begin() + end));
+    ne.setSearchMethod(impl_->tree);  // its input is the cloud already: not rebuilt
+    if (k > 0) {
+      ne.setKSearch(k);
+    } else {
+      ne.setRadiusSearch(radius);
+    }
+    ne.setViewPoint(0.f, 0.f, 0.f);
+    pcl::PointCloud<pcl::Normal> normals;
+    ne.compute(normals);  // one per index, in order
+    for (size_t j = begin; j < end; ++j) {
+      Eigen::Vector3f v = normals[j - begin].getNormalVector3fMap();
+      if (!v.allFinite() || v.squaredNorm() < 0.5f) continue;
+      v.normalize();
+      // NormalEstimation already flips toward the viewpoint; repeat it so the contract holds
+      // even if PCL's behaviour changes.
+      if (v.dot(-points_[indices[j]]) < 0) v = -v;
+      out[j] = v;
+    }
+  });
+  return out;
+}
+
+std::vector<double> CloudNeighbours::MeanNeighbourDistances(const std::vector<int>& indices,
+                                                           int k, int threads) const {
+  if (k < 1) {
+    throw std::invalid_argument("CloudNeighbours::MeanNeighbourDistances: k must be >= 1; got " +
+                                std::to_string(k));
+  }
+  CheckIndices(indices, "MeanNeighbourDistances");
+  std::vector<double> out(indices.size(), 0.0);
+  if (points_.size() < 2) return out;
+  const int want = std::min<int>(k + 1, static_cast<int>(points_.size()));  // the point itself too
+  const int chunks = internal::Chunks(indices.size(), threads);
+  model::ParallelFor(chunks, threads, [&](int c) {
+    pcl::Indices found;
+    std::vector<float> d2;
+    for (size_t j = indices.size() * c / chunks; j < indices.size() * (c + 1) / chunks; ++j) {
+      const int got = impl_->tree->nearestKSearch((*impl_->cloud)[indices[j]], want, found, d2);
+      double sum = 0;
+      int others = 0;
+      for (int q = 0; q < got; ++q) {
+        if (found[q] == indices[j]) continue;
+        sum += std::sqrt(static_cast<double>(d2[q]));
+        if (++others == k) break;
+      }
+      out[j] = others > 0 ? sum / others : 0.0;
+    }
+  });
+  return out;
+}
 
 bool CleanOptions::IsValid(std::string* error) const {
   using internal::Bad;
@@ -103,6 +216,7 @@ CleanResult CleanCloud(const PointCloud& cloud, const CleanOptions& options) {
     return r;
   };
 
+  model::Stopwatch watch;
   // Crop by range from the sensor origin.
   std::vector<Eigen::Vector3f> kept;
   kept.reserve(cloud.size());
@@ -113,6 +227,7 @@ CleanResult CleanCloud(const PointCloud& cloud, const CleanOptions& options) {
     if (p.allFinite() && d2 >= min2 && d2 <= max2) kept.push_back(p);
   }
   r.after_crop = kept.size();
+  r.seconds_crop = watch.Lap();
   if (kept.empty())
     return empty_after("the range crop [" + std::to_string(options.min_range) + ", " +
                        std::to_string(options.max_range) + "] m");
@@ -124,6 +239,7 @@ CleanResult CleanCloud(const PointCloud& cloud, const CleanOptions& options) {
     current = voxels;
   }
   r.after_voxel = current->size();
+  r.seconds_voxel = watch.Lap();
 
   if (options.outlier_mean_k > 0 && current->size() > static_cast<size_t>(options.outlier_mean_k)) {
     pcl::StatisticalOutlierRemoval<pcl::PointXYZ> sor;
@@ -135,35 +251,34 @@ CleanResult CleanCloud(const PointCloud& cloud, const CleanOptions& options) {
     current = inliers;
   }
   r.after_outliers = current->size();
+  r.seconds_outliers = watch.Lap();
   if (current->empty()) return empty_after("outlier removal");
 
-  pcl::NormalEstimation<pcl::PointXYZ, pcl::Normal> ne;
-  ne.setInputCloud(current);
-  ne.setSearchMethod(std::make_shared<pcl::search::KdTree<pcl::PointXYZ>>());
-  if (options.normal_k > 0) {
-    ne.setKSearch(options.normal_k);
-  } else {
-    ne.setRadiusSearch(options.normal_radius);
+  std::vector<Eigen::Vector3f> points(current->size());
+  for (size_t i = 0; i < current->size(); ++i) points[i] = (*current)[i].getVector3fMap();
+  if (!options.estimate_normals) {
+    r.cloud.points = std::move(points);
+    r.message = std::to_string(r.input) + " points -> crop " + std::to_string(r.after_crop) +
+                " -> voxel " + std::to_string(r.after_voxel) +
+                (options.outlier_mean_k > 0 ? " -> outliers " + std::to_string(r.after_outliers)
+                                            : std::string()) +
+                " (normals not estimated)";
+    return r;
   }
-  ne.setViewPoint(0.f, 0.f, 0.f);
-  pcl::PointCloud<pcl::Normal> normals;
-  ne.compute(normals);
-
-  r.cloud.points.reserve(current->size());
-  r.cloud.normals.reserve(current->size());
-  for (size_t i = 0; i < current->size(); ++i) {
-    const Eigen::Vector3f p = (*current)[i].getVector3fMap();
-    Eigen::Vector3f n = normals[i].getNormalVector3fMap();
-    if (!n.allFinite() || n.squaredNorm() < 0.5f) {
+  std::vector<int> all(points.size());
+  for (size_t i = 0; i < all.size(); ++i) all[i] = static_cast<int>(i);
+  const std::vector<Eigen::Vector3f> normals =
+      CloudNeighbours(points).Normals(all, options.normal_radius, options.normal_k);
+  r.cloud.points.reserve(points.size());
+  r.cloud.normals.reserve(points.size());
+  r.seconds_normals = watch.Lap();
+  for (size_t i = 0; i < points.size(); ++i) {
+    if (normals[i].isZero()) {
       ++r.without_normal;
       continue;
     }
-    n.normalize();
-    // NormalEstimation already flips toward the viewpoint; repeat it so the contract holds even
-    // if PCL's behaviour changes.
-    if (n.dot(-p) < 0) n = -n;
-    r.cloud.points.push_back(p);
-    r.cloud.normals.push_back(n);
+    r.cloud.points.push_back(points[i]);
+    r.cloud.normals.push_back(normals[i]);
   }
   if (r.cloud.empty()) return empty_after("normal estimation (no point had enough neighbours)");
   r.message = std::to_string(r.input) + " points -> crop " + std::to_string(r.after_crop) +

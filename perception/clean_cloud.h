@@ -2,8 +2,11 @@
 /// @file
 /// Stage 2 of perception: crop, downsample, remove outliers and estimate normals.
 
+#include <Eigen/Core>
 #include <cstddef>
+#include <memory>
 #include <string>
+#include <vector>
 
 #include "perception/point_cloud.h"
 
@@ -25,6 +28,9 @@ struct CleanOptions {
   /// when normal_k > 0 (then normal_radius is ignored). Oriented toward the sensor origin.
   double normal_radius = 0.015;
   int normal_k = 0;
+  /// False: skip the normals (CleanResult::cloud.normals stays empty), for a caller that
+  /// estimates them itself where it needs them (FitCloud, with CloudNeighbours).
+  bool estimate_normals = true;
 
   /// False (with the field and the bad value in `error`, if not null) unless every length is
   /// finite, 0 <= min_range < max_range, voxel_size >= 0, outlier_mean_k >= 0 (>= 2 to be used),
@@ -42,8 +48,43 @@ struct CleanResult {
   size_t after_outliers = 0;
   /// Points dropped at the end because their neighbourhood gave no normal (too few neighbours).
   size_t without_normal = 0;
+  /// Wall time of each step, s (FitCloud adds the normals it estimates itself).
+  double seconds_crop = 0, seconds_voxel = 0, seconds_outliers = 0, seconds_normals = 0;
   /// One line for people: the counts, or why the result is empty.
   std::string message;
+};
+
+/// A kd-tree over a fixed cloud (pcl::search::KdTree, built once), for the statistics of stage 2
+/// on any subset of its points: a subset's values are the ones the whole cloud gives them.
+class CloudNeighbours {
+ public:
+  explicit CloudNeighbours(std::vector<Eigen::Vector3f> points_C);
+  ~CloudNeighbours();
+  CloudNeighbours(const CloudNeighbours&) = delete;
+  CloudNeighbours& operator=(const CloudNeighbours&) = delete;
+
+  const std::vector<Eigen::Vector3f>& points() const { return points_; }
+
+  /// The unit normals of points `indices`, in that order: PCA of each point's neighbours
+  /// (pcl::NormalEstimation) within `radius`, or of its k nearest when k > 0, facing the sensor
+  /// origin (nhat_C · (0 - p_CQ) >= 0); a zero vector where the neighbourhood gives none.
+  /// Throws std::invalid_argument unless radius is finite and > 0, k is 0 or >= 3 and every index
+  /// is a point's.
+  /// `threads` (>= 1) split the indices; the result does not depend on it.
+  std::vector<Eigen::Vector3f> Normals(const std::vector<int>& indices, double radius, int k = 0,
+                                       int threads = 1) const;
+  /// The mean distance of each of points `indices` to its k >= 1 nearest other points (what
+  /// pcl::StatisticalOutlierRemoval compares); 0 when the cloud has no other point. Throws
+  /// std::invalid_argument for k < 1 or an index that is no point's.
+  std::vector<double> MeanNeighbourDistances(const std::vector<int>& indices, int k,
+                                             int threads = 1) const;
+
+  struct Impl;
+
+ private:
+  void CheckIndices(const std::vector<int>& indices, const char* caller) const;
+  std::vector<Eigen::Vector3f> points_;
+  std::unique_ptr<Impl> impl_;
 };
 
 /// Crops `cloud` (points p_CQ in the sensor frame, metres) by range, voxel-downsamples it, removes

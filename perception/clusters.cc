@@ -126,7 +126,9 @@ ClusterResult ClusterObjects(const PointCloud& above, const ClusterOptions& opti
     auto points = std::make_shared<pcl::PointCloud<pcl::PointXYZ>>();
     points->resize(above.size());
     for (size_t i = 0; i < above.size(); ++i) (*points)[i].getVector3fMap() = above.points[i];
-    auto tree = std::make_shared<pcl::search::KdTree<pcl::PointXYZ>>();
+    // Unsorted neighbours: the clusters do not depend on their order (PCL sorts each cluster's
+    // indices), and sorting them is costly.
+    auto tree = std::make_shared<pcl::search::KdTree<pcl::PointXYZ>>(/*sorted=*/false);
     tree->setInputCloud(points);
     pcl::EuclideanClusterExtraction<pcl::PointXYZ> ec;
     ec.setClusterTolerance(options.tolerance);

@@ -3,10 +3,15 @@
 #include <Eigen/Eigenvalues>
 #include <algorithm>
 #include <chrono>
+#include <cmath>
+#include <limits>
+#include <memory>
 #include <sstream>
 #include <stdexcept>
 
+#include "model/parallel_for.h"
 #include "model/shapes.h"
+#include "model/stopwatch.h"
 #include "model/signed_distance.h"
 
 namespace perception {
@@ -35,6 +40,17 @@ bool SceneFitOptions::IsValid(std::string* error) const {
     if (error) {
       *error =
           "min_object_height must be finite and >= 0; got " + std::to_string(min_object_height);
+    }
+    return false;
+  }
+  if (threads < 1) {
+    if (error) *error = "threads must be >= 1; got " + std::to_string(threads);
+    return false;
+  }
+  if (support_sample_points < 0) {
+    if (error) {
+      *error = "support_sample_points must be >= 0 (0: all points); got " +
+               std::to_string(support_sample_points);
     }
     return false;
   }
@@ -104,16 +120,134 @@ SceneFitResult FitCloud(const PointCloud& input, const SceneFitOptions& options)
   if (!options.IsValid(&error)) throw std::invalid_argument("SceneFitOptions: " + error);
   SceneFitResult r;
   std::ostringstream msg;
+  // Stage 2 without outlier removal and normals: both are per-point statistics of the
+  // neighbourhood, needed only off the support plane; they are done below on those points, with
+  // the cloud-wide statistics CleanCloud uses.
   auto t0 = std::chrono::steady_clock::now();
-  r.clean = CleanCloud(input, options.clean);
-  r.cloud = std::move(r.clean.cloud);
+  CleanOptions clean = options.clean;
+  clean.outlier_mean_k = 0;
+  clean.estimate_normals = false;
+  r.clean = CleanCloud(input, clean);
+  std::vector<Eigen::Vector3f> points = std::move(r.clean.cloud.points);
   r.clean.cloud = PointCloud{};
+  model::Stopwatch watch;
+  auto neighbours = std::make_unique<CloudNeighbours>(points);
+  size_t n = points.size();
+  // A sample (every stride-th point) for the cloud-wide statistics and for stage 3: RANSAC's cost
+  // grows with the points it scores, and a plane needs far fewer than a frame has.
+  const size_t stride =
+      options.support_sample_points > 0
+          ? std::max<size_t>(1, (n + options.support_sample_points - 1) /
+                                    static_cast<size_t>(options.support_sample_points))
+          : 1;
+  std::vector<int> sample;
+  for (size_t i = 0; i < n; i += stride) sample.push_back(static_cast<int>(i));
+  const int mean_k = options.clean.outlier_mean_k;
+  double outlier_limit = std::numeric_limits<double>::infinity();
+  if (mean_k > 0 && n > static_cast<size_t>(mean_k)) {
+    // pcl::StatisticalOutlierRemoval's limit (mean + stddev_mul · σ of the points' mean distance
+    // to their mean_k nearest neighbours), estimated from the sample.
+    const std::vector<double> d = neighbours->MeanNeighbourDistances(sample, mean_k);
+    double sum = 0, sum2 = 0;
+    for (double v : d) sum += v, sum2 += v * v;
+    const double m = sum / static_cast<double>(d.size());
+    const double var = d.size() > 1 ? std::max(0.0, (sum2 - sum * m) / (d.size() - 1.0)) : 0.0;
+    outlier_limit = m + options.clean.outlier_stddev * std::sqrt(var);
+  }
+  r.clean.seconds_outliers = watch.Lap();
+  const std::vector<Eigen::Vector3f> sample_normals =
+      neighbours->Normals(sample, options.clean.normal_radius, options.clean.normal_k);
+  PointCloud sample_cloud;
+  for (size_t j = 0; j < sample.size(); ++j) {
+    if (sample_normals[j].isZero()) continue;
+    sample_cloud.points.push_back(points[sample[j]]);
+    sample_cloud.normals.push_back(sample_normals[j]);
+  }
+  r.clean.seconds_normals = watch.Lap();
   r.seconds_clean = internal::Since(t0);
+  t0 = std::chrono::steady_clock::now();
+  const SupportResult on_sample = FindSupport(sample_cloud, options.support);
+  r.seconds_support = internal::Since(t0);
+
+  // Off the plane (or everywhere when there is none): outliers out, then normals by PCA; the
+  // points on the plane keep their places and take its normal. Points
+  // whose neighbourhood gives no normal are dropped, as CleanCloud drops them.
+  t0 = std::chrono::steady_clock::now();
+  watch.Lap();
+  // On the plane: its inliers that are not above it (objects' feet, from min_height up, keep
+  // their own normals).
+  auto on_plane = [&](const Eigen::Vector3f& p) {
+    const double h = on_sample.plane.head<3>().dot(p.cast<double>()) + on_sample.plane[3];
+    // The plane's normal faces the sensor (d > 0) at every point nearer the plane than d.
+    return on_sample.found && h >= -options.support.distance_threshold &&
+           h <= std::min(options.support.distance_threshold, options.support.min_height) &&
+           std::abs(h) < on_sample.plane[3];
+  };
+  std::vector<int> off;
+  for (size_t i = 0; i < n; ++i) {
+    if (!on_plane(points[i])) off.push_back(static_cast<int>(i));
+  }
+  if (std::isfinite(outlier_limit)) {
+    const std::vector<double> d =
+        neighbours->MeanNeighbourDistances(off, mean_k, options.threads);
+    std::vector<bool> drop(n, false);
+    size_t dropped = 0;
+    for (size_t j = 0; j < off.size(); ++j) {
+      if (d[j] > outlier_limit) drop[off[j]] = true, ++dropped;
+    }
+    if (dropped > 0) {
+      std::vector<Eigen::Vector3f> kept;
+      kept.reserve(n - dropped);
+      for (size_t i = 0; i < n; ++i) {
+        if (!drop[i]) kept.push_back(points[i]);
+      }
+      points = std::move(kept);
+      n = points.size();
+      neighbours = std::make_unique<CloudNeighbours>(points);
+      off.clear();
+      for (size_t i = 0; i < n; ++i) {
+        if (!on_plane(points[i])) off.push_back(static_cast<int>(i));
+      }
+    }
+  }
+  r.clean.after_outliers = n;
+  r.clean.seconds_outliers += watch.Lap();
+  const std::vector<Eigen::Vector3f> estimated = neighbours->Normals(
+      off, options.clean.normal_radius, options.clean.normal_k, options.threads);
+  std::vector<Eigen::Vector3f> point_normals(n, on_sample.plane.head<3>().cast<float>());
+  for (size_t j = 0; j < off.size(); ++j) point_normals[off[j]] = estimated[j];
+  r.cloud.points.reserve(n);
+  r.cloud.normals.reserve(n);
+  for (size_t i = 0; i < n; ++i) {
+    if (point_normals[i].isZero()) {
+      ++r.clean.without_normal;
+      continue;
+    }
+    r.cloud.points.push_back(points[i]);
+    r.cloud.normals.push_back(point_normals[i]);
+  }
+  r.clean.seconds_normals += watch.Lap();
+  r.seconds_clean += internal::Since(t0);
+  r.clean.message += "; off the support plane (" + std::to_string(off.size()) + " points): -> outliers " +
+                     std::to_string(r.clean.after_outliers) + " -> " +
+                     std::to_string(r.cloud.size()) + " with normals (" +
+                     std::to_string(r.clean.without_normal) + " without; the plane's " +
+                     std::to_string(n - off.size()) + " inliers take its normal)";
   msg << "clean: " << r.clean.message << "\n";
 
   t0 = std::chrono::steady_clock::now();
-  r.support = FindSupport(r.cloud, options.support);
-  r.seconds_support = internal::Since(t0);
+  const std::string sampled = "RANSAC on " + std::to_string(sample_cloud.size()) + " of " +
+                              std::to_string(n) + " points: " + on_sample.message;
+  if (on_sample.found) {
+    r.support = SplitBySupport(r.cloud, on_sample.plane, options.support);
+    r.support.message = sampled + "; in all " + r.support.message;
+  } else {
+    r.support.above = r.cloud;
+    r.support.above_indices.resize(r.cloud.size());
+    for (size_t i = 0; i < r.cloud.size(); ++i) r.support.above_indices[i] = static_cast<int>(i);
+    r.support.message = sampled;
+  }
+  r.seconds_support += internal::Since(t0);
   msg << "support: " << r.support.message << "\n";
   r.labels.assign(r.cloud.size(), kUnassigned);
   for (int i : r.support.inliers) r.labels[i] = kSupport;
@@ -132,28 +266,45 @@ SceneFitResult FitCloud(const PointCloud& input, const SceneFitOptions& options)
 
   r.scene.frame = "sensor";
   int unfitted = 0, flat = 0;
-  for (size_t i = 0; i < r.clusters.objects.size(); ++i) {
-    FittedObject o;
-    o.cloud = std::move(r.clusters.objects[i]);
-    if (plane) {
-      // Too flat to grasp (a sheet on the table, the table's noisy edge): an obstacle.
-      std::vector<double> heights;
-      for (const auto& p : o.cloud.points)
-        heights.push_back(plane->head<3>().dot(p.cast<double>()) + (*plane)[3]);
-      const size_t k = heights.size() * 95 / 100;
-      std::nth_element(heights.begin(), heights.begin() + k, heights.end());
-      if (heights[k] < options.min_object_height) {
-        ++flat;
-        for (int idx : r.clusters.object_indices[i])
-          r.labels[r.support.above_indices[idx]] = kObstacle;
-        msg << "cluster " << i + 1 << " (" << o.cloud.size() << " points): too flat to grasp ("
-            << heights[k] * 1e3 << " mm high)\n";
-        continue;
-      }
-    }
+  const int clusters = static_cast<int>(r.clusters.objects.size());
+  std::vector<FittedObject> fitted(clusters);
+  std::vector<double> flat_height(clusters, -1);  // >= 0: too flat to grasp, this high
+  for (int i = 0; i < clusters; ++i) {
+    fitted[i].cloud = std::move(r.clusters.objects[i]);
+    if (!plane) continue;
+    // Too flat to grasp (a sheet on the table, the table's noisy edge): an obstacle.
+    std::vector<double> heights;
+    for (const auto& p : fitted[i].cloud.points)
+      heights.push_back(plane->head<3>().dot(p.cast<double>()) + (*plane)[3]);
+    const size_t k = heights.size() * 95 / 100;
+    std::nth_element(heights.begin(), heights.begin() + k, heights.end());
+    if (heights[k] < options.min_object_height) flat_height[i] = heights[k];
+  }
+  // Each cluster's primitives, then its mesh, on `threads` threads (each call depends only on its
+  // cluster, so the results do not depend on the thread count).
+  t0 = std::chrono::steady_clock::now();
+  model::ParallelFor(clusters, options.threads, [&](int i) {
+    if (flat_height[i] < 0) fitted[i].fit = FitPrimitives(fitted[i].cloud, plane, options.fit);
+  });
+  r.seconds_fit = internal::Since(t0);
+  if (options.build_meshes) {
     t0 = std::chrono::steady_clock::now();
-    o.fit = FitPrimitives(o.cloud, plane, options.fit);
-    r.seconds_fit += internal::Since(t0);
+    model::ParallelFor(clusters, options.threads, [&](int i) {
+      FittedObject& o = fitted[i];
+      if (!o.fit.primitives.empty()) o.mesh = BuildObjectMesh(o.cloud, o.fit.primitives, plane, options.mesh);
+    });
+    r.seconds_mesh = internal::Since(t0);
+  }
+  for (size_t i = 0; i < fitted.size(); ++i) {
+    FittedObject& o = fitted[i];
+    if (flat_height[i] >= 0) {
+      ++flat;
+      for (int idx : r.clusters.object_indices[i])
+        r.labels[r.support.above_indices[idx]] = kObstacle;
+      msg << "cluster " << i + 1 << " (" << o.cloud.size() << " points): too flat to grasp ("
+          << flat_height[i] * 1e3 << " mm high)\n";
+      continue;
+    }
     if (o.fit.primitives.empty()) {
       ++unfitted;
       msg << "cluster " << i + 1 << " (" << o.cloud.size() << " points): " << o.fit.message << "\n";
@@ -186,12 +337,7 @@ SceneFitResult FitCloud(const PointCloud& input, const SceneFitOptions& options)
     so.name = "object_" + std::to_string(index + 1);
     so.primitives = o.fit.primitives;
     msg << so.name << ": " << o.fit.message << "\n";
-    if (options.build_meshes) {
-      t0 = std::chrono::steady_clock::now();
-      o.mesh = BuildObjectMesh(o.cloud, o.fit.primitives, plane, options.mesh);
-      r.seconds_mesh += internal::Since(t0);
-      msg << so.name << " mesh: " << o.mesh.message << "\n";
-    }
+    if (options.build_meshes) msg << so.name << " mesh: " << o.mesh.message << "\n";
     r.scene.objects.push_back(std::move(so));
     r.objects.push_back(std::move(o));
   }

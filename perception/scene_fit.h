@@ -26,6 +26,9 @@ struct SceneFitOptions {
   LoadOptions load;
   CleanOptions clean;
   SupportOptions support;
+  /// FindSupport's RANSAC runs on every k-th cleaned point, k chosen to give about this many
+  /// (0: all); the plane then splits the whole cloud (SplitBySupport).
+  int support_sample_points = 5000;
   /// view_bounds, when not set and border_rule is true, is taken from the cleaned cloud
   /// (ViewBounds): clusters cut by the image border become obstacles.
   ClusterOptions cluster;
@@ -42,6 +45,9 @@ struct SceneFitOptions {
   /// fitted primitives are labelled as that object: the RANSAC plane takes the bottom centimetre
   /// of everything standing on it, and as obstacles those points would wall the object's base in.
   double relabel_distance = 0.005;
+  /// Threads for the per-point statistics off the support plane and for the objects' primitives
+  /// and meshes (>= 1); the result does not depend on it.
+  int threads = 1;
   /// Skip the meshes (stage 6), e.g. for `primgrasp fit`, which does not need them.
   bool build_meshes = true;
 

@@ -175,4 +175,35 @@ SupportResult FindSupport(const PointCloud& cloud, const SupportOptions& options
   return r;
 }
 
+SupportResult SplitBySupport(const PointCloud& cloud, const Eigen::Vector4d& plane,
+                             const SupportOptions& options) {
+  std::string error;
+  if (!options.IsValid(&error)) throw std::invalid_argument(error);
+  const double norm = plane.head<3>().norm();
+  if (!plane.allFinite() || !(norm > 0)) {
+    throw std::invalid_argument("SplitBySupport: the plane must be finite with a non-zero normal; "
+                                "got [" + std::to_string(plane[0]) + ", " +
+                                std::to_string(plane[1]) + ", " + std::to_string(plane[2]) +
+                                ", " + std::to_string(plane[3]) + "]");
+  }
+  const bool with_normals = cloud.normals.size() == cloud.size();
+  SupportResult r;
+  r.found = true;
+  r.plane = plane / norm;
+  if (r.plane[3] < 0) r.plane = -r.plane;  // the sensor origin on the positive side
+  for (size_t i = 0; i < cloud.size(); ++i) {
+    const double h = internal::Height(r.plane, cloud.points[i]);
+    if (std::abs(h) <= options.distance_threshold) r.inliers.push_back(static_cast<int>(i));
+    if (h > options.min_height && h <= options.max_height) {
+      r.above.points.push_back(cloud.points[i]);
+      if (with_normals) r.above.normals.push_back(cloud.normals[i]);
+      r.above_indices.push_back(static_cast<int>(i));
+    }
+  }
+  r.message = std::to_string(r.inliers.size()) + " inliers within " +
+              std::to_string(options.distance_threshold * 1e3) + " mm, " +
+              std::to_string(r.above.size()) + " points above";
+  return r;
+}
+
 }  // namespace perception

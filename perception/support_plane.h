@@ -73,4 +73,12 @@ struct SupportResult {
 /// or a non-empty cloud without one normal per point.
 SupportResult FindSupport(const PointCloud& cloud, const SupportOptions& options = {});
 
+/// `cloud` split by a known support plane (nhat_C, d), e.g. one FindSupport found in a sample of
+/// it: found = true, the plane normalized with d > 0, inliers the points within
+/// distance_threshold of it (by distance alone: points need no normals; normals are copied into
+/// `above` when the cloud has them), `above` by height as FindSupport does. Throws
+/// std::invalid_argument for invalid options or a plane that is not finite with a non-zero normal.
+SupportResult SplitBySupport(const PointCloud& cloud, const Eigen::Vector4d& plane,
+                             const SupportOptions& options = {});
+
 }  // namespace perception

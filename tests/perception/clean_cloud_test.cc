@@ -2,6 +2,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <random>
@@ -72,6 +73,54 @@ TEST(CleanCloudTest, PlaneLosesItsFarOutliersAndGetsItsNormal) {
       EXPECT_LT(angle, kNormalTolRad) << "point " << i;
     }
   }
+}
+
+// A subset's normals and neighbour distances are the whole cloud's for those points, on any
+// number of threads; the distances are the brute-force ones.
+TEST(CloudNeighboursTest, SubsetStatisticsAreTheWholeCloudsOnAnyThreads) {
+  const Plane pl = MakePlane(12);
+  const CloudNeighbours nb(pl.cloud.points);
+  const int n = static_cast<int>(pl.cloud.size());
+  std::vector<int> all(n), subset;
+  for (int i = 0; i < n; ++i) all[i] = i;
+  for (int i = n - 1; i >= 0; i -= 7) subset.push_back(i);  // out of order on purpose
+  const auto whole = nb.Normals(all, 0.015);
+  const auto part1 = nb.Normals(subset, 0.015, 0, 1), part2 = nb.Normals(subset, 0.015, 0, 2);
+  ASSERT_EQ(part1.size(), subset.size());
+  int faced = 0;
+  for (size_t j = 0; j < subset.size(); ++j) {
+    EXPECT_TRUE(part1[j].isApprox(whole[subset[j]], 1e-5f) ||
+                (part1[j].isZero() && whole[subset[j]].isZero()))
+        << j;
+    EXPECT_EQ(part1[j], part2[j]) << j;  // threads split the indices, not the work per point
+    if (!part1[j].isZero()) {
+      EXPECT_NEAR(part1[j].norm(), 1.f, 1e-5f);
+      EXPECT_GE(part1[j].dot(-pl.cloud.points[subset[j]]), 0.f);
+      faced += std::acos(std::min(1.f, part1[j].dot(pl.nhat_C))) < 2 * M_PI / 180;
+    }
+  }
+  EXPECT_GT(faced, static_cast<int>(subset.size()) * 9 / 10);
+
+  constexpr int k = 6;
+  const auto d1 = nb.MeanNeighbourDistances(subset, k, 1), d2 = nb.MeanNeighbourDistances(subset, k, 2);
+  EXPECT_EQ(d1, d2);
+  for (size_t j = 0; j < subset.size(); j += 50) {
+    std::vector<double> d;
+    for (int q = 0; q < n; ++q) {
+      if (q != subset[j]) d.push_back((pl.cloud.points[q] - pl.cloud.points[subset[j]]).norm());
+    }
+    std::partial_sort(d.begin(), d.begin() + k, d.end());
+    double mean = 0;
+    for (int q = 0; q < k; ++q) mean += d[q] / k;
+    EXPECT_NEAR(d1[j], mean, 1e-6) << j;
+  }
+  EXPECT_THROW_MESSAGE(nb.Normals({n}, 0.015), "index");
+  EXPECT_THROW_MESSAGE(nb.Normals({0}, 0.0), "radius");
+  EXPECT_THROW_MESSAGE(nb.Normals({0}, 0.015, 2), "k");
+  EXPECT_THROW_MESSAGE(nb.Normals({0}, 0.015, 0, 0), "threads");
+  EXPECT_THROW_MESSAGE(nb.MeanNeighbourDistances({-1}, k), "index");
+  EXPECT_THROW_MESSAGE(nb.MeanNeighbourDistances({0}, 0), "k");
+  EXPECT_TRUE(CloudNeighbours({}).Normals({}, 0.015).empty());
 }
 
 TEST(CleanCloudTest, CropKeepsTheClosedRangeInterval) {

@@ -206,6 +206,36 @@ TEST(SupportPlaneTest, SingleSphereHasNoSupportAndEverythingIsAbove) {
   EXPECT_TRUE(none.above.empty());
 }
 
+// A known plane splits the whole cloud by distance and height alone, whatever its sign and scale.
+TEST(SupportPlaneTest, SplitBySupportTakesInliersByDistanceAndAboveByHeight) {
+  const Table t = MakeTable(35.0 * kDeg);
+  Builder b(7);
+  const Scene s = MakeScene(t, true, &b);
+  const Eigen::Vector4d truth(t.ez.x(), t.ez.y(), t.ez.z(), t.d());
+  const SupportOptions o;
+  const SupportResult r = SplitBySupport(s.cloud, -3.0 * truth, o);  // flipped and scaled
+  ASSERT_TRUE(r.found);
+  EXPECT_TRUE(r.plane.isApprox(truth, 1e-6)) << r.plane.transpose();
+  size_t inliers = 0, above = 0;
+  for (size_t i = 0; i < s.cloud.size(); ++i) {
+    const double h = truth.head<3>().dot(s.cloud.points[i].cast<double>()) + truth[3];
+    inliers += std::abs(h) <= o.distance_threshold;
+    above += h > o.min_height && h <= o.max_height;
+  }
+  EXPECT_EQ(r.inliers.size(), inliers);
+  EXPECT_GE(r.inliers.size(), s.table_points);  // every table point, and object feet
+  EXPECT_TRUE(std::is_sorted(r.inliers.begin(), r.inliers.end()));
+  EXPECT_EQ(r.above.size(), above);
+  ASSERT_EQ(r.above.normals.size(), r.above.size());
+  ASSERT_EQ(r.above_indices.size(), r.above.size());
+  for (size_t k = 0; k < r.above.size(); ++k) {
+    ASSERT_EQ(r.above.points[k], s.cloud.points[r.above_indices[k]]);
+    ASSERT_TRUE(OverAnObject(t, r.above.points[k])) << r.above.points[k].transpose();
+  }
+  EXPECT_THROW_MESSAGE(SplitBySupport(s.cloud, Eigen::Vector4d(0, 0, 0, 1), o), "normal");
+  EXPECT_THROW_MESSAGE(SplitBySupport(s.cloud, Eigen::Vector4d(0, 0, NAN, 1), o), "finite");
+}
+
 TEST(SupportPlaneTest, InvalidInputNamesTheField) {
   struct Case {
     const char* field;

@@ -4,11 +4,14 @@
 
 #include <gtest/gtest.h>
 
+#include <array>
 #include <cmath>
+#include <map>
 #include <iostream>
 
 #include "perception/clean_cloud.h"
 #include "perception/clusters.h"
+#include "perception/scene_fit.h"
 #include "perception/support_plane.h"
 #include "sim/scene_generator.h"
 #include "tests/sim/sim_test_util.h"
@@ -62,6 +65,59 @@ TEST(PerceptionOnSimTest, SupportPlaneIsTheTrueTableTop) {
                 << votes[best] << ")\n";
     }
   }
+}
+
+// FitCloud finds the plane on a sample and does the per-point statistics off it only: its plane
+// is the truth's, its objects' normals are the ones CleanCloud gives the same points, and its
+// result is the same on two threads.
+TEST(PerceptionOnSimTest, FitCloudSampledStagesAgreeWithTheFullOnesOnAnyThreads) {
+  const GeneratedScene g = GenerateScene(GeneratorOptions(), 901);
+  perception::PointCloud cloud;
+  for (const auto& p : g.cloud.points)
+    if (p.allFinite()) cloud.points.push_back(p);
+  perception::SceneFitOptions o;
+  const perception::SceneFitResult one = perception::FitCloud(cloud, o);
+  o.threads = 2;
+  const perception::SceneFitResult two = perception::FitCloud(cloud, o);
+  ASSERT_TRUE(one.support.found) << one.message;
+  const Eigen::Isometry3d X_CT = g.X_TC.inverse();
+  const Eigen::Vector3d n_C = X_CT.linear().col(2);
+  EXPECT_LT(std::acos(std::min(1.0, one.support.plane.head<3>().dot(n_C))), M_PI / 180);
+  EXPECT_NEAR(one.support.plane[3], -n_C.dot(X_CT.translation()), 0.003);
+  ASSERT_FALSE(one.objects.empty()) << one.message;
+
+  EXPECT_EQ(one.labels, two.labels);
+  EXPECT_EQ(one.cloud.points, two.cloud.points);
+  EXPECT_EQ(one.cloud.normals, two.cloud.normals);
+  ASSERT_EQ(one.scene.objects.size(), two.scene.objects.size());
+  for (size_t i = 0; i < one.objects.size(); ++i) {
+    EXPECT_EQ(one.objects[i].mesh.mesh_C.vertices, two.objects[i].mesh.mesh_C.vertices);
+    ASSERT_EQ(one.scene.objects[i].primitives.size(), two.scene.objects[i].primitives.size());
+    for (size_t k = 0; k < one.scene.objects[i].primitives.size(); ++k) {
+      EXPECT_TRUE(one.scene.objects[i].primitives[k].X_WP.isApprox(
+          two.scene.objects[i].primitives[k].X_WP, 0.0));
+    }
+  }
+
+  // CleanCloud's normals of the same points (its outlier statistics use every point, FitCloud's
+  // a sample: the points kept may differ by a few).
+  const perception::CleanResult clean = perception::CleanCloud(cloud);
+  std::map<std::array<float, 3>, Eigen::Vector3f> by_point;
+  for (size_t i = 0; i < clean.cloud.size(); ++i) {
+    const auto& p = clean.cloud.points[i];
+    by_point[{p.x(), p.y(), p.z()}] = clean.cloud.normals[i];
+  }
+  size_t object_points = 0, same = 0;  // of the clouds the primitives and meshes are fitted to
+  for (const auto& o : one.objects) {
+    for (size_t i = 0; i < o.cloud.size(); ++i) {
+      ++object_points;
+      const auto& p = o.cloud.points[i];
+      const auto it = by_point.find({p.x(), p.y(), p.z()});
+      same += it != by_point.end() && (it->second - o.cloud.normals[i]).norm() < 1e-3f;
+    }
+  }
+  EXPECT_GT(object_points, 1000u);
+  EXPECT_GT(same, object_points * 98 / 100) << same << " of " << object_points;
 }
 
 }  // namespace
