@@ -39,6 +39,13 @@ double LongestDimension(const model::Shape& shape) {
   return std::get<model::Box>(shape).size().maxCoeff();
 }
 
+// The paper's candidates climbing more steeply than this toward the support come from below it.
+const double kMaxClimb = std::sin(10 * M_PI / 180);
+// How far the support rules' tilted wraps lean to either side.
+constexpr double kSupportTilt = 25 * M_PI / 180;
+// A primitive this much longer along its longest horizontal extent than across it gets tilted wraps.
+constexpr double kElongated = 1.5;
+
 struct Builder {
   const model::Primitive& primitive;
   const GenerationOptions& options;
@@ -57,6 +64,24 @@ struct Builder {
     X_PH.linear() = model::RotationFromZX(z_P, x_P);
     X_PH.translation() = p_P - options.standoff * X_PH.linear().col(2);
     c.X_WH_start = X_WP * X_PH;
+    if (options.support) {
+      // From below the support: climbing toward it, or starting under it.
+      const SupportPlane& s = *options.support;
+      if (c.X_WH_start.linear().col(2).dot(s.nhat_W) > kMaxClimb) return;
+      if ((c.X_WH_start.translation() - s.p_W).dot(s.nhat_W) < 0) return;
+    }
+    out.push_back(c);
+  }
+  // A support-rule candidate in W: approach z_W aiming at p_W, thumb along x_W.
+  void AddW(const std::string& rule, const std::string& preshape, const Eigen::Vector3d& p_W,
+            const Eigen::Vector3d& z_W, const Eigen::Vector3d& x_W) {
+    GraspCandidate c;
+    c.primitive = primitive.name;
+    c.rule = rule;
+    c.preshape = preshape;
+    c.p_W_target = p_W;
+    c.X_WH_start.linear() = model::RotationFromZX(z_W, x_W);
+    c.X_WH_start.translation() = p_W - options.support_standoff * c.X_WH_start.linear().col(2);
     out.push_back(c);
   }
   // Rotations of the thumb about the approach z_P, starting from x0_P: `count` equal steps of 360°.
@@ -163,6 +188,75 @@ void BoxGrasps(const model::Box& box, const SamplingParams& p, Builder* b) {
   }
 }
 
+// The support function of a primitive's shape in P: the largest v_P . p over its points p.
+double SupportExtent(const model::Shape& shape, const Eigen::Vector3d& v_P) {
+  const double az = v_P.z(), radial = std::hypot(v_P.x(), v_P.y());
+  if (const auto* s = std::get_if<model::Sphere>(&shape)) return s->radius() * v_P.norm();
+  if (const auto* c = std::get_if<model::Cylinder>(&shape)) {
+    return std::abs(az) * c->height() / 2 + c->radius() * radial;
+  }
+  if (const auto* c = std::get_if<model::Cone>(&shape)) {  // apex at +h/2, base at -h/2
+    return std::max(az * c->height() / 2, -az * c->height() / 2 + c->radius() * radial);
+  }
+  const Eigen::Vector3d half = std::get<model::Box>(shape).size() / 2;
+  return v_P.cwiseAbs().dot(half);
+}
+
+// Approaches from above an object on the support (see the header): the rules `support_top` and
+// `support_tilted`.
+void SupportGrasps(const model::Primitive& primitive, const SupportPlane& support,
+                   const SamplingParams& p, Builder* b) {
+  const Eigen::Matrix3d R_WP = primitive.X_WP.linear();
+  const Eigen::Vector3d n = support.nhat_W;
+  const Eigen::Vector3d c = primitive.X_WP.translation();
+  auto extent = [&](const Eigen::Vector3d& v_W) {
+    return SupportExtent(primitive.shape, R_WP.transpose() * v_W);
+  };
+  // The longest horizontal extent u: of the primitive's axes (symmetry axis first), the one whose
+  // horizontal part spans most; ties keep the first.
+  Eigen::Vector3d u = Eigen::Vector3d::Zero();
+  double best = -1;
+  for (int k : {2, 0, 1}) {
+    Eigen::Vector3d h = R_WP.col(k) - R_WP.col(k).dot(n) * n;
+    if (h.norm() < 1e-6) continue;
+    h.normalize();
+    const double span = extent(h) + extent(-h);
+    if (span > best + 1e-9) best = span, u = h;
+  }
+  if (best < 0) return;  // cannot happen: two of three orthogonal axes have a horizontal part
+  const Eigen::Vector3d w = n.cross(u);
+  const double length = extent(u) + extent(-u), width = extent(w) + extent(-w);
+  // The mid-point of the primitive along u, and the wraps' parallel planes around it.
+  const Eigen::Vector3d mid = c + 0.5 * (extent(u) - extent(-u)) * u;
+  const std::vector<double> offsets = PlaneOffsets(length, PlanesAlong(length, p.parallel_planes));
+  std::vector<double> tilts = {0};
+  if (length > kElongated * width) tilts = {0, kSupportTilt, -kSupportTilt};
+  // The approach along z aims at the primitive's surface seen from its start.
+  auto aim = [&](const Eigen::Vector3d& line, const Eigen::Vector3d& z) {
+    return line + (extent(-z) - (line - c).dot(-z)) * -z;
+  };
+  for (double tilt : tilts) {
+    const Eigen::Vector3d z = Eigen::AngleAxisd(tilt, u) * -n;
+    const Eigen::Vector3d across = z.cross(u);
+    const std::string rule = tilt == 0 ? "support_top" : "support_tilted";
+    for (double t : offsets) {
+      const Eigen::Vector3d target = aim(mid + t * u, z);
+      b->AddW(rule, "cylindrical_claw", target, z, across);
+      b->AddW(rule, "cylindrical_claw", target, z, -across);
+    }
+    if (tilt != 0) continue;
+    const Eigen::Vector3d target = aim(mid, z);
+    for (int k = 1; k < 4; ++k) {
+      const Eigen::Vector3d x = Eigen::AngleAxisd(k * M_PI / 4, z) * across;
+      b->AddW(rule, "cylindrical_claw", target, z, x);
+      b->AddW(rule, "cylindrical_claw", target, z, -x);
+    }
+    for (int k = 0; k < 4; ++k) {
+      b->AddW(rule, "spherical_claw", target, z, Eigen::AngleAxisd(k * M_PI / 6, z) * across);
+    }
+  }
+}
+
 }  // namespace
 }  // namespace internal
 
@@ -190,6 +284,21 @@ std::string SamplingParams::ToString() const {
   return os.str();
 }
 
+bool SupportPlane::IsValid(std::string* error) const {
+  std::string e;
+  if (!p_W.allFinite()) {
+    e = "support p_W must be finite; got " + model::ToString(p_W);
+  } else if (!nhat_W.allFinite() || std::abs(nhat_W.norm() - 1) > 1e-6) {
+    e = "support nhat_W must be a unit vector; got " + model::ToString(nhat_W);
+  }
+  if (error) *error = e;
+  return e.empty();
+}
+
+std::string SupportPlane::ToString() const {
+  return "SupportPlane(p_W=" + model::ToString(p_W) + ", nhat_W=" + model::ToString(nhat_W) + ")";
+}
+
 Density ParseDensity(const std::string& name) {
   if (name == "coarse") return Density::kCoarse;
   if (name == "default") return Density::kDefault;
@@ -208,6 +317,13 @@ bool GenerationOptions::IsValid(std::string* error) const {
     if (error) *error = "standoff must be finite and > 0; got " + std::to_string(standoff);
     return false;
   }
+  if (!(support_standoff > 0) || !std::isfinite(support_standoff)) {
+    if (error) {
+      *error = "support_standoff must be finite and > 0; got " + std::to_string(support_standoff);
+    }
+    return false;
+  }
+  if (support && !support->IsValid(error)) return false;
   return true;
 }
 
@@ -258,6 +374,7 @@ std::vector<GraspCandidate> GenerateGrasps(const model::Primitive& primitive,
                  [&](const model::Cone& c) { internal::ConeGrasps(c, p, &b); },
                  [&](const model::Box& x) { internal::BoxGrasps(x, p, &b); }},
              primitive.shape);
+  if (options.support) internal::SupportGrasps(primitive, *options.support, p, &b);
   return std::move(b.out);
 }
 

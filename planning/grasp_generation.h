@@ -20,6 +20,17 @@
 ///   approach along the bisector of the bottom face and the side, thumb in the plane of approach and
 ///   axis, cylindrical preshape.
 /// Candidates are produced in a fixed order (deterministic).
+///
+/// Beyond the paper, for an object on a known support plane (a table; `GenerationOptions::support`):
+/// the paper's candidates whose approach climbs from below (more than 10° upward) or whose start
+/// palm is below the plane are dropped, and the support rules add approaches from above with the
+/// claw preshapes (fingers at their deepest, so the table cannot block them):
+/// - `support_top`: straight down onto the primitive's top, at parallel planes along its longest
+///   horizontal extent; `cylindrical_claw` with the thumb across that extent (both ways), and at
+///   the middle plane also at 45°, 90° and 135° to it and `spherical_claw` in 4 rotations (30°
+///   apart).
+/// - `support_tilted`: for a primitive longer along that extent than across it (a lying cylinder,
+///   cone or box), the same wraps leaning 25° to either side about it.
 
 #include <optional>
 #include <string>
@@ -45,12 +56,26 @@ enum class Density { kCoarse, kDefault, kFine };
 /// "coarse", "default", "fine"; throws std::invalid_argument naming the bad value otherwise.
 Density ParseDensity(const std::string& name);
 
+/// The plane an object rests on: `p_W` a point of it, `nhat_W` its unit normal, pointing up (to the
+/// object's side), in the primitives' frame W.
+struct SupportPlane {
+  Eigen::Vector3d p_W = Eigen::Vector3d::Zero();
+  Eigen::Vector3d nhat_W = Eigen::Vector3d::UnitZ();
+  /// Finite, and `nhat_W` of unit length (within 1e-6).
+  bool IsValid(std::string* error) const;
+  std::string ToString() const;
+};
+
 struct GenerationOptions {
   Density density = Density::kDefault;
   /// Explicit values override the automatic choice from the primitive's dimensions.
   std::optional<int> parallel_planes, divisions, rotations, flips;
   /// Distance from the target surface point back to the start palm position, m (> 0).
   double standoff = 0.08;
+  /// When set: drop the paper's candidates that come from below it and add the support rules.
+  std::optional<SupportPlane> support;
+  /// Standoff of the support rules' candidates, m (> 0): their claw preshapes reach further.
+  double support_standoff = 0.14;
   bool IsValid(std::string* error) const;
 };
 

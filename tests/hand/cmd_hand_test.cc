@@ -33,7 +33,7 @@ TEST_F(CmdHandTest, JsonHasFourDofsAndEveryLinkPose) {
   EXPECT_EQ(j["hand"], "barrett_bh8");
   ASSERT_EQ(j["dofs"].size(), 4u);
   EXPECT_EQ(j["dofs"][0]["name"], "spread");
-  EXPECT_EQ(j["preshapes"].size(), 4u);
+  EXPECT_EQ(j["preshapes"].size(), 6u);  // the paper's four and the two claws
   ASSERT_EQ(j["links"].size(), 10u);
   for (const auto& l : j["links"]) {
     ASSERT_EQ(l["position"].size(), 3u) << l["name"];

@@ -130,16 +130,18 @@ TEST(HandModelTest, EveryPreshapeIsWithinTheLimits) {
           << name << " " << hand.dofs()[d].name;
     }
   }
-  EXPECT_EQ(names, (std::vector<std::string>{"cylindrical", "hook",
-                                             "precision_tip", "spherical"}));
+  EXPECT_EQ(names, (std::vector<std::string>{
+                       "cylindrical", "cylindrical_claw", "hook",
+                       "precision_tip", "spherical", "spherical_claw"}));
   // Fig. 2 of the paper.
   EXPECT_NEAR(hand.Preshape("spherical")[0], 60 * kDeg, kExactTol);
   EXPECT_TRUE(hand.Preshape("cylindrical").isZero());
   EXPECT_NEAR(hand.Preshape("hook")[1], 90 * kDeg, kExactTol);
   EXPECT_EQ(hand.Preshape("hook")[0], 0);
   EXPECT_THROW_MESSAGE(hand.Preshape("pinch"),
-                       "unknown preshape 'pinch' \\(known: cylindrical, hook, "
-                       "precision_tip, spherical\\)");
+                       "unknown preshape 'pinch' \\(known: cylindrical, "
+                       "cylindrical_claw, hook, precision_tip, spherical, "
+                       "spherical_claw\\)");
 }
 
 TEST(HandModelTest, ContactLinksAndMaterials) {

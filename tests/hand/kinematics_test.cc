@@ -82,6 +82,27 @@ TEST(HandKinematicsTest, FingertipsAtFullFlexionMatchPublishedDimensions) {
       tips[2], Eigen::Vector3d(-0.0399569, 0, -0.0110742), kTipTol));
 }
 
+TEST(HandKinematicsTest, ClawPreshapesHoldTheTipsAtTheirDeepest) {
+  // The support rules' claw preshapes: closing from them only lifts the tips
+  // (toward the palm), so a table the tips rest on cannot block the fingers.
+  const HandModel hand = Barrett();
+  for (const char* name : {"cylindrical_claw", "spherical_claw"}) {
+    const Eigen::VectorXd q = hand.Preshape(name);
+    const double depth =
+        FingertipPoints(hand, StateFromDofs(hand, q))[2].z();
+    EXPECT_NEAR(depth, PlanarTip(q[3]).second, kTipTol) << name;
+    for (double d : {-10.0, -5.0, 5.0, 10.0, 30.0}) {
+      Eigen::VectorXd other = q;
+      other.tail(3).array() += d * kDeg;
+      const double z =
+          FingertipPoints(hand, StateFromDofs(hand, other))[2].z();
+      EXPECT_LT(z, depth) << name << " flexion " << d << " deg further";
+    }
+  }
+  EXPECT_EQ(hand.Preshape("cylindrical_claw")[0], 0);
+  EXPECT_NEAR(hand.Preshape("spherical_claw")[0], 60 * kDeg, kExactTol);
+}
+
 TEST(HandKinematicsTest, FingertipsAtHalfSpreadPointAlongY) {
   const HandModel hand = Barrett();
   const auto tips =

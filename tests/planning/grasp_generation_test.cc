@@ -5,6 +5,7 @@
 
 #include <gtest/gtest.h>
 
+#include "model/mesh.h"
 #include "model/pose.h"
 #include "tests/common/test_util.h"
 
@@ -153,6 +154,105 @@ TEST(GraspGenerationTest, DensityScalesTheCountAndParametersAreValidated) {
   bad.flips = 3;
   EXPECT_THROW_MESSAGE(GenerateGrasps(cyl, bad), "flips .* got 3");
   EXPECT_THROW_MESSAGE(ParseDensity("medium"), "got 'medium'");
+}
+
+// An object resting on a tilted table: primitive `shape` turned by R_TP in the table frame T,
+// lowest point on the table top. Returns the primitive and the table's plane in W.
+std::pair<model::Primitive, SupportPlane> OnTable(const model::Shape& shape,
+                                                  const Eigen::Matrix3d& R_TP) {
+  Eigen::Isometry3d X_WT = Eigen::Isometry3d::Identity();
+  X_WT.linear() = Eigen::AngleAxisd(0.5, Eigen::Vector3d(1, -1, 0.3).normalized()).toRotationMatrix();
+  X_WT.translation() = Eigen::Vector3d(0.1, -0.2, 0.8);
+  Eigen::Isometry3d X_TP = Eigen::Isometry3d::Identity();
+  X_TP.linear() = R_TP;
+  // Lowest point: the tessellated shape's lowest vertex along z_T.
+  double low = 0;
+  for (const auto& v : model::Tessellate(shape, 64).vertices) low = std::min(low, (R_TP * v).z());
+  X_TP.translation() = Eigen::Vector3d(0.02, 0.01, -low);
+  SupportPlane s;
+  s.p_W = X_WT.translation();
+  s.nhat_W = X_WT.linear().col(2);
+  return {model::Primitive{"p", shape, X_WT * X_TP, std::nullopt, std::nullopt}, s};
+}
+
+TEST(GraspGenerationTest, WithASupportNoStartComesFromBelowTheTable) {
+  const Eigen::Matrix3d lying = Eigen::AngleAxisd(M_PI / 2, Eigen::Vector3d::UnitX()).toRotationMatrix();
+  const Eigen::Matrix3d upright = Eigen::Matrix3d::Identity();
+  const Eigen::Matrix3d askew = Eigen::AngleAxisd(0.4, Eigen::Vector3d(1, 2, 0).normalized()).toRotationMatrix();
+  const double max_climb = std::sin(10 * M_PI / 180);
+  for (const model::Shape& s : {model::Shape(model::Sphere(0.04)), model::Shape(model::Cylinder(0.03, 0.14)),
+                                model::Shape(model::Cone(0.04, 0.12)), model::Shape(model::Box(0.15, 0.05, 0.04))}) {
+    for (const Eigen::Matrix3d& R : {lying, upright, askew}) {
+      const auto [primitive, table] = OnTable(s, R);
+      GenerationOptions paper, on_table;
+      on_table.support = table;
+      const auto all = GenerateGrasps(primitive, paper);
+      const auto kept = GenerateGrasps(primitive, on_table);
+      int paper_kept = 0, support_rules = 0, from_below = 0;
+      for (const auto& c : all) {
+        const double climb = c.X_WH_start.linear().col(2).dot(table.nhat_W);
+        from_below += climb > max_climb || (c.X_WH_start.translation() - table.p_W).dot(table.nhat_W) < 0;
+      }
+      for (const auto& c : kept) {
+        const Eigen::Vector3d z = c.X_WH_start.linear().col(2);
+        EXPECT_LE(z.dot(table.nhat_W), max_climb) << c.rule << " " << model::ToString(s);
+        EXPECT_GE((c.X_WH_start.translation() - table.p_W).dot(table.nhat_W), 0) << c.rule;
+        if (c.rule.rfind("support_", 0) == 0) {
+          ++support_rules;
+          // From above: straight down, or leaning 25 degrees.
+          EXPECT_LE(z.dot(table.nhat_W), -std::cos(25 * M_PI / 180) + kTol) << c.rule;
+          EXPECT_TRUE(c.preshape == "cylindrical_claw" || c.preshape == "spherical_claw");
+          EXPECT_TRUE(testing_util::CompareMatrices(
+              c.X_WH_start.translation() + on_table.support_standoff * z, c.p_W_target, kTol));
+        } else {
+          ++paper_kept;
+        }
+      }
+      // The paper's candidates that stay are exactly those not from below, in their order.
+      EXPECT_EQ(paper_kept + from_below, static_cast<int>(all.size())) << model::ToString(s);
+      EXPECT_GT(from_below, 0) << model::ToString(s);
+      EXPECT_GT(support_rules, 0);
+    }
+  }
+}
+
+TEST(GraspGenerationTest, SupportRulesTiltOnlyForPrimitivesLongerThanWide) {
+  const Eigen::Matrix3d lying = Eigen::AngleAxisd(M_PI / 2, Eigen::Vector3d::UnitX()).toRotationMatrix();
+  auto count_tilted = [](const model::Primitive& p, const SupportPlane& table) {
+    GenerationOptions o;
+    o.support = table;
+    int tilted = 0;
+    for (const auto& c : GenerateGrasps(p, o)) tilted += c.rule == "support_tilted";
+    return tilted;
+  };
+  const auto [lying_can, t1] = OnTable(model::Cylinder(0.03, 0.14), lying);
+  const auto [upright_can, t2] = OnTable(model::Cylinder(0.03, 0.14), Eigen::Matrix3d::Identity());
+  const auto [ball, t3] = OnTable(model::Sphere(0.04), Eigen::Matrix3d::Identity());
+  EXPECT_GT(count_tilted(lying_can, t1), 0);
+  EXPECT_EQ(count_tilted(upright_can, t2), 0);
+  EXPECT_EQ(count_tilted(ball, t3), 0);
+  // The tilted wraps keep the thumb across the can's axis: they wrap around it.
+  GenerationOptions o;
+  o.support = t1;
+  const Eigen::Vector3d axis = lying_can.X_WP.linear().col(2);
+  for (const auto& c : GenerateGrasps(lying_can, o)) {
+    if (c.rule == "support_tilted") {
+      EXPECT_NEAR(c.X_WH_start.linear().col(0).dot(axis), 0, kTol);
+    }
+  }
+}
+
+TEST(GraspGenerationTest, ABadSupportPlaneIsRejected) {
+  GenerationOptions o;
+  o.support = SupportPlane{};
+  o.support->nhat_W = Eigen::Vector3d(0, 0, 2);
+  EXPECT_THROW_MESSAGE(GenerateGrasps(Make(model::Sphere(0.04)), o), "nhat_W must be a unit vector");
+  o.support->nhat_W = Eigen::Vector3d::UnitZ();
+  o.support->p_W.x() = NAN;
+  EXPECT_THROW_MESSAGE(GenerateGrasps(Make(model::Sphere(0.04)), o), "p_W must be finite");
+  o.support->p_W.x() = 0;
+  o.support_standoff = 0;
+  EXPECT_THROW_MESSAGE(GenerateGrasps(Make(model::Sphere(0.04)), o), "support_standoff must be");
 }
 
 }  // namespace

@@ -41,6 +41,14 @@ preshapes:
   # (fingers 1 and 2 at y = +-25 mm pass beside the thumb at y = 0 without touching it).
   precision_tip: {spread: 0, f1_flex: 1.3556492293357723, f2_flex: 1.3556492293357723,
                   f3_flex: 1.3556492293357723}
+  # Beyond the paper, for objects on a table (the planner's support rules, docs/planner.md): every
+  # finger at 55 deg of flexion, where its tip reaches deepest (108 mm in front of the palm). Coming
+  # from above, the tips touch the table first; closing from here lifts them, so the table cannot
+  # block the fingers and they close under the object's widest part.
+  cylindrical_claw: {spread: 0, f1_flex: 0.95993108859688125, f2_flex: 0.95993108859688125,
+                     f3_flex: 0.95993108859688125}
+  spherical_claw:   {spread: 1.0471975511965976, f1_flex: 0.95993108859688125,
+                     f2_flex: 0.95993108859688125, f3_flex: 0.95993108859688125}
   hook:          {spread: 0, f1_flex: 1.5707963267948966, f2_flex: 1.5707963267948966,
                   f3_flex: 1.5707963267948966}  # proximal 90 deg; the palm is not used
 
