@@ -59,9 +59,11 @@ nlohmann::ordered_json GraspsJson(const GraspsFileInfo& info,
     }
     stats["discarded"] = discarded;
     o["stats"] = stats;
+    if (!plan.checks.empty()) o["checked_on"] = plan.checked_on;
     o["grasps"] = nlohmann::ordered_json::array();
     int rank = 1;
-    for (const auto& g : plan.ranked) {
+    for (size_t i = 0; i < plan.ranked.size(); ++i) {
+      const auto& g = plan.ranked[i];
       nlohmann::ordered_json j;
       j["rank"] = rank++;
       j["epsilon"] = Clean(g.quality.epsilon, 1e-12);
@@ -97,6 +99,17 @@ nlohmann::ordered_json GraspsJson(const GraspsFileInfo& info,
         j["arm_joints"] = nlohmann::ordered_json::array();
         for (int k = 0; k < g.arm_joints.size(); ++k) {
           j["arm_joints"].push_back(Clean(g.arm_joints[k], 1e-12));
+        }
+      }
+      if (i < plan.checks.size()) {
+        const planning::CrossCheck& c = plan.checks[i];
+        j["robust_epsilon"] = Clean(c.robust_epsilon, 1e-12);
+        if (c.tested) {
+          j["check"] = {{"outcome", planning::OutcomeName(c.outcome)},
+                        {"force_closure", c.quality.force_closure},
+                        {"epsilon", Clean(c.quality.epsilon, 1e-12)}};
+        } else {
+          j["check"] = nullptr;
         }
       }
       o["grasps"].push_back(j);

@@ -3,6 +3,7 @@
 #include <filesystem>
 #include <iomanip>
 #include <iostream>
+#include <limits>
 #include <stdexcept>
 
 #include "app/cloud_pictures.h"
@@ -10,11 +11,28 @@
 #include "model/atomic_file.h"
 #include "perception/obstacle_map.h"
 #include "perception/scene_fit.h"
+#include "planning/friction.h"
 
 namespace app {
 namespace {
 
 namespace fs = std::filesystem;
+
+// The object material that grips the hand's contact links least (the first by name at ties): a
+// cloud does not tell the material, and the fit assumes plastic.
+std::string SlipperiestMaterial(const hand::HandModel& hand) {
+  std::string best;
+  double best_mu = 0;
+  for (const auto& m : planning::KnownMaterials()) {
+    if (m == "frictionless") continue;
+    double mu = std::numeric_limits<double>::infinity();
+    for (const auto& link : hand.links()) {
+      if (link.can_contact) mu = std::min(mu, planning::FrictionCoefficient(link.material, m));
+    }
+    if (best.empty() || mu < best_mu) best = m, best_mu = mu;
+  }
+  return best;
+}
 
 CloudView ViewOf(const perception::SceneFitResult& fit) {
   CloudView v;
@@ -53,11 +71,17 @@ void AddCloudPlanSettings(CLI::App* sub, CloudPlanSettings* s) {
                   "primitives")
       ->check(CLI::IsMember({"reconstructed", "primitives"}))
       ->capture_default_str();
+  sub->add_option("--ranking", s->ranking,
+                  "For clouds: rank by the worse epsilon of each force-closure grasp on the "
+                  "reconstructed mesh and on the fitted primitives (robust, default) or by the "
+                  "tested model's alone (mesh)")
+      ->check(CLI::IsMember({"robust", "mesh"}))
+      ->capture_default_str();
 }
 
 int PlanCloud(const std::string& path, const PlanSettings& s, const CloudPlanSettings& cs) {
   const hand::HandModel hand = LoadHand(s.hand_dir, s.hand_material);
-  const planning::PlannerOptions options = MakePlannerOptions(s);
+  planning::PlannerOptions options = MakePlannerOptions(s);
   perception::ObstacleMapOptions map_options;
   map_options.resolution = cs.octree_resolution;
   map_options.max_range = cs.cloud.max_range;
@@ -71,6 +95,7 @@ int PlanCloud(const std::string& path, const PlanSettings& s, const CloudPlanSet
     throw std::runtime_error(path + ": no graspable object found (" + fit.clusters.message + ")");
   }
   const std::vector<int> targets = SelectTargets(fit.scene, path, s.object);
+  if (s.support) options.generation.support = SupportOf(fit.scene);
   fs::create_directories(s.out_dir);
 
   // The meshes first (scene.yaml names them), then the scene.
@@ -109,6 +134,20 @@ int PlanCloud(const std::string& path, const PlanSettings& s, const CloudPlanSet
     if (targets.size() == 1) map.map.WriteBt((fs::path(s.out_dir) / "obstacles.bt").string());
     grasp_scenes.push_back(std::move(gs));
     plans.push_back(PlanOne(fit.scene.objects[t], grasp_scenes.back(), hand, options));
+    if (cs.ranking == "robust") {
+      // The same grasps on the object's other model (its primitives if the plan touched the
+      // reconstructed mesh, and the other way round), made of the slipperiest material; the same
+      // obstacles.
+      model::Scene other = tested;
+      const bool on_primitives = cs.object_mesh == "primitives";
+      other.objects[t].mesh_path = on_primitives ? fit.scene.objects[t].mesh_path : "";
+      other.objects[t].material = SlipperiestMaterial(hand);
+      planning::GraspScene check = MakeGraspScene(other, other.objects[t]);
+      check.obstacle_voxels_W = grasp_scenes.back().obstacle_voxels_W;
+      planning::CrossCheckAndRank(hand, std::move(check),
+                                  on_primitives ? "reconstructed" : "primitives", options,
+                                  &plans.back());
+    }
   }
   if (targets.size() > 1) {
     // One file for all: the map of everything that is not an object.

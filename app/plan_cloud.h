@@ -18,6 +18,10 @@ struct CloudPlanSettings {
   /// What grasps are tested on: "reconstructed" (the completed mesh) or "primitives" (the fitted
   /// primitives' tessellation).
   std::string object_mesh = "reconstructed";
+  /// How grasps are ranked: "robust" (each force-closure grasp executed again on the other model of
+  /// the object, the reconstructed mesh or the primitives, and ranked by the worse epsilon) or
+  /// "mesh" (by the epsilon on the tested model alone).
+  std::string ranking = "robust";
 };
 
 /// Adds --octree-resolution and --unknown (and the cloud settings) to `sub`.

@@ -79,6 +79,28 @@ planning::GraspScene MakeGraspScene(const model::Scene& scene, const model::Scen
   return gs;
 }
 
+std::optional<planning::SupportPlane> SupportOf(const model::Scene& scene) {
+  for (const auto& o : scene.obstacles) {
+    if (o.name != "table" || o.primitives.size() != 1) continue;
+    const auto* box = std::get_if<model::Box>(&o.primitives[0].shape);
+    if (!box) continue;
+    const Eigen::Isometry3d& X_WT = o.primitives[0].X_WP;
+    int k = 0;
+    box->size().minCoeff(&k);
+    Eigen::Vector3d n = X_WT.linear().col(k);
+    // Up is toward the objects (their centres of mass on average).
+    Eigen::Vector3d centre = Eigen::Vector3d::Zero();
+    for (const auto& object : scene.objects) centre += model::CenterOfMass(object);
+    if (!scene.objects.empty()) centre /= static_cast<double>(scene.objects.size());
+    if ((centre - X_WT.translation()).dot(n) < 0) n = -n;
+    planning::SupportPlane s;
+    s.nhat_W = n.normalized();
+    s.p_W = X_WT.translation() + box->size()[k] / 2 * s.nhat_W;
+    return s;
+  }
+  return std::nullopt;
+}
+
 hand::HandModel LoadHand(const std::string& dir, const std::string& link_material) {
   hand::HandModel hand = hand::HandModel::Load(dir.empty() ? hand::BundledHandDir() : dir);
   if (!link_material.empty()) hand.SetLinkMaterial(link_material);
@@ -108,6 +130,8 @@ void AddPlanSettings(CLI::App* sub, PlanSettings* s) {
   sub->add_flag("!--no-volume", s->volume,
                 "Skip the 6-D wrench-hull volume (most of the plan's time); grasps.json then has "
                 "volume 0 and ties in epsilon keep generation order");
+  sub->add_flag("!--no-support", s->support,
+                "Only the paper's rules, even when the scene has a table (no support rules)");
 }
 
 planning::PlannerOptions MakePlannerOptions(const PlanSettings& s) {
@@ -170,7 +194,12 @@ void PrintPlans(const std::vector<planning::ObjectPlan>& plans, int top) {
                 << g.quality.epsilon << "  volume " << std::scientific << std::setprecision(2)
                 << g.quality.volume << std::defaultfloat << "  " << g.candidate.rule << " on "
                 << g.candidate.primitive << " (" << g.candidate.preshape << "), "
-                << g.contacts.size() << " contacts\n";
+                << g.contacts.size() << " contacts";
+      if (i < static_cast<int>(p.checks.size()) && p.checks[i].tested) {
+        std::cout << "; on the " << p.checked_on << " " << std::fixed << std::setprecision(4)
+                  << p.checks[i].quality.epsilon << std::defaultfloat;
+      }
+      std::cout << "\n";
     }
   }
 }
@@ -193,7 +222,8 @@ std::string WriteGraspsFile(const model::Scene& scene, const std::string& source
 
 int PlanScene(const model::Scene& scene, const std::string& source, const PlanSettings& s) {
   const hand::HandModel hand = LoadHand(s.hand_dir, s.hand_material);
-  const planning::PlannerOptions options = MakePlannerOptions(s);
+  planning::PlannerOptions options = MakePlannerOptions(s);
+  if (s.support) options.generation.support = SupportOf(scene);
   const std::vector<int> targets = SelectTargets(scene, source, s.object);
   std::filesystem::create_directories(s.out_dir);
 

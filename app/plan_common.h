@@ -2,6 +2,7 @@
 // What `plan` shares between models and clouds: its options, the run over a scene's objects, the
 // summary table, grasps.json and the pictures.
 
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -26,6 +27,8 @@ struct PlanSettings {
   bool reproducible = false;
   bool pictures = true;
   bool volume = true;          ///< Compute the 6-D hull volume of every force-closure grasp.
+  /// Use the support rules when the scene has a table (docs/planner.md, "Objects on a table").
+  bool support = true;
 };
 
 void AddPlanSettings(CLI::App* sub, PlanSettings* settings);
@@ -40,6 +43,10 @@ model::TriangleMesh ObjectMesh(const model::SceneObject& object);
 /// What a grasp of `target` must touch (its mesh, material, centre of mass and torque scale) and
 /// must not pass through (every other object and obstacle of `scene`).
 planning::GraspScene MakeGraspScene(const model::Scene& scene, const model::SceneObject& target);
+
+/// The table the objects of `scene` stand on: the top face of its obstacle named "table" when that
+/// is one box (the face of the box's thinnest axis that faces the objects' centres); none otherwise.
+std::optional<planning::SupportPlane> SupportOf(const model::Scene& scene);
 
 /// The planner's options from the settings; throws std::invalid_argument when they are invalid.
 planning::PlannerOptions MakePlannerOptions(const PlanSettings& settings);

@@ -40,9 +40,18 @@ ObjectPlan PlanObject(const std::string& name, const std::vector<model::Primitiv
   GenerationOptions gen = options.generation;
   gen.standoff = std::max(tester.PreshapeReach("cylindrical"), tester.PreshapeReach("spherical")) +
                  options.standoff_margin;
+  // The support rules' claw preshapes, where the hand has them (a hand without them gets only the
+  // paper's rules).
+  const auto& preshapes = hand.preshapes();
+  double claw_reach = 0;
+  for (const char* claw : {"cylindrical_claw", "spherical_claw"}) {
+    if (preshapes.count(claw)) claw_reach = std::max(claw_reach, tester.PreshapeReach(claw));
+  }
+  gen.support_standoff = std::max(gen.standoff, claw_reach + options.standoff_margin);
   for (const auto& p : primitives) {
-    auto c = GenerateGrasps(p, gen);
-    plan.candidates.insert(plan.candidates.end(), c.begin(), c.end());
+    for (auto& c : GenerateGrasps(p, gen)) {
+      if (preshapes.count(c.preshape)) plan.candidates.push_back(std::move(c));
+    }
   }
   const int n = static_cast<int>(plan.candidates.size());
   std::vector<GraspResult> results(n);
@@ -74,6 +83,47 @@ ObjectPlan PlanObject(const std::string& name, const std::vector<model::Primitiv
   for (int i : order) plan.ranked.push_back(std::move(results[i]));
   plan.stats.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   return plan;
+}
+
+void CrossCheckAndRank(const hand::HandModel& hand, GraspScene other, const std::string& checked_on,
+                       const PlannerOptions& options, ObjectPlan* plan) {
+  std::string error;
+  if (!options.IsValid(&error)) throw std::invalid_argument("PlannerOptions: " + error);
+  if (!plan) throw std::invalid_argument("CrossCheckAndRank: plan must not be null");
+  const auto t0 = std::chrono::steady_clock::now();
+  TesterOptions tester_options = options.tester;
+  tester_options.compute_volume = false;  // the check's epsilon is all the ranking uses
+  const GraspTester tester(hand, std::move(other), tester_options);
+  const int n = static_cast<int>(plan->ranked.size());
+  std::vector<CrossCheck> checks(n);
+  model::ParallelFor(n, options.threads, [&](int i) {
+    const GraspResult& g = plan->ranked[i];
+    if (!g.quality.force_closure) return;
+    const GraspResult r = tester.Test(g.candidate);
+    CrossCheck& c = checks[i];
+    c.tested = true;
+    c.outcome = r.outcome;
+    if (r.outcome == Outcome::kEvaluated) c.quality = r.quality;
+    c.robust_epsilon = std::min(g.quality.epsilon, c.quality.epsilon);
+  });
+  std::vector<int> order(n);
+  std::iota(order.begin(), order.end(), 0);
+  std::sort(order.begin(), order.end(), [&](int a, int b) {
+    if (checks[a].robust_epsilon != checks[b].robust_epsilon) {
+      return checks[a].robust_epsilon > checks[b].robust_epsilon;
+    }
+    return a < b;  // the former rank: the plan's epsilon, then volume, then generation order
+  });
+  std::vector<GraspResult> ranked;
+  plan->checks.clear();
+  for (int i : order) {
+    ranked.push_back(std::move(plan->ranked[i]));
+    plan->checks.push_back(checks[i]);
+  }
+  plan->ranked = std::move(ranked);
+  plan->checked_on = checked_on;
+  plan->stats.seconds +=
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
 }
 
 }  // namespace planning

@@ -34,11 +34,23 @@ struct PlanStats {
   std::map<std::string, int> discarded;
 };
 
+/// A grasp's second opinion: its start executed again on another model of the object.
+struct CrossCheck {
+  bool tested = false;  ///< Only force-closure grasps are re-executed.
+  Outcome outcome = Outcome::kNoContact;
+  QualityResult quality;  ///< Zero unless `outcome` is kEvaluated.
+  /// The worse of the two epsilons (0 when not tested or not evaluated): what the ranking uses.
+  double robust_epsilon = 0;
+};
+
 struct ObjectPlan {
   std::string object;
   std::vector<GraspCandidate> candidates;  ///< Every generated start, in generation order.
   std::vector<GraspResult> ranked;         ///< Evaluated grasps, best first.
   PlanStats stats;
+  /// After CrossCheckAndRank: what the checks ran on, and one check per grasp of `ranked`.
+  std::string checked_on;
+  std::vector<CrossCheck> checks;
 };
 
 /// Plans one object. `primitives` generate the candidates; `scene` holds the mesh they are tested
@@ -46,6 +58,15 @@ struct ObjectPlan {
 ObjectPlan PlanObject(const std::string& name, const std::vector<model::Primitive>& primitives,
                       const hand::HandModel& hand, GraspScene scene, const PlannerOptions& options,
                       const std::function<void(int, int)>& progress = nullptr);
+
+/// Robust ranking, for a plan made on an uncertain model of the object (a mesh reconstructed from
+/// one view): re-executes every force-closure grasp of `plan` in `other` (another model of the same
+/// object, e.g. its fitted primitives, with the same obstacles), records the checks under the name
+/// `checked_on`, and re-ranks by the worse of the two epsilons, then the plan's epsilon, then
+/// volume, then the former rank. So a grasp that holds on both models comes before one that holds
+/// on one only. Deterministic for any `options.threads`.
+void CrossCheckAndRank(const hand::HandModel& hand, GraspScene other, const std::string& checked_on,
+                       const PlannerOptions& options, ObjectPlan* plan);
 
 /// Epsilon, then volume, descending; ties by generation order (the `index` of each result).
 bool RanksBefore(const GraspResult& a, int index_a, const GraspResult& b, int index_b);

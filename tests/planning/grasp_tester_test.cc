@@ -170,6 +170,88 @@ TEST(PlannerTest, ResultsDoNotDependOnTheNumberOfThreads) {
   }
 }
 
+TEST(PlannerTest, RobustRankingPutsGraspsThatFailTheCheckBelowThoseThatHoldOnBoth) {
+  const model::Primitive body{"body", model::Cylinder(0.035, 0.15), Eigen::Isometry3d::Identity(),
+                              std::nullopt, std::nullopt};
+  PlannerOptions options;
+  const ObjectPlan plan = PlanObject("can", {body}, Barrett(), CylinderScene(0.035, 0.15), options);
+  // The other model: the same can, with a wall where the starts on the +x side stand, so those
+  // grasps fail the check.
+  GraspScene other = CylinderScene(0.035, 0.15);
+  model::TriangleMesh wall = model::Tessellate(model::Box(0.05, 0.6, 0.6));
+  for (auto& v : wall.vertices) v.x() += 0.115;
+  other.obstacles_W.push_back(wall);
+  ObjectPlan robust = plan, robust4 = plan;
+  CrossCheckAndRank(Barrett(), other, "walled", options, &robust);
+  PlannerOptions four = options;
+  four.threads = 4;
+  CrossCheckAndRank(Barrett(), other, "walled", four, &robust4);
+
+  ASSERT_EQ(robust.checks.size(), plan.ranked.size());
+  EXPECT_EQ(robust.checked_on, "walled");
+  int failed = 0, held = 0;
+  bool reordered = false;  // a grasp failing the check ranked above one holding on both before
+  double best_failed_epsilon = 0;
+  for (const auto& g : plan.ranked) {
+    if (!g.quality.force_closure) continue;
+    const bool holds = GraspTester(Barrett(), other, options.tester).Test(g.candidate).quality
+                           .force_closure;
+    if (!holds) best_failed_epsilon = std::max(best_failed_epsilon, g.quality.epsilon);
+    if (holds && g.quality.epsilon < best_failed_epsilon) reordered = true;
+  }
+  ASSERT_TRUE(reordered) << "the wall must make a better grasp of the plan fail the check";
+  bool seen_failure = false;
+  for (size_t i = 0; i < robust.ranked.size(); ++i) {
+    const GraspResult& g = robust.ranked[i];
+    const CrossCheck& c = robust.checks[i];
+    EXPECT_EQ(c.tested, g.quality.force_closure);
+    EXPECT_EQ(c.robust_epsilon, std::min(g.quality.epsilon, c.quality.epsilon));
+    if (i > 0) {
+      EXPECT_GE(robust.checks[i - 1].robust_epsilon, c.robust_epsilon);
+    }
+    const bool both = g.quality.force_closure && c.quality.force_closure;
+    if (both) {
+      ++held;
+      EXPECT_FALSE(seen_failure) << "rank " << i + 1 << " holds on both after a failure";
+    } else {
+      seen_failure = true;
+      failed += g.quality.force_closure;
+    }
+    EXPECT_EQ(g.X_WH.matrix(), robust4.ranked[i].X_WH.matrix());
+    EXPECT_EQ(c.robust_epsilon, robust4.checks[i].robust_epsilon);
+  }
+  EXPECT_GT(held, 0);
+  EXPECT_GT(failed, 0);
+}
+
+TEST(PlannerTest, SupportRulesGraspALyingCanTheTableLetsFewPaperGraspsHold) {
+  // A can of radius 35 mm lying along y on a table whose top is the plane z = -0.035.
+  const Eigen::Isometry3d X_WP(Eigen::AngleAxisd(M_PI / 2, Eigen::Vector3d::UnitX()));
+  const model::Primitive body{"body", model::Cylinder(0.035, 0.15), X_WP, std::nullopt,
+                              std::nullopt};
+  GraspScene scene = CylinderScene(0.035, 0.15);
+  for (auto& v : scene.object_W.vertices) v = X_WP * v;
+  model::TriangleMesh table = model::Tessellate(model::Box(0.8, 0.8, 0.02));
+  for (auto& v : table.vertices) v.z() -= 0.045;
+  scene.obstacles_W.push_back(table);
+  PlannerOptions paper, with_support;
+  SupportPlane top;
+  top.p_W = Eigen::Vector3d(0, 0, -0.035);
+  with_support.generation.support = top;
+  const ObjectPlan a = PlanObject("can", {body}, Barrett(), scene, paper);
+  const ObjectPlan b = PlanObject("can", {body}, Barrett(), scene, with_support);
+  int support_closures = 0;
+  for (const auto& g : b.ranked) {
+    support_closures += g.quality.force_closure && g.candidate.rule.rfind("support_", 0) == 0;
+  }
+  EXPECT_GT(support_closures, 0);
+  EXPECT_GT(b.stats.force_closure, a.stats.force_closure);
+  for (const auto& c : b.candidates) {
+    EXPECT_TRUE(Barrett().preshapes().count(c.preshape)) << c.preshape;
+    EXPECT_LE(c.X_WH_start.linear().col(2).z(), std::sin(10 * M_PI / 180)) << c.rule;
+  }
+}
+
 // Occupied voxels on the grid of `resolution` filling the axis-aligned box [lo, hi].
 model::OccupiedVoxels VoxelBlock(const Eigen::Vector3d& lo, const Eigen::Vector3d& hi,
                                  double resolution) {
