@@ -73,6 +73,45 @@ TEST_F(CloudCliTest, PlanOnAGeneratedSceneWritesEverythingAndNoGraspGoesThroughT
   }
   for (const auto& o : grasps["objects"]) force_closure += o["stats"]["force_closure"].get<int>();
   EXPECT_GT(force_closure, 0);
+  // Robust ranking (the default): each force-closure grasp checked on the primitives, ranked by
+  // the worse epsilon; the fields are added, the contract's are all there. No start pose comes
+  // from below the table; the support rules are there.
+  int support_rules = 0;
+  Eigen::Vector3d up = Eigen::Vector3d::Zero();  // the table box's +z, toward the objects
+  for (const auto& o : fitted.obstacles) {
+    if (o.name == "table") up = o.primitives.at(0).X_WP.linear().col(2);
+  }
+  ASSERT_NEAR(up.norm(), 1, 1e-9);
+  for (const auto& o : grasps["objects"]) {
+    EXPECT_EQ(o["checked_on"], "primitives");
+    double previous = 1e9;
+    for (const auto& g : o["grasps"]) {
+      for (const char* field : {"rank", "epsilon", "volume", "force_closure", "primitive", "rule",
+                                "preshape", "start_pose", "pose", "dofs", "joints", "contacts",
+                                "weakest", "backoffs"}) {
+        EXPECT_TRUE(g.contains(field)) << field;
+      }
+      const double robust = g["robust_epsilon"].get<double>();
+      EXPECT_LE(robust, previous);
+      previous = robust;
+      EXPECT_LE(robust, g["epsilon"].get<double>());
+      if (g["force_closure"].get<bool>()) {
+        ASSERT_TRUE(g["check"].is_object());
+        EXPECT_LE(robust, g["check"]["epsilon"].get<double>());
+      } else {
+        EXPECT_TRUE(g["check"].is_null());
+      }
+      support_rules += g["rule"].get<std::string>().rfind("support_", 0) == 0;
+      const auto& q = g["start_pose"]["orientation"];
+      const Eigen::Vector3d z_H = Eigen::Quaterniond(q[3].get<double>(), q[0].get<double>(),
+                                                     q[1].get<double>(), q[2].get<double>())
+                                      .normalized()
+                                      .toRotationMatrix()
+                                      .col(2);
+      EXPECT_LE(up.dot(z_H), std::sin(10 * M_PI / 180)) << g["rule"];
+    }
+  }
+  EXPECT_GT(support_rules, 0);
   EXPECT_GT(fs::file_size(dir_ / "out/fit.png"), 1000u);
   EXPECT_GT(fs::file_size(dir_ / "out/object_1_best.png"), 1000u);
   // The octree reads back, and holds the table.
@@ -136,6 +175,45 @@ TEST_P(RecordedCloudPlan, PlansAndNoHandGoesThroughTheTable) {
   int force_closure = 0;
   for (const auto& o : grasps["objects"]) force_closure += o["stats"]["force_closure"].get<int>();
   EXPECT_GT(force_closure, 0);
+  // Robust ranking (the default): each force-closure grasp checked on the primitives, ranked by
+  // the worse epsilon; the fields are added, the contract's are all there. No start pose comes
+  // from below the table; the support rules are there.
+  int support_rules = 0;
+  Eigen::Vector3d up = Eigen::Vector3d::Zero();  // the table box's +z, toward the objects
+  for (const auto& o : fitted.obstacles) {
+    if (o.name == "table") up = o.primitives.at(0).X_WP.linear().col(2);
+  }
+  ASSERT_NEAR(up.norm(), 1, 1e-9);
+  for (const auto& o : grasps["objects"]) {
+    EXPECT_EQ(o["checked_on"], "primitives");
+    double previous = 1e9;
+    for (const auto& g : o["grasps"]) {
+      for (const char* field : {"rank", "epsilon", "volume", "force_closure", "primitive", "rule",
+                                "preshape", "start_pose", "pose", "dofs", "joints", "contacts",
+                                "weakest", "backoffs"}) {
+        EXPECT_TRUE(g.contains(field)) << field;
+      }
+      const double robust = g["robust_epsilon"].get<double>();
+      EXPECT_LE(robust, previous);
+      previous = robust;
+      EXPECT_LE(robust, g["epsilon"].get<double>());
+      if (g["force_closure"].get<bool>()) {
+        ASSERT_TRUE(g["check"].is_object());
+        EXPECT_LE(robust, g["check"]["epsilon"].get<double>());
+      } else {
+        EXPECT_TRUE(g["check"].is_null());
+      }
+      support_rules += g["rule"].get<std::string>().rfind("support_", 0) == 0;
+      const auto& q = g["start_pose"]["orientation"];
+      const Eigen::Vector3d z_H = Eigen::Quaterniond(q[3].get<double>(), q[0].get<double>(),
+                                                     q[1].get<double>(), q[2].get<double>())
+                                      .normalized()
+                                      .toRotationMatrix()
+                                      .col(2);
+      EXPECT_LE(up.dot(z_H), std::sin(10 * M_PI / 180)) << g["rule"];
+    }
+  }
+  EXPECT_GT(support_rules, 0);
   if (GetParam().rfind("gpd_krylon", 0) == 0) {
     EXPECT_TRUE(fitted.obstacles.empty());  // a single scanned object: no table
   } else {
