@@ -53,35 +53,17 @@ double DeepestBelowTable(const nlohmann::json& grasps, const model::Scene& scene
   return deepest;
 }
 
-TEST_F(CloudCliTest, PlanOnAGeneratedSceneWritesEverythingAndNoGraspGoesThroughTheTable) {
-  ASSERT_EQ(Primgrasp("generate --seed 11 --objects 2 --out scene").exit_code, 0);
-  const auto r =
-      Primgrasp("plan scene/cloud.pcd --out out --threads 2 --reproducible --no-volume --top 3");
-  ASSERT_EQ(r.exit_code, 0) << r.err;
-  EXPECT_NE(r.out.find("F-C found"), std::string::npos);
-  const auto grasps = nlohmann::json::parse(ReadText(dir_ / "out/grasps.json"));
-  EXPECT_EQ(grasps["frame"], "sensor");
-  EXPECT_EQ(grasps["source"], "scene/cloud.pcd");
-  const model::Scene fitted = model::LoadScene((dir_ / "out/scene.yaml").string());
-  EXPECT_EQ(fitted.frame, "sensor");
-  ASSERT_EQ(grasps["objects"].size(), fitted.objects.size());
-  ASSERT_GE(fitted.objects.size(), 1u);
-  int force_closure = 0;
-  for (const auto& o : fitted.objects) {
-    EXPECT_TRUE(fs::exists(dir_ / "out" / (o.name + ".ply"))) << o.name;
-    EXPECT_EQ(o.mesh_path, fs::absolute(dir_ / "out" / (o.name + ".ply")).lexically_normal());
-  }
-  for (const auto& o : grasps["objects"]) force_closure += o["stats"]["force_closure"].get<int>();
-  EXPECT_GT(force_closure, 0);
-  // Robust ranking (the default): each force-closure grasp checked on the primitives, ranked by
-  // the worse epsilon; the fields are added, the contract's are all there. No start pose comes
-  // from below the table; the support rules are there.
+// Robust ranking (the default): each force-closure grasp of a plan from a cloud is checked on the
+// primitives and ranked by the worse epsilon; the fields are added, the contract's are all there.
+// With a table: no start pose comes from below it, and the support rules are there.
+void ExpectRobustRankingAndStartsFromAbove(const nlohmann::json& grasps,
+                                           const model::Scene& fitted) {
   int support_rules = 0;
   Eigen::Vector3d up = Eigen::Vector3d::Zero();  // the table box's +z, toward the objects
   for (const auto& o : fitted.obstacles) {
     if (o.name == "table") up = o.primitives.at(0).X_WP.linear().col(2);
   }
-  ASSERT_NEAR(up.norm(), 1, 1e-9);
+  const bool table = up.norm() > 0.5;
   for (const auto& o : grasps["objects"]) {
     EXPECT_EQ(o["checked_on"], "primitives");
     double previous = 1e9;
@@ -108,10 +90,37 @@ TEST_F(CloudCliTest, PlanOnAGeneratedSceneWritesEverythingAndNoGraspGoesThroughT
                                       .normalized()
                                       .toRotationMatrix()
                                       .col(2);
-      EXPECT_LE(up.dot(z_H), std::sin(10 * M_PI / 180)) << g["rule"];
+      if (table) {
+        EXPECT_LE(up.dot(z_H), std::sin(10 * M_PI / 180)) << g["rule"];
+      }
     }
   }
-  EXPECT_GT(support_rules, 0);
+  if (table) {
+    EXPECT_GT(support_rules, 0);
+  }
+}
+
+TEST_F(CloudCliTest, PlanOnAGeneratedSceneWritesEverythingAndNoGraspGoesThroughTheTable) {
+  ASSERT_EQ(Primgrasp("generate --seed 11 --objects 2 --out scene").exit_code, 0);
+  const auto r =
+      Primgrasp("plan scene/cloud.pcd --out out --threads 2 --reproducible --no-volume --top 3");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_NE(r.out.find("F-C found"), std::string::npos);
+  const auto grasps = nlohmann::json::parse(ReadText(dir_ / "out/grasps.json"));
+  EXPECT_EQ(grasps["frame"], "sensor");
+  EXPECT_EQ(grasps["source"], "scene/cloud.pcd");
+  const model::Scene fitted = model::LoadScene((dir_ / "out/scene.yaml").string());
+  EXPECT_EQ(fitted.frame, "sensor");
+  ASSERT_EQ(grasps["objects"].size(), fitted.objects.size());
+  ASSERT_GE(fitted.objects.size(), 1u);
+  int force_closure = 0;
+  for (const auto& o : fitted.objects) {
+    EXPECT_TRUE(fs::exists(dir_ / "out" / (o.name + ".ply"))) << o.name;
+    EXPECT_EQ(o.mesh_path, fs::absolute(dir_ / "out" / (o.name + ".ply")).lexically_normal());
+  }
+  for (const auto& o : grasps["objects"]) force_closure += o["stats"]["force_closure"].get<int>();
+  EXPECT_GT(force_closure, 0);
+  ExpectRobustRankingAndStartsFromAbove(grasps, fitted);
   EXPECT_GT(fs::file_size(dir_ / "out/fit.png"), 1000u);
   EXPECT_GT(fs::file_size(dir_ / "out/object_1_best.png"), 1000u);
   // The octree reads back, and holds the table.
@@ -175,45 +184,7 @@ TEST_P(RecordedCloudPlan, PlansAndNoHandGoesThroughTheTable) {
   int force_closure = 0;
   for (const auto& o : grasps["objects"]) force_closure += o["stats"]["force_closure"].get<int>();
   EXPECT_GT(force_closure, 0);
-  // Robust ranking (the default): each force-closure grasp checked on the primitives, ranked by
-  // the worse epsilon; the fields are added, the contract's are all there. No start pose comes
-  // from below the table; the support rules are there.
-  int support_rules = 0;
-  Eigen::Vector3d up = Eigen::Vector3d::Zero();  // the table box's +z, toward the objects
-  for (const auto& o : fitted.obstacles) {
-    if (o.name == "table") up = o.primitives.at(0).X_WP.linear().col(2);
-  }
-  ASSERT_NEAR(up.norm(), 1, 1e-9);
-  for (const auto& o : grasps["objects"]) {
-    EXPECT_EQ(o["checked_on"], "primitives");
-    double previous = 1e9;
-    for (const auto& g : o["grasps"]) {
-      for (const char* field : {"rank", "epsilon", "volume", "force_closure", "primitive", "rule",
-                                "preshape", "start_pose", "pose", "dofs", "joints", "contacts",
-                                "weakest", "backoffs"}) {
-        EXPECT_TRUE(g.contains(field)) << field;
-      }
-      const double robust = g["robust_epsilon"].get<double>();
-      EXPECT_LE(robust, previous);
-      previous = robust;
-      EXPECT_LE(robust, g["epsilon"].get<double>());
-      if (g["force_closure"].get<bool>()) {
-        ASSERT_TRUE(g["check"].is_object());
-        EXPECT_LE(robust, g["check"]["epsilon"].get<double>());
-      } else {
-        EXPECT_TRUE(g["check"].is_null());
-      }
-      support_rules += g["rule"].get<std::string>().rfind("support_", 0) == 0;
-      const auto& q = g["start_pose"]["orientation"];
-      const Eigen::Vector3d z_H = Eigen::Quaterniond(q[3].get<double>(), q[0].get<double>(),
-                                                     q[1].get<double>(), q[2].get<double>())
-                                      .normalized()
-                                      .toRotationMatrix()
-                                      .col(2);
-      EXPECT_LE(up.dot(z_H), std::sin(10 * M_PI / 180)) << g["rule"];
-    }
-  }
-  EXPECT_GT(support_rules, 0);
+  ExpectRobustRankingAndStartsFromAbove(grasps, fitted);
   if (GetParam().rfind("gpd_krylon", 0) == 0) {
     EXPECT_TRUE(fitted.obstacles.empty());  // a single scanned object: no table
   } else {
