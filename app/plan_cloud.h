@@ -23,6 +23,10 @@ struct CloudPlanSettings {
   /// What grasps are tested on: "reconstructed" (the completed mesh) or "primitives" (the fitted
   /// primitives' tessellation).
   std::string object_mesh = "reconstructed";
+  /// How grasps are ranked: "robust" (each force-closure grasp executed again on the other model of
+  /// the object, the reconstructed mesh or the primitives, and ranked by the worse epsilon) or
+  /// "mesh" (by the epsilon on the tested model alone).
+  std::string ranking = "robust";
 };
 
 /// Adds --octree-resolution and --unknown (and the cloud settings) to `sub`.
@@ -37,6 +41,16 @@ Eigen::AlignedBox3d RegionOfInterest(const planning::GraspScene& scene, double m
 std::vector<perception::ObstacleMapResult> TargetObstacleMaps(
     const perception::SceneObstacleMap& scene_map, const std::vector<int>& targets,
     const std::vector<planning::GraspScene>& scenes, double margin, int threads);
+
+/// Object `t` of a fitted scene planned as plan CLOUD plans it: in `scene` (its grasp scene, with
+/// its obstacles) from fitted.objects[t]'s primitives; with cs.ranking "robust", every
+/// force-closure grasp checked on the object's other model of `tested` (the scene the grasps are
+/// tested on) and the grasps ranked by the worse epsilon (planning::CrossCheckAndRank).
+planning::ObjectPlan PlanFittedObject(const model::Scene& fitted, const model::Scene& tested,
+                                      int t, const planning::GraspScene& scene,
+                                      const hand::HandModel& hand,
+                                      const planning::PlannerOptions& options,
+                                      const CloudPlanSettings& cs);
 
 /// Plans grasps of the objects in the cloud at `path`. Returns the exit code.
 int PlanCloud(const std::string& path, const PlanSettings& settings,

@@ -68,6 +68,7 @@ void BM_WholeJob(benchmark::State& state) {
   const hand::HandModel hand = hand::HandModel::Load(hand::BundledHandDir());
   planning::PlannerOptions options;
   options.threads = threads;
+  const app::CloudPlanSettings settings;  // plan CLOUD's defaults (robust ranking)
   perception::SceneFitOptions fit_options;
   fit_options.threads = threads;
   double fit_s = 0, maps_s = 0, cast_s = 0, plan_s = 0;
@@ -76,6 +77,7 @@ void BM_WholeJob(benchmark::State& state) {
     auto t0 = std::chrono::steady_clock::now();
     perception::SceneFitResult fit = perception::FitCloud(cloud, fit_options);
     fit_s = Since(t0);
+    options.generation.support = app::SupportOf(fit.scene);  // plan CLOUD's table rules
     force_closure = 0;
     objects = static_cast<int>(fit.objects.size());
     t0 = std::chrono::steady_clock::now();
@@ -95,8 +97,8 @@ void BM_WholeJob(benchmark::State& state) {
     t0 = std::chrono::steady_clock::now();
     for (int t = 0; t < objects; ++t) {
       scenes[t].obstacle_voxels_W = std::move(maps[t].voxels_C);
-      const planning::ObjectPlan plan = planning::PlanObject(
-          fit.scene.objects[t].name, fit.scene.objects[t].primitives, hand, scenes[t], options);
+      const planning::ObjectPlan plan =
+          app::PlanFittedObject(fit.scene, fit.scene, t, scenes[t], hand, options, settings);
       force_closure += plan.stats.force_closure;
     }
     plan_s = Since(t0);
