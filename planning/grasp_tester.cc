@@ -190,10 +190,12 @@ GraspTester::GraspTester(const hand::HandModel& hand, GraspScene scene, TesterOp
     auto tree = std::make_shared<octomap::OcTree>(res);
     for (const auto& c : scene_.obstacle_voxels_W.centers_W) {
       if (!c.allFinite()) throw std::invalid_argument("GraspTester: a non-finite obstacle voxel");
+      // Lazily: the inner nodes are updated once at the end, not on every insertion.
       tree->updateNode(octomap::point3d(static_cast<float>(c.x()), static_cast<float>(c.y()),
                                         static_cast<float>(c.z())),
-                       true);
+                       true, /*lazy_eval=*/true);
     }
+    tree->updateInnerOccupancy();
     impl_->voxels = std::make_shared<fcl::OcTreed>(std::shared_ptr<const octomap::OcTree>(tree));
   }
   for (const auto& link : hand_.links()) {
