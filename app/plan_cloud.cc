@@ -166,9 +166,9 @@ int PlanCloud(const std::string& path, const PlanSettings& s, const CloudPlanSet
   }
   // One cast of the scene's rays serves every target's obstacle map; the targets' maps on
   // `threads` threads (each depends only on its target).
+  for (int t : targets) grasp_scenes.push_back(MakeGraspScene(tested, tested.objects[t]));
   const auto t0 = std::chrono::steady_clock::now();
   const perception::SceneObstacleMap scene_map(fit.cloud, fit.labels, map_options);
-  for (int t : targets) grasp_scenes.push_back(MakeGraspScene(tested, tested.objects[t]));
   std::vector<perception::ObstacleMapResult> maps =
       TargetObstacleMaps(scene_map, targets, grasp_scenes, cs.roi_margin, options.threads);
   const double seconds_maps =
