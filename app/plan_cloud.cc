@@ -67,7 +67,7 @@ planning::ObjectPlan PlanFittedObject(const model::Scene& fitted, const model::S
                                       int t, const planning::GraspScene& scene,
                                       const hand::HandModel& hand,
                                       const planning::PlannerOptions& options,
-                                      const CloudPlanSettings& cs) {
+                                      const CloudPlanSettings& cs, const MeshCache* cache) {
   planning::ObjectPlan plan = PlanOne(fitted.objects.at(t), scene, hand, options);
   if (cs.ranking == "robust") {
     // The same grasps on the object's other model (its primitives if the plan touched the
@@ -77,7 +77,7 @@ planning::ObjectPlan PlanFittedObject(const model::Scene& fitted, const model::S
     const bool on_primitives = cs.object_mesh == "primitives";
     other.objects[t].mesh_path = on_primitives ? fitted.objects[t].mesh_path : "";
     other.objects[t].material = SlipperiestMaterial(hand);
-    planning::GraspScene check = MakeGraspScene(other, other.objects[t]);
+    planning::GraspScene check = MakeGraspScene(other, other.objects[t], cache);
     check.obstacle_voxels_W = scene.obstacle_voxels_W;
     planning::CrossCheckAndRank(hand, std::move(check),
                                 on_primitives ? "reconstructed" : "primitives", options, &plan);
@@ -145,7 +145,9 @@ int PlanCloud(const std::string& path, const PlanSettings& s, const CloudPlanSet
   if (s.support) options.generation.support = SupportOf(fit.scene);
   fs::create_directories(s.out_dir);
 
-  // The meshes first (scene.yaml names them), then the scene.
+  // The meshes first (scene.yaml names them), then the scene. Each mesh is read back once for all
+  // the grasp scenes.
+  MeshCache meshes;
   for (size_t i = 0; i < fit.objects.size(); ++i) {
     const std::string mesh_path = (fs::absolute(s.out_dir) / (fit.scene.objects[i].name + ".ply"))
                                       .lexically_normal()
@@ -154,6 +156,9 @@ int PlanCloud(const std::string& path, const PlanSettings& s, const CloudPlanSet
         mesh_path, [&](std::ostream& out) { model::WritePly(out, fit.objects[i].mesh.mesh_C); },
         true);
     fit.scene.objects[i].mesh_path = mesh_path;
+    // As the file holds it (single-precision vertices), so that the plan is the one a plan of
+    // scene.yaml gives.
+    meshes[mesh_path] = model::ReadPly(mesh_path);
   }
   const std::string scene_path = (fs::path(s.out_dir) / "scene.yaml").string();
   model::WriteScene(fit.scene, scene_path);
@@ -166,7 +171,7 @@ int PlanCloud(const std::string& path, const PlanSettings& s, const CloudPlanSet
   }
   // One cast of the scene's rays serves every target's obstacle map; the targets' maps on
   // `threads` threads (each depends only on its target).
-  for (int t : targets) grasp_scenes.push_back(MakeGraspScene(tested, tested.objects[t]));
+  for (int t : targets) grasp_scenes.push_back(MakeGraspScene(tested, tested.objects[t], &meshes));
   const auto t0 = std::chrono::steady_clock::now();
   const perception::SceneObstacleMap scene_map(fit.cloud, fit.labels, map_options);
   std::vector<perception::ObstacleMapResult> maps =
@@ -178,7 +183,8 @@ int PlanCloud(const std::string& path, const PlanSettings& s, const CloudPlanSet
     std::cout << fit.scene.objects[t].name << " obstacles: " << maps[i].message << "\n";
     grasp_scenes[i].obstacle_voxels_W = std::move(maps[i].voxels_C);
     if (targets.size() == 1) maps[i].map.WriteBt((fs::path(s.out_dir) / "obstacles.bt").string());
-    plans.push_back(PlanFittedObject(fit.scene, tested, t, grasp_scenes[i], hand, options, cs));
+    plans.push_back(
+        PlanFittedObject(fit.scene, tested, t, grasp_scenes[i], hand, options, cs, &meshes));
   }
   if (targets.size() > 1) {
     // One file for all: the map of everything that is not an object.

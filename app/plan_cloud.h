@@ -45,12 +45,14 @@ std::vector<perception::ObstacleMapResult> TargetObstacleMaps(
 /// Object `t` of a fitted scene planned as plan CLOUD plans it: in `scene` (its grasp scene, with
 /// its obstacles) from fitted.objects[t]'s primitives; with cs.ranking "robust", every
 /// force-closure grasp checked on the object's other model of `tested` (the scene the grasps are
-/// tested on) and the grasps ranked by the worse epsilon (planning::CrossCheckAndRank).
+/// tested on) and the grasps ranked by the worse epsilon (planning::CrossCheckAndRank). Meshes
+/// come from `cache` where it holds them.
 planning::ObjectPlan PlanFittedObject(const model::Scene& fitted, const model::Scene& tested,
                                       int t, const planning::GraspScene& scene,
                                       const hand::HandModel& hand,
                                       const planning::PlannerOptions& options,
-                                      const CloudPlanSettings& cs);
+                                      const CloudPlanSettings& cs,
+                                      const MeshCache* cache = nullptr);
 
 /// Plans grasps of the objects in the cloud at `path`. Returns the exit code.
 int PlanCloud(const std::string& path, const PlanSettings& settings,

@@ -34,14 +34,19 @@ std::string Seconds(double s) {
 }  // namespace
 
 // The geometry grasps are tested on: the object's true mesh if it has one, else its primitives.
-model::TriangleMesh ObjectMesh(const model::SceneObject& object) {
-  if (!object.mesh_path.empty()) return model::ReadPly(object.mesh_path);
-  return model::PrimitivesMesh(object);
+model::TriangleMesh ObjectMesh(const model::SceneObject& object, const MeshCache* cache) {
+  if (object.mesh_path.empty()) return model::PrimitivesMesh(object);
+  if (cache != nullptr) {
+    const auto it = cache->find(object.mesh_path);
+    if (it != cache->end()) return it->second;
+  }
+  return model::ReadPly(object.mesh_path);
 }
 
-planning::GraspScene MakeGraspScene(const model::Scene& scene, const model::SceneObject& target) {
+planning::GraspScene MakeGraspScene(const model::Scene& scene, const model::SceneObject& target,
+                                    const MeshCache* cache) {
   planning::GraspScene gs;
-  gs.object_W = ObjectMesh(target);
+  gs.object_W = ObjectMesh(target, cache);
   if (gs.object_W.empty()) {
     throw std::runtime_error(scene.source_path + ": object '" + target.name + "' has no geometry");
   }
@@ -52,9 +57,9 @@ planning::GraspScene MakeGraspScene(const model::Scene& scene, const model::Scen
     gs.torque_scale = std::max(gs.torque_scale, (v - gs.center_W).norm());
   }
   for (const auto& o : scene.objects) {
-    if (o.name != target.name) gs.obstacles_W.push_back(ObjectMesh(o));
+    if (o.name != target.name) gs.obstacles_W.push_back(ObjectMesh(o, cache));
   }
-  for (const auto& o : scene.obstacles) gs.obstacles_W.push_back(ObjectMesh(o));
+  for (const auto& o : scene.obstacles) gs.obstacles_W.push_back(ObjectMesh(o, cache));
   if (scene.arm) {
     arm::ArmModel puma = [&] {
       try {
@@ -70,7 +75,7 @@ planning::GraspScene MakeGraspScene(const model::Scene& scene, const model::Scen
     for (const auto* list : {&scene.objects, &scene.obstacles}) {
       for (const auto& e : *list) {
         solids.insert(solids.end(), e.primitives.begin(), e.primitives.end());
-        if (e.primitives.empty()) meshes.push_back(ObjectMesh(e));
+        if (e.primitives.empty()) meshes.push_back(ObjectMesh(e, cache));
       }
     }
     gs.arm = std::make_shared<planning::ArmReachChecker>(std::make_shared<planning::ArmReach>(

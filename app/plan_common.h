@@ -3,6 +3,7 @@
 // summary table, grasps.json and the pictures.
 
 #include <optional>
+#include <map>
 #include <string>
 #include <vector>
 
@@ -37,12 +38,19 @@ void AddPlanSettings(CLI::App* sub, PlanSettings* settings);
 /// when that is not empty.
 hand::HandModel LoadHand(const std::string& dir, const std::string& link_material);
 
-/// The geometry grasps are tested on: the object's true mesh if it has one, else its primitives.
-model::TriangleMesh ObjectMesh(const model::SceneObject& object);
+/// Meshes by file path (SceneObject::mesh_path), so that a mesh in memory is not read again:
+/// plan CLOUD puts the meshes it writes in it.
+using MeshCache = std::map<std::string, model::TriangleMesh>;
+
+/// The geometry grasps are tested on: the object's true mesh if it has one (from `cache` when it
+/// holds its path, else read from the file), else its primitives.
+model::TriangleMesh ObjectMesh(const model::SceneObject& object, const MeshCache* cache = nullptr);
 
 /// What a grasp of `target` must touch (its mesh, material, centre of mass and torque scale) and
-/// must not pass through (every other object and obstacle of `scene`).
-planning::GraspScene MakeGraspScene(const model::Scene& scene, const model::SceneObject& target);
+/// must not pass through (every other object and obstacle of `scene`). Meshes come from `cache`
+/// where it holds them (ObjectMesh).
+planning::GraspScene MakeGraspScene(const model::Scene& scene, const model::SceneObject& target,
+                                    const MeshCache* cache = nullptr);
 
 /// The table the objects of `scene` stand on: the top face of its obstacle named "table" when that
 /// is one box (the face of the box's thinnest axis that faces the objects' centres); none otherwise.
