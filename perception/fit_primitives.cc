@@ -551,6 +551,31 @@ std::optional<Model> ConeClosedForm(const Points& pts, const std::vector<int>& i
   return ConeFromApexAxis(apex, eig.eigenvectors().col(0), pts, idx);
 }
 
+// Cones from a refined cylinder: its points within 3 thresholds (a cone's side departs from the
+// best cylinder by up to half its length times the half-angle's tangent) whose normals agree,
+// (1) by ConeClosedForm, (2) with the cylinder's axis and the apex on it that lies nearest to
+// every tangent plane n·(x - p) = 0.
+std::vector<Model> ConesFromCylinder(const Model& cylinder, const Points& pts,
+                                     const std::vector<int>& sample, const FitOptions& o) {
+  const std::vector<int> near = Select(cylinder, false, pts, sample, 3 * o.distance_threshold,
+                                       std::cos(o.max_normal_angle));
+  std::vector<Model> out;
+  if (near.size() < 10) return out;
+  if (auto m = ConeClosedForm(pts, near)) out.push_back(*m);
+  // apex = c + lambda a minimises sum (n·(c + lambda a - p))^2.
+  double num = 0, den = 0;
+  for (int i : near) {
+    const double na = pts.n[i].dot(cylinder.a);
+    num += na * pts.n[i].dot(cylinder.c - pts.p[i]);
+    den += na * na;
+  }
+  if (den > 0) {
+    if (auto m = ConeFromApexAxis(cylinder.c - (num / den) * cylinder.a, cylinder.a, pts, near))
+      out.push_back(*m);
+  }
+  return out;
+}
+
 // Box axes: z is the support normal (a box resting on the table has a face on it) or, without a
 // support, the most common normal direction; x and y from the 4-fold symmetric mean angle of the
 // normals across z (side faces at right angles); sizes from the points' extents, the bottom on
@@ -746,6 +771,58 @@ void ClampBox(Model* m, const Points& pts, const std::vector<int>& idx, const Fi
   m->half = 0.5 * (bhi - blo);
 }
 
+// The winning box's hidden faces: one that holds fewer than min_inliers / 3 inliers (points
+// within the threshold of it whose normal agrees) was placed by the farthest points, often
+// mixed-depth pixels past a silhouette edge behind the box, with normals that fit no face. It is
+// moved in to the box's inliers: the far edges of the visible faces bound it. The face on the
+// support (facing down within support_snap_angle, within support_snap_distance of it) stays. (After model selection, which
+// compares the hypotheses as ClampBox left them.)
+void BoundHiddenFaces(Model* m, const Points& pts, const std::vector<int>& idx,
+                      const std::optional<Eigen::Vector4d>& plane, const FitOptions& o) {
+  const std::vector<int> inliers =
+      Select(*m, true, pts, idx, o.distance_threshold, std::cos(o.max_normal_angle));
+  const int held = std::max(1, o.min_inliers / 3);
+  if (static_cast<int>(inliers.size()) < held) return;
+  int support[3][2] = {{0, 0}, {0, 0}, {0, 0}};  // inliers on the - and + face of each axis
+  std::vector<double> coord[3];
+  Vector3d nm;
+  for (int i : inliers) {
+    Distance(*m, true, pts.p[i], &nm);
+    const Vector3d q = m->R.transpose() * (pts.p[i] - m->c);
+    for (int k = 0; k < 3; ++k) coord[k].push_back(q[k]);
+    const Vector3d nl = m->R.transpose() * nm;
+    int k = 0;
+    nl.cwiseAbs().maxCoeff(&k);
+    ++support[k][nl[k] > 0 ? 1 : 0];
+  }
+  // The inliers' extent along each axis, without the outermost 1% on each side (noise and
+  // mixed-depth pixels along the edges).
+  Vector3d lo, hi;
+  const size_t cut = inliers.size() / 100;
+  for (int k = 0; k < 3; ++k) {
+    std::sort(coord[k].begin(), coord[k].end());
+    lo[k] = coord[k][cut];
+    hi[k] = coord[k][coord[k].size() - 1 - cut];
+  }
+  Vector3d blo = -m->half, bhi = m->half;
+  const double cos_snap = std::cos(o.support_snap_angle);
+  for (int k = 0; k < 3; ++k) {
+    if (!(hi[k] > lo[k])) return;
+    // The face on the support (facing down, on the plane) stays where Snap put it.
+    auto on_support = [&](double side) {
+      if (!plane) return false;
+      const Vector3d n = plane->head<3>(), face = m->c + side * m->half[k] * m->R.col(k);
+      return side * m->R.col(k).dot(n) <= -cos_snap &&
+             std::abs(n.dot(face) + (*plane)[3]) <= o.support_snap_distance;
+    };
+    if (support[k][0] < held && !on_support(-1)) blo[k] = std::max(blo[k], lo[k]);
+    if (support[k][1] < held && !on_support(1)) bhi[k] = std::min(bhi[k], hi[k]);
+  }
+  if (!((bhi - blo).array() > 0).all()) return;
+  m->c += m->R * (0.5 * (blo + bhi));
+  m->half = 0.5 * (bhi - blo);
+}
+
 // The same along a cylinder's or cone's axis: its ends may not lie beyond the points near its
 // side by more than the threshold (a hidden end is unconstrained in least squares).
 void ClampAxial(Model* m, const Points& pts, const std::vector<int>& idx, const FitOptions& o) {
@@ -933,7 +1010,7 @@ std::vector<Scored> Hypotheses(const Points& pts, const std::vector<int>& idx,
   add(BoxFromNormals(pts, sample, plane), "normals_box");
 
   std::vector<Scored> out;
-  for (const Seed& seed : seeds) {
+  auto refine_and_score = [&](const Seed& seed) {
     Scored s;
     s.source = seed.source;
     s.model = Refine(seed.model, false, pts, sample, o);
@@ -959,6 +1036,21 @@ std::vector<Scored> Hypotheses(const Points& pts, const std::vector<int>& idx,
     }
     if (!s.invalid.empty()) s.score = kInf;
     out.push_back(std::move(s));
+  };
+  for (const Seed& seed : seeds) refine_and_score(seed);
+  // A cone with a small half-angle is explained almost as well by a cylinder, and the cone
+  // generators above, driven by the small variation of its normals, often miss it: the best
+  // cylinder's points seed cones too.
+  int best_cylinder = -1;
+  for (size_t k = 0; k < out.size(); ++k) {
+    if (out[k].model.type == Type::kCylinder && out[k].invalid.empty() &&
+        (best_cylinder < 0 || out[k].score < out[static_cast<size_t>(best_cylinder)].score))
+      best_cylinder = static_cast<int>(k);
+  }
+  if (best_cylinder >= 0) {
+    const Model cylinder = out[static_cast<size_t>(best_cylinder)].model;
+    for (const Model& m : ConesFromCylinder(cylinder, pts, sample, o))
+      refine_and_score({m, "cylinder_cone"});
   }
   return out;
 }
@@ -1154,6 +1246,14 @@ FitResult FitPrimitives(const PointCloud& object,
           << " points";
       break;
     }
+    // What the winner explains (for the leftover parts) is what it explained when it won; a
+    // box's hidden faces are then bounded for its reported size (the mixed-depth pixels past
+    // them stay with it rather than forming a part).
+    const Model selected = h[best].model;
+    if (h[best].model.type == Type::kBox) {
+      BoundHiddenFaces(&h[best].model, pts, work, support_plane, options);
+      Score(&h[best], pts, work, options);
+    }
     const Scored& s = h[best];
     const std::string name = k == 0 ? "body" : "part" + std::to_string(k);
     model::Primitive prim = ToPrimitive(s.model, support_plane, name);
@@ -1169,7 +1269,7 @@ FitResult FitPrimitives(const PointCloud& object,
 
     Vector3d nm;
     for (size_t i = 0; i < n; ++i)
-      if (!explained[i] && Distance(s.model, true, pts.p[i], &nm) < cover) explained[i] = 1;
+      if (!explained[i] && Distance(selected, true, pts.p[i], &nm) < cover) explained[i] = 1;
 
     // The largest connected leftover part, if large enough, is fitted next.
     std::vector<int> rest;

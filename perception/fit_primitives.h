@@ -80,8 +80,9 @@ struct FitHypothesis {
   /// "sphere", "cylinder", "cone" or "box".
   std::string type;
   /// Where the starting guess came from: "pcl" (PCL's sample-consensus model), "ransac" (the
-  /// closed-form generator from normals in RANSAC), "closed_form" (from all points at once) or
-  /// "normals_box" (box axes from the normals and the support plane).
+  /// closed-form generator from normals in RANSAC), "closed_form" (from all points at once),
+  /// "normals_box" (box axes from the normals and the support plane) or "cylinder_cone" (a cone
+  /// from the points near the best cylinder, tried after the others).
   std::string source;
   /// False when the refined primitive is degenerate or out of bounds (see `why`).
   bool valid = false;
