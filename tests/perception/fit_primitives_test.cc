@@ -175,6 +175,27 @@ TEST(FitPrimitivesTest, BoxOnAFaceTurnedAboutTheVertical) {
       .Expect("flat box", false);
 }
 
+TEST(FitPrimitivesTest, BoxHiddenSidesAreNotDeeperThanTheVisibleFaces) {
+  // Mixed-depth pixels past the silhouette lie behind the box; they must not push its hidden
+  // faces out: in every view no side is more than 5% too long.
+  const model::Primitive truth = Place(model::Box(0.06, 0.10, 0.16), {0, 0, 0.08}, Yaw(0.3));
+  for (const ViewSpec& v : Views(0.08)) {
+    const SingleView view = RenderSingleView({truth}, v);
+    const FitResult r = FitPrimitives(view.cloud, view.plane_C);
+    ASSERT_FALSE(r.primitives.empty()) << r.message;
+    const auto* box = std::get_if<model::Box>(&r.primitives[0].shape);
+    ASSERT_NE(box, nullptr) << r.message;
+    const Matrix3d Rf = r.primitives[0].X_WP.linear(), Rt = view.truth_C[0].X_WP.linear();
+    const Vector3d true_size = std::get<model::Box>(view.truth_C[0].shape).size();
+    for (int i = 0; i < 3; ++i) {
+      int j = 0;
+      (Rf.transpose() * Rt.col(i)).cwiseAbs().maxCoeff(&j);
+      EXPECT_LE(box->size()[j], 1.05 * true_size[i])
+          << "side " << i << ", view at " << v.distance << " m, " << v.elevation / kDeg << " deg";
+    }
+  }
+}
+
 TEST(FitPrimitivesTest, MugIsACylinderAndAHandle) {
   const std::vector<model::Primitive> mug = {
       Place(model::Cylinder(0.04, 0.095), {0, 0, 0.0475}),
