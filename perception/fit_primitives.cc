@@ -774,8 +774,9 @@ void ClampBox(Model* m, const Points& pts, const std::vector<int>& idx, const Fi
 // The winning box's hidden faces: one that holds fewer than min_inliers / 3 inliers (points
 // within the threshold of it whose normal agrees) was placed by the farthest points, often
 // mixed-depth pixels past a silhouette edge behind the box, with normals that fit no face. It is
-// moved in to the box's inliers: the far edges of the visible faces bound it. The face on the
-// support (facing down within support_snap_angle, within support_snap_distance of it) stays. (After model selection, which
+// moved in to the extent of the points near the box with normals along its axes (see below):
+// the far edges of the visible faces bound it. The face on the support (facing down within
+// support_snap_angle, within support_snap_distance of it) stays. (After model selection, which
 // compares the hypotheses as ClampBox left them.)
 void BoundHiddenFaces(Model* m, const Points& pts, const std::vector<int>& idx,
                       const std::optional<Eigen::Vector4d>& plane, const FitOptions& o) {
@@ -784,21 +785,29 @@ void BoundHiddenFaces(Model* m, const Points& pts, const std::vector<int>& idx,
   const int held = std::max(1, o.min_inliers / 3);
   if (static_cast<int>(inliers.size()) < held) return;
   int support[3][2] = {{0, 0}, {0, 0}, {0, 0}};  // inliers on the - and + face of each axis
-  std::vector<double> coord[3];
   Vector3d nm;
   for (int i : inliers) {
     Distance(*m, true, pts.p[i], &nm);
-    const Vector3d q = m->R.transpose() * (pts.p[i] - m->c);
-    for (int k = 0; k < 3; ++k) coord[k].push_back(q[k]);
     const Vector3d nl = m->R.transpose() * nm;
     int k = 0;
     nl.cwiseAbs().maxCoeff(&k);
     ++support[k][nl[k] > 0 ? 1 : 0];
   }
-  // The inliers' extent along each axis, without the outermost 1% on each side (noise and
+  // The extent: points near the box whose normal is along one of its axes (an inlier of some
+  // face, or near an edge, where the normal's neighbourhood spans two faces and it agrees with
+  // the other one).
+  const double cos_max = std::cos(o.max_normal_angle);
+  std::vector<double> coord[3];
+  for (int i : idx) {
+    if (std::abs(Distance(*m, true, pts.p[i], &nm)) >= o.distance_threshold) continue;
+    if ((m->R.transpose() * pts.n[i]).cwiseAbs().maxCoeff() < cos_max) continue;
+    const Vector3d q = m->R.transpose() * (pts.p[i] - m->c);
+    for (int k = 0; k < 3; ++k) coord[k].push_back(q[k]);
+  }
+  // Their extent along each axis, without the outermost 1% on each side (noise and
   // mixed-depth pixels along the edges).
   Vector3d lo, hi;
-  const size_t cut = inliers.size() / 100;
+  const size_t cut = coord[0].size() / 100;
   for (int k = 0; k < 3; ++k) {
     std::sort(coord[k].begin(), coord[k].end());
     lo[k] = coord[k][cut];
