@@ -144,14 +144,19 @@ SceneFitResult FitCloud(const PointCloud& input, const SceneFitOptions& options)
   for (size_t i = 0; i < n; i += stride) sample.push_back(static_cast<int>(i));
   const int mean_k = options.clean.outlier_mean_k;
   double outlier_limit = std::numeric_limits<double>::infinity();
+  std::vector<double> mean_distance;  // of every point, when outliers are removed
   if (mean_k > 0 && n > static_cast<size_t>(mean_k)) {
-    // pcl::StatisticalOutlierRemoval's limit (mean + stddev_mul · σ of the points' mean distance
-    // to their mean_k nearest neighbours), estimated from the sample.
-    const std::vector<double> d = neighbours->MeanNeighbourDistances(sample, mean_k);
+    // pcl::StatisticalOutlierRemoval's limit: mean + stddev_mul · σ of every point's mean
+    // distance to its mean_k nearest neighbours. (Estimated on the sample, the limit moved by
+    // enough to keep or drop a few edge points and flip fragile fits: eval's cylinder type
+    // accuracy fell from 81.8% to 72.7% on seed 1.)
+    std::vector<int> all(n);
+    for (size_t i = 0; i < n; ++i) all[i] = static_cast<int>(i);
+    mean_distance = neighbours->MeanNeighbourDistances(all, mean_k, options.threads);
     double sum = 0, sum2 = 0;
-    for (double v : d) sum += v, sum2 += v * v;
-    const double m = sum / static_cast<double>(d.size());
-    const double var = d.size() > 1 ? std::max(0.0, (sum2 - sum * m) / (d.size() - 1.0)) : 0.0;
+    for (double v : mean_distance) sum += v, sum2 += v * v;
+    const double m = sum / static_cast<double>(n);
+    const double var = n > 1 ? std::max(0.0, (sum2 - sum * m) / (n - 1.0)) : 0.0;
     outlier_limit = m + options.clean.outlier_stddev * std::sqrt(var);
   }
   r.clean.seconds_outliers = watch.Lap();
@@ -166,7 +171,35 @@ SceneFitResult FitCloud(const PointCloud& input, const SceneFitOptions& options)
   r.clean.seconds_normals = watch.Lap();
   r.seconds_clean = internal::Since(t0);
   t0 = std::chrono::steady_clock::now();
-  const SupportResult on_sample = FindSupport(sample_cloud, options.support);
+  SupportResult on_sample = FindSupport(sample_cloud, options.support);
+  if (on_sample.found) {
+    // The sample's plane refined by least squares on every point near it and not above it (as
+    // PCL refines a plane on its inliers): a sample's few thousand inliers leave it off by a
+    // fraction of a millimetre, enough to move fits that decide on a threshold.
+    const Eigen::Vector4d p0 = on_sample.plane;
+    Eigen::Vector3d mean = Eigen::Vector3d::Zero();
+    std::vector<int> near;
+    for (size_t i = 0; i < n; ++i) {
+      const double h = p0.head<3>().dot(points[i].cast<double>()) + p0[3];
+      if (h >= -options.support.distance_threshold &&
+          h <= std::min(options.support.distance_threshold, options.support.min_height)) {
+        near.push_back(static_cast<int>(i));
+        mean += points[i].cast<double>();
+      }
+    }
+    if (near.size() >= 3) {
+      mean /= static_cast<double>(near.size());
+      Eigen::Matrix3d cov = Eigen::Matrix3d::Zero();
+      for (int i : near) {
+        const Eigen::Vector3d d = points[i].cast<double>() - mean;
+        cov += d * d.transpose();
+      }
+      Eigen::Vector3d normal =
+          Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d>(cov).eigenvectors().col(0);
+      if (normal.dot(p0.head<3>()) < 0) normal = -normal;
+      on_sample.plane << normal, -normal.dot(mean);
+    }
+  }
   r.seconds_support = internal::Since(t0);
 
   // Off the plane (or everywhere when there is none): outliers out, then normals by PCA; the
@@ -188,12 +221,10 @@ SceneFitResult FitCloud(const PointCloud& input, const SceneFitOptions& options)
     if (!on_plane(points[i])) off.push_back(static_cast<int>(i));
   }
   if (std::isfinite(outlier_limit)) {
-    const std::vector<double> d =
-        neighbours->MeanNeighbourDistances(off, mean_k, options.threads);
     std::vector<bool> drop(n, false);
     size_t dropped = 0;
-    for (size_t j = 0; j < off.size(); ++j) {
-      if (d[j] > outlier_limit) drop[off[j]] = true, ++dropped;
+    for (int i : off) {
+      if (mean_distance[i] > outlier_limit) drop[i] = true, ++dropped;
     }
     if (dropped > 0) {
       std::vector<Eigen::Vector3f> kept;
