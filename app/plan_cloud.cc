@@ -127,6 +127,9 @@ void AddCloudPlanSettings(CLI::App* sub, CloudPlanSettings* s) {
 int PlanCloud(const std::string& path, const PlanSettings& s, const CloudPlanSettings& cs) {
   const hand::HandModel hand = LoadHand(s.hand_dir, s.hand_material);
   planning::PlannerOptions options = MakePlannerOptions(s);
+  // The fit's options first: they name --max-range and --voxel-size when those are bad.
+  perception::SceneFitOptions fit_options = MakeFitOptions(cs.cloud, s.seed);
+  fit_options.threads = options.threads;
   perception::ObstacleMapOptions map_options;
   map_options.resolution = cs.octree_resolution;
   map_options.max_range = cs.cloud.max_range;
@@ -134,8 +137,6 @@ int PlanCloud(const std::string& path, const PlanSettings& s, const CloudPlanSet
   std::string error;
   if (!map_options.IsValid(&error)) throw std::invalid_argument("--octree-resolution: " + error);
 
-  perception::SceneFitOptions fit_options = MakeFitOptions(cs.cloud, s.seed);
-  fit_options.threads = options.threads;
   perception::SceneFitResult fit = perception::FitSceneFile(path, fit_options);
   std::cout << fit.message << "\n";
   if (fit.scene.objects.empty()) {

@@ -27,8 +27,12 @@ double Since(std::chrono::steady_clock::time_point t0) {
 
 bool SceneFitOptions::IsValid(std::string* error) const {
   std::string e;
+  // "CleanOptions: voxel_size must be ..." becomes "clean.voxel_size must be ...".
   auto stage = [&](const char* name, bool ok) {
-    if (!ok && error) *error = std::string(name) + "." + e;
+    if (!ok && error) {
+      const size_t colon = e.find("Options: ");
+      *error = std::string(name) + "." + (colon == std::string::npos ? e : e.substr(colon + 9));
+    }
     return ok;
   };
   if (!stage("load", load.IsValid(&e)) || !stage("clean", clean.IsValid(&e)) ||

@@ -166,6 +166,18 @@ TEST_F(CloudCliTest, FitPrintsOrWritesTheSceneAndBadCloudsNameTheFile) {
   const auto units = Primgrasp("fit scene/cloud.pcd --units inch");
   EXPECT_NE(units.exit_code, 0);
   EXPECT_NE(units.err.find("--units"), std::string::npos) << units.err;
+  // Bad numbers name the option the user gave and the value, for fit and plan alike.
+  for (const std::string command : {"fit scene/cloud.pcd", "plan scene/cloud.pcd --out bad"}) {
+    for (const std::string option : {"--voxel-size", "--max-range"}) {
+      const auto r = Primgrasp(command + " " + option + " -1");
+      EXPECT_NE(r.exit_code, 0) << command << " " << option;
+      EXPECT_NE(r.err.find(option + ": "), std::string::npos) << r.err;
+      EXPECT_NE(r.err.find("-1"), std::string::npos) << r.err;
+    }
+    const auto up = Primgrasp(command + " --up 0 0 0");
+    EXPECT_NE(up.err.find("--up: "), std::string::npos) << up.err;
+  }
+  EXPECT_FALSE(fs::exists(dir_ / "bad/grasps.json"));
 }
 
 class RecordedCloudPlan : public CloudCliTest,

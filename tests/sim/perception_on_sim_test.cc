@@ -7,6 +7,9 @@
 #include <array>
 #include <cmath>
 #include <map>
+#include <stdexcept>
+#include <string>
+#include <vector>
 #include <iostream>
 
 #include "perception/clean_cloud.h"
@@ -118,6 +121,34 @@ TEST(PerceptionOnSimTest, FitCloudSampledStagesAgreeWithTheFullOnesOnAnyThreads)
   }
   EXPECT_GT(object_points, 1000u);
   EXPECT_GT(same, object_points * 98 / 100) << same << " of " << object_points;
+}
+
+TEST(PerceptionOnSimTest, InvalidSceneFitOptionsNameTheField) {
+  struct Case {
+    const char* field;
+    perception::SceneFitOptions options;
+  };
+  std::vector<Case> cases(4);
+  cases[0].field = "threads";
+  cases[0].options.threads = 0;
+  cases[1].field = "support_sample_points";
+  cases[1].options.support_sample_points = -1;
+  cases[2].field = "min_object_height";
+  cases[2].options.min_object_height = std::nan("");
+  cases[3].field = "clean.normal_radius must be";
+  cases[3].options.clean.normal_radius = 0;
+  EXPECT_TRUE(perception::SceneFitOptions{}.IsValid(nullptr));
+  for (const auto& c : cases) {
+    std::string error;
+    EXPECT_FALSE(c.options.IsValid(&error)) << c.field;
+    EXPECT_NE(error.find(c.field), std::string::npos) << error;
+    try {
+      perception::FitCloud(perception::PointCloud{}, c.options);
+      ADD_FAILURE() << c.field << ": no exception";
+    } catch (const std::invalid_argument& e) {
+      EXPECT_NE(std::string(e.what()).find(c.field), std::string::npos) << e.what();
+    }
+  }
 }
 
 }  // namespace
