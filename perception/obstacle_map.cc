@@ -70,6 +70,14 @@ class KeyMarks {
     const int64_t v = Index(k);
     bits_[v >> 6] |= uint64_t{1} << (v & 63);
   }
+  bool Contains(const octomap::OcTreeKey& k) const {
+    if (!dense_) return set_.count(k) > 0;
+    for (int i = 0; i < 3; ++i) {
+      if (k[i] < lo_[i] || static_cast<int64_t>(k[i]) - lo_[i] >= dims_[i]) return false;
+    }
+    const int64_t v = Index(k);
+    return (bits_[v >> 6] >> (v & 63)) & 1;
+  }
   // In (z, y, x) order.
   std::vector<octomap::OcTreeKey> Sorted() const {
     std::vector<octomap::OcTreeKey> out;
@@ -215,6 +223,9 @@ struct SceneObstacleMap::Impl {
   std::vector<int> owners;  // one per point (every point an obstacle when given empty)
   ObstacleMap base;          // free space, and obstacle and support end voxels occupied
   std::unordered_map<octomap::OcTreeKey, internal::EndVoxel, octomap::OcTreeKey::KeyHash> ends;
+  // For the shadows: the voxels some ray crossed or ended in (known, or an object's), and the
+  // support's end voxels; finest keys, so no tree search per step.
+  std::unique_ptr<internal::KeyMarks> known, support_ends;
   int rays = 0, support_points = 0, beyond_range = 0;
 };
 
@@ -302,6 +313,12 @@ SceneObstacleMap::SceneObstacleMap(const PointCloud& scene_C, std::vector<int> o
     if (it != m.ends.end() && (it->second.obstacle || it->second.support))
       tree.updateNode(key, true, /*lazy_eval=*/true);
   }
+  m.support_ends = std::make_unique<internal::KeyMarks>(lo, hi);
+  for (const auto& [key, e] : m.ends) {
+    free_keys.Insert(key);
+    if (e.support) m.support_ends->Insert(key);
+  }
+  m.known = std::make_unique<internal::KeyMarks>(std::move(free_keys));
   tree.updateInnerOccupancy();
   tree.toMaxLikelihood();
   tree.prune();
@@ -352,6 +369,10 @@ ObstacleMapResult SceneObstacleMap::For(int target,
 
   // Shadows: unknown voxels behind obstacle points (obstacles, and other objects for a target).
   if (options.unknown_occupied && options.shadow_depth > 0) {
+    octomap::KeySet target_keys;  // the end voxels of the target (of every object for none)
+    for (const auto& [key, e] : m.ends) {
+      if (target < 0 ? !e.objects.empty() : e.Holds(target)) target_keys.insert(key);
+    }
     const double reach2 = options.shadow_depth * options.shadow_depth;
     octomap::KeySet shadow;
     octomap::KeyRay ray;
@@ -378,14 +399,10 @@ ObstacleMapResult SceneObstacleMap::For(int target,
           continue;
         }
         // The target or the support ends a shadow (their own shadows are not counted); other
-        // obstacles' voxels and voxels some ray has seen free are passed over.
-        auto hit = m.ends.find(k);
-        if (hit != m.ends.end() &&
-            (hit->second.support ||
-             (target < 0 ? !hit->second.objects.empty() : hit->second.Holds(target)))) {
-          break;
-        }
-        if (tree.search(k) == nullptr) shadow.insert(k);
+        // obstacles' voxels (other objects' too, occupied in this map) and voxels some ray has
+        // seen free are passed over.
+        if (m.support_ends->Contains(k) || target_keys.count(k) > 0) break;
+        if (!m.known->Contains(k)) shadow.insert(k);
       }
     }
     for (const auto& k : shadow) centres.push_back(internal::FromOcto(tree.keyToCoord(k)));
