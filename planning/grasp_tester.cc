@@ -17,6 +17,7 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "model/parallel_for.h"
 #include "planning/friction.h"
 
 namespace planning {
@@ -89,6 +90,8 @@ bool TesterOptions::IsValid(std::string* error) const {
     os << "max_step must be finite and > contact_tolerance; got " << max_step;
   } else if (friction_edges < 3) {
     os << "friction_edges must be >= 3; got " << friction_edges;
+  } else if (threads < 1) {
+    os << "threads must be >= 1; got " << threads;
   }
   if (error) *error = os.str();
   return os.str().empty();
@@ -175,8 +178,11 @@ GraspTester::GraspTester(const hand::HandModel& hand, GraspScene scene, TesterOp
   if (!options_.IsValid(&error)) throw std::invalid_argument("TesterOptions: " + error);
   if (scene_.object_W.empty()) throw std::invalid_argument("GraspTester: the object mesh is empty");
   scene_.object_W.Validate("GraspTester object mesh");
-  impl_->object = internal::MakeBvh(scene_.object_W);
-  impl_->object_obb = internal::MakeBvh<ObbBvh>(scene_.object_W);
+  // The object's two trees (0.05-0.07 s each for 20k triangles) side by side.
+  model::ParallelFor(2, options_.threads, [&](int i) {
+    if (i == 0) impl_->object = internal::MakeBvh(scene_.object_W);
+    if (i == 1) impl_->object_obb = internal::MakeBvh<ObbBvh>(scene_.object_W);
+  });
   for (const auto& o : scene_.obstacles_W) {
     if (auto bvh = internal::MakeBvh<ObbBvh>(o)) impl_->obstacles.push_back(bvh);
   }

@@ -41,6 +41,9 @@ struct TesterOptions {
   double max_step = 5e-3;
   int friction_edges = 8;      ///< Friction-cone edges for the quality measure.
   bool compute_volume = true;  ///< Also the 6-D hull volume (used to break epsilon ties).
+  /// Threads (>= 1) to build the object's two bounding-volume trees side by side (they do not
+  /// depend on it); the planner passes its own count.
+  int threads = 1;
   bool IsValid(std::string* error) const;
 };
 

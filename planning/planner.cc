@@ -36,7 +36,9 @@ ObjectPlan PlanObject(const std::string& name, const std::vector<model::Primitiv
   const auto t0 = std::chrono::steady_clock::now();
   ObjectPlan plan;
   plan.object = name;
-  const GraspTester tester(hand, std::move(scene), options.tester);
+  TesterOptions tester_options = options.tester;
+  tester_options.threads = std::max(1, options.threads);
+  const GraspTester tester(hand, std::move(scene), tester_options);
   GenerationOptions gen = options.generation;
   gen.standoff = std::max(tester.PreshapeReach("cylindrical"), tester.PreshapeReach("spherical")) +
                  options.standoff_margin;
@@ -92,6 +94,7 @@ void CrossCheckAndRank(const hand::HandModel& hand, GraspScene other, const std:
   if (!plan) throw std::invalid_argument("CrossCheckAndRank: plan must not be null");
   const auto t0 = std::chrono::steady_clock::now();
   TesterOptions tester_options = options.tester;
+  tester_options.threads = std::max(1, options.threads);
   tester_options.compute_volume = false;  // the check's epsilon is all the ranking uses
   const GraspTester tester(hand, std::move(other), tester_options);
   const int n = static_cast<int>(plan->ranked.size());

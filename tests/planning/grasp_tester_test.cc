@@ -99,6 +99,25 @@ TEST(GraspTesterTest, StartInsideTheObjectIsDiscarded) {
   EXPECT_EQ(r.outcome, Outcome::kCollisionAtStart);
 }
 
+// The object's trees built on two threads test a grasp exactly as those built on one.
+TEST(GraspTesterTest, TreesBuiltOnTwoThreadsGiveTheSameResultAndZeroThreadsIsRefused) {
+  TesterOptions two;
+  two.threads = 2;
+  const GraspTester a(Barrett(), CylinderScene(0.035, 0.15), TesterOptions{});
+  const GraspTester b(Barrett(), CylinderScene(0.035, 0.15), two);
+  const GraspResult ra = a.Test(SideCandidate(0.035, 0.09)), rb = b.Test(SideCandidate(0.035, 0.09));
+  ASSERT_EQ(ra.outcome, Outcome::kEvaluated);
+  EXPECT_EQ(rb.outcome, ra.outcome);
+  EXPECT_EQ(rb.quality.epsilon, ra.quality.epsilon);
+  EXPECT_EQ(rb.contacts.size(), ra.contacts.size());
+  TesterOptions none;
+  none.threads = 0;
+  std::string error;
+  EXPECT_FALSE(none.IsValid(&error));
+  EXPECT_NE(error.find("threads"), std::string::npos) << error;
+  EXPECT_THROW(GraspTester(Barrett(), CylinderScene(0.035, 0.15), none), std::invalid_argument);
+}
+
 TEST(GraspTesterTest, ApproachThatMissesTheObjectHasNoContact) {
   const GraspTester tester(Barrett(), CylinderScene(0.035, 0.15), TesterOptions{});
   GraspCandidate c = SideCandidate(0.035, 0.09);
