@@ -63,8 +63,8 @@ Eigen::AlignedBox3d RegionOfInterest(const planning::GraspScene& scene, double m
   return roi;
 }
 
-planning::ObjectPlan PlanFittedObject(const model::Scene& fitted, const model::Scene& tested,
-                                      int t, const planning::GraspScene& scene,
+planning::ObjectPlan PlanFittedObject(const model::Scene& fitted, const model::Scene& tested, int t,
+                                      const planning::GraspScene& scene,
                                       const hand::HandModel& hand,
                                       const planning::PlannerOptions& options,
                                       const CloudPlanSettings& cs, const MeshCache* cache) {

@@ -47,8 +47,8 @@ std::vector<perception::ObstacleMapResult> TargetObstacleMaps(
 /// force-closure grasp checked on the object's other model of `tested` (the scene the grasps are
 /// tested on) and the grasps ranked by the worse epsilon (planning::CrossCheckAndRank). Meshes
 /// come from `cache` where it holds them.
-planning::ObjectPlan PlanFittedObject(const model::Scene& fitted, const model::Scene& tested,
-                                      int t, const planning::GraspScene& scene,
+planning::ObjectPlan PlanFittedObject(const model::Scene& fitted, const model::Scene& tested, int t,
+                                      const planning::GraspScene& scene,
                                       const hand::HandModel& hand,
                                       const planning::PlannerOptions& options,
                                       const CloudPlanSettings& cs,

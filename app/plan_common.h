@@ -2,12 +2,11 @@
 // What `plan` shares between models and clouds: its options, the run over a scene's objects, the
 // summary table, grasps.json and the pictures.
 
-#include <optional>
+#include <CLI/CLI.hpp>
 #include <map>
+#include <optional>
 #include <string>
 #include <vector>
-
-#include <CLI/CLI.hpp>
 
 #include "hand/hand_model.h"
 #include "model/scene.h"
@@ -20,14 +19,14 @@ struct PlanSettings {
   std::string hand_dir;        ///< Empty: the bundled Barrett hand.
   std::string density = "default";
   int parallel_planes = 0, divisions = 0, rotations = 0, flips = 0;  ///< 0: automatic.
-  std::string hand_material;   ///< Empty: the hand file's materials.
-  int threads = 0;             ///< 0: all cores.
+  std::string hand_material;  ///< Empty: the hand file's materials.
+  int threads = 0;            ///< 0: all cores.
   unsigned seed = 0;
-  int top = 5;                 ///< Grasps listed on the console and drawn in <object>_best.png.
+  int top = 5;  ///< Grasps listed on the console and drawn in <object>_best.png.
   std::string out_dir;
   bool reproducible = false;
   bool pictures = true;
-  bool volume = true;          ///< Compute the 6-D hull volume of every force-closure grasp.
+  bool volume = true;  ///< Compute the 6-D hull volume of every force-closure grasp.
   /// Use the support rules when the scene has a table (docs/planner.md, "Objects on a table").
   bool support = true;
 };
@@ -53,7 +52,8 @@ planning::GraspScene MakeGraspScene(const model::Scene& scene, const model::Scen
                                     const MeshCache* cache = nullptr);
 
 /// The table the objects of `scene` stand on: the top face of its obstacle named "table" when that
-/// is one box (the face of the box's thinnest axis that faces the objects' centres); none otherwise.
+/// is one box (the face of the box's thinnest axis that faces the objects' centres); none
+/// otherwise.
 std::optional<planning::SupportPlane> SupportOf(const model::Scene& scene);
 
 /// The planner's options from the settings; throws std::invalid_argument when they are invalid.

@@ -91,8 +91,8 @@ void BM_WholeJob(benchmark::State& state) {
       scenes.push_back(app::MakeGraspScene(fit.scene, fit.scene.objects[t]));
       scenes.back().object_W = fit.objects[t].mesh.mesh_C;
     }
-    std::vector<perception::ObstacleMapResult> maps = app::TargetObstacleMaps(
-        scene_map, targets, scenes, app::kDefaultRoiMargin, threads);
+    std::vector<perception::ObstacleMapResult> maps =
+        app::TargetObstacleMaps(scene_map, targets, scenes, app::kDefaultRoiMargin, threads);
     maps_s = Since(t0);
     t0 = std::chrono::steady_clock::now();
     for (int t = 0; t < objects; ++t) {

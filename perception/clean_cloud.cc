@@ -117,8 +117,7 @@ std::vector<Eigen::Vector3f> CloudNeighbours::Normals(const std::vector<int>& in
   }
   if (k < 0 || k == 1 || k == 2) {
     throw std::invalid_argument(
-        "CloudNeighbours::Normals: k must be 0 (use the radius) or >= 3; got " +
-        std::to_string(k));
+        "CloudNeighbours::Normals: k must be 0 (use the radius) or >= 3; got " + std::to_string(k));
   }
   CheckIndices(indices, "Normals");
   std::vector<Eigen::Vector3f> out(indices.size(), Eigen::Vector3f::Zero());
@@ -152,8 +151,8 @@ std::vector<Eigen::Vector3f> CloudNeighbours::Normals(const std::vector<int>& in
   return out;
 }
 
-std::vector<double> CloudNeighbours::MeanNeighbourDistances(const std::vector<int>& indices,
-                                                           int k, int threads) const {
+std::vector<double> CloudNeighbours::MeanNeighbourDistances(const std::vector<int>& indices, int k,
+                                                            int threads) const {
   if (k < 1) {
     throw std::invalid_argument("CloudNeighbours::MeanNeighbourDistances: k must be >= 1; got " +
                                 std::to_string(k));

@@ -221,7 +221,7 @@ struct SceneObstacleMap::Impl {
   ObstacleMapOptions options;
   std::vector<Eigen::Vector3f> points_C;
   std::vector<int> owners;  // one per point (every point an obstacle when given empty)
-  ObstacleMap base;          // free space, and obstacle and support end voxels occupied
+  ObstacleMap base;         // free space, and obstacle and support end voxels occupied
   std::unordered_map<octomap::OcTreeKey, internal::EndVoxel, octomap::OcTreeKey::KeyHash> ends;
   // For the shadows: the voxels some ray crossed or ended in (known, or an object's), and the
   // support's end voxels; finest keys, so no tree search per step.

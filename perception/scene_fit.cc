@@ -11,8 +11,8 @@
 
 #include "model/parallel_for.h"
 #include "model/shapes.h"
-#include "model/stopwatch.h"
 #include "model/signed_distance.h"
+#include "model/stopwatch.h"
 
 namespace perception {
 namespace internal {
@@ -176,6 +176,13 @@ SceneFitResult FitCloud(const PointCloud& input, const SceneFitOptions& options)
   r.seconds_clean = internal::Since(t0);
   t0 = std::chrono::steady_clock::now();
   SupportResult on_sample = FindSupport(sample_cloud, options.support);
+  // The band of a plane whose points lie on it: within distance_threshold, and not above
+  // min_height (objects' feet, from min_height up, keep their own normals).
+  auto on = [&options](const Eigen::Vector4d& plane, const Eigen::Vector3f& p) {
+    const double h = plane.head<3>().dot(p.cast<double>()) + plane[3];
+    return h >= -options.support.distance_threshold &&
+           h <= std::min(options.support.distance_threshold, options.support.min_height);
+  };
   if (on_sample.found) {
     // The sample's plane refined by least squares on every point near it and not above it (as
     // PCL refines a plane on its inliers): a sample's few thousand inliers leave it off by a
@@ -184,9 +191,7 @@ SceneFitResult FitCloud(const PointCloud& input, const SceneFitOptions& options)
     Eigen::Vector3d mean = Eigen::Vector3d::Zero();
     std::vector<int> near;
     for (size_t i = 0; i < n; ++i) {
-      const double h = p0.head<3>().dot(points[i].cast<double>()) + p0[3];
-      if (h >= -options.support.distance_threshold &&
-          h <= std::min(options.support.distance_threshold, options.support.min_height)) {
+      if (on(p0, points[i])) {
         near.push_back(static_cast<int>(i));
         mean += points[i].cast<double>();
       }
@@ -207,18 +212,15 @@ SceneFitResult FitCloud(const PointCloud& input, const SceneFitOptions& options)
   r.seconds_support = internal::Since(t0);
 
   // Off the plane (or everywhere when there is none): outliers out, then normals by PCA; the
-  // points on the plane keep their places and take its normal. Points
-  // whose neighbourhood gives no normal are dropped, as CleanCloud drops them.
+  // points on the plane keep their places and take its normal. Points whose neighbourhood gives
+  // no normal are dropped, as CleanCloud drops them.
   t0 = std::chrono::steady_clock::now();
   watch.Lap();
-  // On the plane: its inliers that are not above it (objects' feet, from min_height up, keep
-  // their own normals).
   auto on_plane = [&](const Eigen::Vector3f& p) {
-    const double h = on_sample.plane.head<3>().dot(p.cast<double>()) + on_sample.plane[3];
     // The plane's normal faces the sensor (d > 0) at every point nearer the plane than d.
-    return on_sample.found && h >= -options.support.distance_threshold &&
-           h <= std::min(options.support.distance_threshold, options.support.min_height) &&
-           std::abs(h) < on_sample.plane[3];
+    return on_sample.found && on(on_sample.plane, p) &&
+           std::abs(on_sample.plane.head<3>().dot(p.cast<double>()) + on_sample.plane[3]) <
+               on_sample.plane[3];
   };
   std::vector<int> off;
   for (size_t i = 0; i < n; ++i) {
@@ -263,8 +265,8 @@ SceneFitResult FitCloud(const PointCloud& input, const SceneFitOptions& options)
   }
   r.clean.seconds_normals += watch.Lap();
   r.seconds_clean += internal::Since(t0);
-  r.clean.message += "; off the support plane (" + std::to_string(off.size()) + " points): -> outliers " +
-                     std::to_string(r.clean.after_outliers) + " -> " +
+  r.clean.message += "; off the support plane (" + std::to_string(off.size()) +
+                     " points): -> outliers " + std::to_string(r.clean.after_outliers) + " -> " +
                      std::to_string(r.cloud.size()) + " with normals (" +
                      std::to_string(r.clean.without_normal) + " without; the plane's " +
                      std::to_string(n - off.size()) + " inliers take its normal)";
@@ -326,7 +328,8 @@ SceneFitResult FitCloud(const PointCloud& input, const SceneFitOptions& options)
     t0 = std::chrono::steady_clock::now();
     model::ParallelFor(clusters, options.threads, [&](int i) {
       FittedObject& o = fitted[i];
-      if (!o.fit.primitives.empty()) o.mesh = BuildObjectMesh(o.cloud, o.fit.primitives, plane, options.mesh);
+      if (!o.fit.primitives.empty())
+        o.mesh = BuildObjectMesh(o.cloud, o.fit.primitives, plane, options.mesh);
     });
     r.seconds_mesh = internal::Since(t0);
   }

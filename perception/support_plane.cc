@@ -181,10 +181,11 @@ SupportResult SplitBySupport(const PointCloud& cloud, const Eigen::Vector4d& pla
   if (!options.IsValid(&error)) throw std::invalid_argument(error);
   const double norm = plane.head<3>().norm();
   if (!plane.allFinite() || !(norm > 0)) {
-    throw std::invalid_argument("SplitBySupport: the plane must be finite with a non-zero normal; "
-                                "got [" + std::to_string(plane[0]) + ", " +
-                                std::to_string(plane[1]) + ", " + std::to_string(plane[2]) +
-                                ", " + std::to_string(plane[3]) + "]");
+    throw std::invalid_argument(
+        "SplitBySupport: the plane must be finite with a non-zero normal; "
+        "got [" +
+        std::to_string(plane[0]) + ", " + std::to_string(plane[1]) + ", " +
+        std::to_string(plane[2]) + ", " + std::to_string(plane[3]) + "]");
   }
   const bool with_normals = cloud.normals.size() == cloud.size();
   SupportResult r;

@@ -105,7 +105,8 @@ TEST(GraspTesterTest, TreesBuiltOnTwoThreadsGiveTheSameResultAndZeroThreadsIsRef
   two.threads = 2;
   const GraspTester a(Barrett(), CylinderScene(0.035, 0.15), TesterOptions{});
   const GraspTester b(Barrett(), CylinderScene(0.035, 0.15), two);
-  const GraspResult ra = a.Test(SideCandidate(0.035, 0.09)), rb = b.Test(SideCandidate(0.035, 0.09));
+  const GraspResult ra = a.Test(SideCandidate(0.035, 0.09)),
+                    rb = b.Test(SideCandidate(0.035, 0.09));
   ASSERT_EQ(ra.outcome, Outcome::kEvaluated);
   EXPECT_EQ(rb.outcome, ra.outcome);
   EXPECT_EQ(rb.quality.epsilon, ra.quality.epsilon);
@@ -213,8 +214,8 @@ TEST(PlannerTest, RobustRankingPutsGraspsThatFailTheCheckBelowThoseThatHoldOnBot
   double best_failed_epsilon = 0;
   for (const auto& g : plan.ranked) {
     if (!g.quality.force_closure) continue;
-    const bool holds = GraspTester(Barrett(), other, options.tester).Test(g.candidate).quality
-                           .force_closure;
+    const bool holds =
+        GraspTester(Barrett(), other, options.tester).Test(g.candidate).quality.force_closure;
     if (!holds) best_failed_epsilon = std::max(best_failed_epsilon, g.quality.epsilon);
     if (holds && g.quality.epsilon < best_failed_epsilon) reordered = true;
   }

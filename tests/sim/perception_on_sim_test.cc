@@ -6,11 +6,11 @@
 
 #include <array>
 #include <cmath>
+#include <iostream>
 #include <map>
 #include <stdexcept>
 #include <string>
 #include <vector>
-#include <iostream>
 
 #include "perception/clean_cloud.h"
 #include "perception/clusters.h"
