@@ -1,9 +1,11 @@
 // `primgrasp fit CLOUD [-o scene.yaml]`: a recorded cloud to a primitive scene
 // (docs/perception.md).
 
+#include <algorithm>
 #include <iomanip>
 #include <iostream>
 #include <memory>
+#include <thread>
 
 #include "app/cloud_common.h"
 #include "app/commands.h"
@@ -17,12 +19,16 @@ struct FitArgs {
   std::string cloud_path;
   std::string out_path;
   unsigned seed = 0;
+  int threads = 0;  ///< 0: all cores.
   CloudSettings cloud;
 };
 
 int RunFit(const FitArgs& args) {
   perception::SceneFitOptions options = MakeFitOptions(args.cloud, args.seed);
   options.build_meshes = false;
+  options.threads = args.threads > 0
+                        ? args.threads
+                        : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
   const perception::SceneFitResult r = perception::FitSceneFile(args.cloud_path, options);
   // Without -o the YAML goes to stdout and the report to stderr, so the output can be piped.
   std::ostream& report = args.out_path.empty() ? std::cerr : std::cout;
@@ -51,6 +57,9 @@ void AddFitCommand(CLI::App& app, Runner* runner) {
   sub->add_option("cloud", args->cloud_path, "Cloud file (.pcd or .ply)")->required();
   sub->add_option("-o,--out", args->out_path, "Scene file to write (default: print the YAML)");
   sub->add_option("--seed", args->seed, "Seed of the fitter's RANSAC")->capture_default_str();
+  sub->add_option("--threads", args->threads,
+                  "Worker threads (default: all cores); the scene is the same for any count")
+      ->check(CLI::NonNegativeNumber);
   AddCloudSettings(sub, &args->cloud);
   sub->callback([args, runner] { *runner = [args] { return RunFit(*args); }; });
 }
