@@ -153,6 +153,9 @@ TEST_F(CloudCliTest, FitPrintsOrWritesTheSceneAndBadCloudsNameTheFile) {
   const auto written = Primgrasp("fit scene/cloud.pcd -o fitted.yaml");
   ASSERT_EQ(written.exit_code, 0) << written.err;
   EXPECT_EQ(ReadText(dir_ / "fitted.yaml"), printed.out);  // deterministic
+  const auto one = Primgrasp("fit scene/cloud.pcd --threads 1");
+  ASSERT_EQ(one.exit_code, 0) << one.err;
+  EXPECT_EQ(one.out, printed.out);  // the same on one thread as on all cores
 
   Write("garbled.pcd", "# .PCD v0.7\nVERSION 0.7\nFIELDS x y z\nSIZE 4 4\n");
   for (const std::string bad : {"missing.pcd", "garbled.pcd"}) {
