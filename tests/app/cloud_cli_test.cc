@@ -11,6 +11,7 @@
 #include "model/scene.h"
 #include "perception/obstacle_map.h"
 #include "tests/common/cli_runner.h"
+#include "tests/common/test_util.h"
 
 namespace {
 
@@ -174,8 +175,8 @@ class RecordedCloudPlan : public CloudCliTest,
 // Every recorded cloud plans; each with a table has it as an obstacle, and no closed hand reaches
 // below its top.
 TEST_P(RecordedCloudPlan, PlansAndNoHandGoesThroughTheTable) {
-  const fs::path cloud = fs::path(PRIMGRASP_SHARED_DIR) / "data/clouds" / GetParam();
-  if (!fs::exists(cloud)) GTEST_SKIP() << cloud << " is absent (shared clouds)";
+  const fs::path cloud = testing_util::SharedCloudPath(GetParam());
+  SKIP_IF_SHARED_ABSENT(cloud.string());
   const auto r = Primgrasp("plan '" + cloud.string() + "' --out out --no-pictures --no-volume");
   ASSERT_EQ(r.exit_code, 0) << r.err;
   const auto grasps = nlohmann::json::parse(ReadText(dir_ / "out/grasps.json"));

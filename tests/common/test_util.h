@@ -1,7 +1,9 @@
 #pragma once
-// Test helpers shared by every test: matrix and pose comparison, message-matching throws.
+// Test helpers shared by every test: matrix and pose comparison, message-matching throws, the
+// shared recorded clouds (skipped loudly when absent).
 
 #include <cmath>
+#include <filesystem>
 #include <regex>
 #include <string>
 
@@ -40,7 +42,23 @@ inline ::testing::AssertionResult QuaternionNear(const Eigen::Quaterniond& a, co
   return ::testing::AssertionFailure() << "quaternions differ by " << d;
 }
 
+// The path of a recorded cloud in the shared clouds folder ../shared/data/clouds
+// (PRIMGRASP_SHARED_DIR, beside the checkout), by file name; the folder itself for "".
+inline std::string SharedCloudPath(const std::string& name) {
+  const std::string dir = std::string(PRIMGRASP_SHARED_DIR) + "/data/clouds";
+  return name.empty() ? dir : dir + "/" + name;
+}
+
 }  // namespace testing_util
+
+// Skips the current test, naming the missing path, when `path` (a shared cloud or its folder)
+// does not exist. Use in a test body: GTEST_SKIP returns from the calling function.
+#define SKIP_IF_SHARED_ABSENT(path)                               \
+  do {                                                            \
+    const std::string skip_path_ = (path);                        \
+    if (!std::filesystem::exists(skip_path_))                     \
+      GTEST_SKIP() << skip_path_ << " is absent (shared clouds)"; \
+  } while (0)
 
 // Expects `expr` to throw a std::exception whose what() matches the regex `pattern` (search).
 #define EXPECT_THROW_MESSAGE(expr, pattern)                                            \

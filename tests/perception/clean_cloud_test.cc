@@ -220,9 +220,8 @@ TEST(CleanCloudTest, InvalidOptionsNameTheField) {
 }
 
 TEST(CleanCloudRecordedTest, MugSceneNormalsFaceTheSensor) {
-  const std::string path =
-      std::string(PRIMGRASP_SHARED_DIR) + "/data/clouds/pcl_table_scene_mug_stereo_textured.pcd";
-  if (!std::filesystem::exists(path)) GTEST_SKIP() << path << " is absent (shared clouds)";
+  const std::string path = testing_util::SharedCloudPath("pcl_table_scene_mug_stereo_textured.pcd");
+  SKIP_IF_SHARED_ABSENT(path);
   const LoadResult loaded = LoadCloud(path);
   const CleanResult r = CleanCloud(loaded.cloud);
   EXPECT_EQ(r.input, loaded.cloud.size());

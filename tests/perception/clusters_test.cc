@@ -147,9 +147,8 @@ TEST(ClusterObjectsTest, InvalidOptionsNameTheField) {
 }
 
 TEST(ClusterObjectsRecordedTest, Learn33HasAtLeastTwoObjects) {
-  const std::string path =
-      std::string(PRIMGRASP_SHARED_DIR) + "/data/clouds/mosd_learn33_cylinders.pcd";
-  if (!std::filesystem::exists(path)) GTEST_SKIP() << path << " is absent (shared clouds)";
+  const std::string path = testing_util::SharedCloudPath("mosd_learn33_cylinders.pcd");
+  SKIP_IF_SHARED_ABSENT(path);
   const CleanResult clean = CleanCloud(LoadCloud(path).cloud);
   const SupportResult support = FindSupport(clean.cloud);
   ASSERT_TRUE(support.found) << support.message;

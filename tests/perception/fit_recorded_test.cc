@@ -15,6 +15,7 @@
 #include "perception/fit_primitives.h"
 #include "perception/load_cloud.h"
 #include "perception/support_plane.h"
+#include "tests/common/test_util.h"
 
 namespace perception {
 namespace {
@@ -28,12 +29,7 @@ struct Scene {
   std::vector<FitResult> fits;
 };
 
-// Runs every stage on the named shared cloud; empty path when the shared clouds are absent.
-std::string CloudPath(const std::string& name) {
-  const std::string path = std::string(PRIMGRASP_SHARED_DIR) + "/data/clouds/" + name;
-  return std::filesystem::exists(path) ? path : "";
-}
-
+// Runs every stage on the named shared cloud.
 Scene Fit(const std::string& path, bool with_support = true) {
   Scene s;
   CleanOptions clean_options;
@@ -65,8 +61,8 @@ double TiltDeg(const model::Primitive& p, const Eigen::Vector4d& plane) {
 }
 
 TEST(FitRecordedTest, PclMugIsAnUprightCylinderOnTheTable) {
-  const std::string path = CloudPath("pcl_table_scene_mug_stereo_textured.pcd");
-  if (path.empty()) GTEST_SKIP() << "../shared/data/clouds is absent (shared clouds)";
+  const std::string path = testing_util::SharedCloudPath("pcl_table_scene_mug_stereo_textured.pcd");
+  SKIP_IF_SHARED_ABSENT(path);
   const Scene s = Fit(path);
   ASSERT_TRUE(s.found);
   ASSERT_EQ(s.fits.size(), 1u);
@@ -83,8 +79,8 @@ TEST(FitRecordedTest, PclMugIsAnUprightCylinderOnTheTable) {
 }
 
 TEST(FitRecordedTest, Learn33MugsAreCylinders) {
-  const std::string path = CloudPath("mosd_learn33_cylinders.pcd");
-  if (path.empty()) GTEST_SKIP() << "../shared/data/clouds is absent (shared clouds)";
+  const std::string path = testing_util::SharedCloudPath("mosd_learn33_cylinders.pcd");
+  SKIP_IF_SHARED_ABSENT(path);
   const Scene s = Fit(path);
   ASSERT_TRUE(s.found);
   // PROVENANCE.md gives r = 36.6 and 36.7 mm from the labelled points. Each mug's label has two
@@ -108,8 +104,8 @@ TEST(FitRecordedTest, Learn33MugsAreCylinders) {
 }
 
 TEST(FitRecordedTest, Learn10BoxesAreBoxes) {
-  const std::string path = CloudPath("mosd_learn10_boxes.pcd");
-  if (path.empty()) GTEST_SKIP() << "../shared/data/clouds is absent (shared clouds)";
+  const std::string path = testing_util::SharedCloudPath("mosd_learn10_boxes.pcd");
+  SKIP_IF_SHARED_ABSENT(path);
   const Scene s = Fit(path);
   ASSERT_TRUE(s.found);
   ASSERT_GE(s.fits.size(), 2u);
@@ -131,8 +127,8 @@ TEST(FitRecordedTest, Learn10BoxesAreBoxes) {
 }
 
 TEST(FitRecordedTest, KrylonCanIsACylinderAlongZ) {
-  const std::string path = CloudPath("gpd_krylon_spray_can.pcd");
-  if (path.empty()) GTEST_SKIP() << "../shared/data/clouds is absent (shared clouds)";
+  const std::string path = testing_util::SharedCloudPath("gpd_krylon_spray_can.pcd");
+  SKIP_IF_SHARED_ABSENT(path);
   // No table: the whole cloud is the object (its normals face the origin, inside the can).
   const Scene s = Fit(path, false);
   ASSERT_EQ(s.fits.size(), 1u);
@@ -146,8 +142,8 @@ TEST(FitRecordedTest, KrylonCanIsACylinderAlongZ) {
 }
 
 TEST(FitRecordedTest, SameCloudSameFit) {
-  const std::string path = CloudPath("pcl_table_scene_mug_stereo_textured.pcd");
-  if (path.empty()) GTEST_SKIP() << "../shared/data/clouds is absent (shared clouds)";
+  const std::string path = testing_util::SharedCloudPath("pcl_table_scene_mug_stereo_textured.pcd");
+  SKIP_IF_SHARED_ABSENT(path);
   const Scene a = Fit(path), b = Fit(path);
   ASSERT_EQ(a.fits.size(), b.fits.size());
   for (size_t k = 0; k < a.fits.size(); ++k) {

@@ -326,8 +326,8 @@ TEST(LoadCloudTest, InvalidUnitsOptionIsRejected) {
   EXPECT_THROW(LoadCloud(TempPath("whatever.pcd"), o), std::invalid_argument);
 }
 
-// The recorded clouds in ../shared/data/clouds; every one is in metres (PROVENANCE.md).
-std::string CloudsDir() { return std::string(PRIMGRASP_SHARED_DIR) + "/data/clouds"; }
+// The recorded clouds in ../shared/data/clouds (testing_util::SharedCloudPath); every one is in
+// metres (PROVENANCE.md).
 
 struct RecordedCloud {
   const char* file;
@@ -337,9 +337,7 @@ struct RecordedCloud {
 };
 
 TEST(LoadCloudRecordedTest, SharedCloudsLoadInMetresWithTheirKnownSizes) {
-  if (!std::filesystem::is_directory(CloudsDir())) {
-    GTEST_SKIP() << "shared clouds folder " << CloudsDir() << " is absent";
-  }
+  SKIP_IF_SHARED_ABSENT(testing_util::SharedCloudPath(""));
   // Counts from PROVENANCE.md; all files are metres (mug: stereo camera, 0.76 m away;
   // mOSD: Kinect tabletop; krylon: 1.6 mm spaced object cloud; YCB box mesh: 45x96x177 mm).
   const RecordedCloud table[] = {
@@ -351,7 +349,7 @@ TEST(LoadCloudRecordedTest, SharedCloudsLoadInMetresWithTheirKnownSizes) {
   };
   for (const auto& c : table) {
     SCOPED_TRACE(c.file);
-    const LoadResult r = LoadCloud(CloudsDir() + "/" + c.file);
+    const LoadResult r = LoadCloud(testing_util::SharedCloudPath(c.file));
     EXPECT_EQ(r.units_detected, "m") << r.message;
     EXPECT_EQ(r.points_read, c.points_read);
     EXPECT_EQ(r.cloud.size(), c.finite);
@@ -364,8 +362,8 @@ TEST(LoadCloudRecordedTest, SharedCloudsLoadInMetresWithTheirKnownSizes) {
 }
 
 TEST(LoadCloudRecordedTest, SugarBoxMeshVerticesSpanTheMeasuredBox) {
-  const std::string path = CloudsDir() + "/ycb_004_sugar_box_mesh.ply";
-  if (!std::filesystem::exists(path)) GTEST_SKIP() << path << " is absent";
+  const std::string path = testing_util::SharedCloudPath("ycb_004_sugar_box_mesh.ply");
+  SKIP_IF_SHARED_ABSENT(path);
   const LoadResult r = LoadCloud(path);
   Eigen::AlignedBox3f box;
   for (const auto& p : r.cloud.points) box.extend(p);
@@ -375,8 +373,8 @@ TEST(LoadCloudRecordedTest, SugarBoxMeshVerticesSpanTheMeasuredBox) {
 }
 
 TEST(LoadCloudRecordedTest, MugScenePutsTheMugWhereProvenanceSays) {
-  const std::string path = CloudsDir() + "/pcl_table_scene_mug_stereo_textured.pcd";
-  if (!std::filesystem::exists(path)) GTEST_SKIP() << path << " is absent";
+  const std::string path = testing_util::SharedCloudPath("pcl_table_scene_mug_stereo_textured.pcd");
+  SKIP_IF_SHARED_ABSENT(path);
   const LoadResult r = LoadCloud(path);
   // The points are in the optical frame (+z forward), not rotated by VIEWPOINT's 180 deg about x.
   size_t near_mug = 0;

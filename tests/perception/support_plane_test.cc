@@ -271,9 +271,8 @@ TEST(SupportPlaneTest, InvalidInputNamesTheField) {
 }
 
 TEST(SupportPlaneRecordedTest, MugSceneTableHoldsMostPoints) {
-  const std::string path =
-      std::string(PRIMGRASP_SHARED_DIR) + "/data/clouds/pcl_table_scene_mug_stereo_textured.pcd";
-  if (!std::filesystem::exists(path)) GTEST_SKIP() << path << " is absent (shared clouds)";
+  const std::string path = testing_util::SharedCloudPath("pcl_table_scene_mug_stereo_textured.pcd");
+  SKIP_IF_SHARED_ABSENT(path);
   const CleanResult clean = CleanCloud(LoadCloud(path).cloud);
   const SupportResult r = FindSupport(clean.cloud);
   ASSERT_TRUE(r.found) << r.message;
