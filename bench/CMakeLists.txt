@@ -16,7 +16,9 @@ target_link_libraries(quality_bench PRIVATE primgrasp_quality Qhull::qhull_r ben
 
 # Perception: load and clean the PCL mug scene from ../shared/data/clouds.
 add_executable(perception_bench perception_bench.cc)
-target_link_libraries(perception_bench PRIVATE primgrasp_perception benchmark::benchmark)
+# The synthetic views of tests/perception/synthetic_view.h are ray cast by primgrasp_sim.
+target_link_libraries(perception_bench PRIVATE primgrasp_perception primgrasp_sim
+                      benchmark::benchmark)
 target_include_directories(perception_bench PRIVATE ${PRIMGRASP_SOURCE_ROOT})
 get_filename_component(_perception_shared ${PRIMGRASP_SOURCE_ROOT}/../shared ABSOLUTE)
 target_compile_definitions(perception_bench PRIVATE PRIMGRASP_BENCH_SHARED_DIR="${_perception_shared}")

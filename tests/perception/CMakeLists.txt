@@ -5,12 +5,15 @@ primgrasp_test(perception_test SOURCES load_cloud_test.cc clean_cloud_test.cc
                LIBS primgrasp_perception ${PCL_LIBRARIES})
 target_include_directories(perception_test SYSTEM PRIVATE ${PCL_INCLUDE_DIRS})
 
-# Stages 6 and 7: the object mesh and the obstacle map, on synthetic single-view clouds.
-primgrasp_test(object_mesh_test SOURCES object_mesh_test.cc LIBS primgrasp_perception)
+# Stages 6 and 7: the object mesh and the obstacle map, on synthetic single-view clouds
+# (synthetic_view.h, ray cast by sim::IntersectRay).
+primgrasp_test(object_mesh_test SOURCES object_mesh_test.cc LIBS primgrasp_perception primgrasp_sim)
 find_package(octomap REQUIRED)
 primgrasp_test(obstacle_map_test SOURCES obstacle_map_test.cc
-               LIBS primgrasp_perception ${OCTOMAP_LIBRARIES})
+               LIBS primgrasp_perception primgrasp_sim ${OCTOMAP_LIBRARIES})
 target_include_directories(obstacle_map_test SYSTEM PRIVATE ${OCTOMAP_INCLUDE_DIRS})
-# Primitive fitting: synthetic single views (single_view.h) and the recorded clouds.
-primgrasp_test(fit_primitives_test SOURCES fit_primitives_test.cc LIBS primgrasp_perception)
+# Primitive fitting: synthetic single views (single_view.h, ray cast by sim::IntersectRay) and the
+# recorded clouds.
+primgrasp_test(fit_primitives_test SOURCES fit_primitives_test.cc
+               LIBS primgrasp_perception primgrasp_sim)
 primgrasp_test(fit_recorded_test SOURCES fit_recorded_test.cc LIBS primgrasp_perception)

@@ -4,11 +4,12 @@
 //
 // The world W has the table at z = 0 (+z up). A 640x480 pinhole camera (fx = fy = 525) at
 // `distance` from `target_W`, at `elevation` above the table and `azimuth` about +z, looks at the
-// target. Every pixel's ray is cast exactly against the primitives (nearest hit, so parts hide one
-// another and the back of each object is never seen); the hit's depth z gets Kinect-like axial
-// noise sigma(z) = 0.0012 + 0.0019 (z - 0.4)^2 m along the ray. Points less than 5 mm above the
-// table are dropped (as FindSupport's min_height does), and the result goes through CleanCloud's
-// defaults (3 mm voxels, outlier removal, normals from a 15 mm neighbourhood facing the sensor).
+// target. Every pixel's ray is cast exactly against the primitives (sim::IntersectRay; nearest hit,
+// so parts hide one another and the back of each object is never seen); the hit's depth z gets
+// Kinect-like axial noise sigma(z) = 0.0012 + 0.0019 (z - 0.4)^2 m along the ray. Points less than
+// 5 mm above the table are dropped (as FindSupport's min_height does), and the result goes through
+// CleanCloud's defaults (3 mm voxels, outlier removal, normals from a 15 mm neighbourhood facing
+// the sensor).
 
 #include <Eigen/Geometry>
 #include <algorithm>
@@ -16,12 +17,12 @@
 #include <cstdint>
 #include <limits>
 #include <random>
-#include <variant>
 #include <vector>
 
 #include "model/primitive.h"
 #include "perception/clean_cloud.h"
 #include "perception/point_cloud.h"
+#include "sim/ray_cast.h"
 
 namespace perception {
 namespace test {
@@ -41,68 +42,6 @@ struct SingleView {
   Eigen::Isometry3d X_CW;                 // world in camera
   std::vector<model::Primitive> truth_C;  // the shapes, posed in C
 };
-
-// Smallest t > 0 with o + t d on the primitive's surface (frame P), or +inf.
-inline double RayHitP(const model::Shape& shape, const Eigen::Vector3d& o,
-                      const Eigen::Vector3d& d) {
-  constexpr double kInf = std::numeric_limits<double>::infinity();
-  double best = kInf;
-  auto take = [&](double t, bool ok) {
-    if (ok && t > 1e-9 && t < best) best = t;
-  };
-  // Both roots of A t^2 + 2 B t + C = 0, each checked by `ok`.
-  auto quadratic = [&](double A, double B, double C, auto ok) {
-    if (std::abs(A) < 1e-15) return;
-    const double disc = B * B - A * C;
-    if (disc < 0) return;
-    for (double s : {-1.0, 1.0}) {
-      const double t = (-B + s * std::sqrt(disc)) / A;
-      take(t, ok(o + t * d));
-    }
-  };
-  if (const auto* s = std::get_if<model::Sphere>(&shape)) {
-    const double r = s->radius();
-    quadratic(d.dot(d), o.dot(d), o.dot(o) - r * r, [](const Eigen::Vector3d&) { return true; });
-  } else if (const auto* c = std::get_if<model::Cylinder>(&shape)) {
-    const double r = c->radius(), h2 = c->height() / 2;
-    quadratic(d.x() * d.x() + d.y() * d.y(), o.x() * d.x() + o.y() * d.y(),
-              o.x() * o.x() + o.y() * o.y() - r * r,
-              [&](const Eigen::Vector3d& p) { return std::abs(p.z()) <= h2; });
-    for (double z : {-h2, h2}) {
-      if (std::abs(d.z()) < 1e-15) continue;
-      const double t = (z - o.z()) / d.z();
-      const Eigen::Vector3d p = o + t * d;
-      take(t, p.x() * p.x() + p.y() * p.y() <= r * r);
-    }
-  } else if (const auto* k = std::get_if<model::Cone>(&shape)) {
-    const double r = k->radius(), h = k->height(), h2 = h / 2, kk = (r / h) * (r / h);
-    const double w0 = h2 - o.z();
-    quadratic(d.x() * d.x() + d.y() * d.y() - kk * d.z() * d.z(),
-              o.x() * d.x() + o.y() * d.y() + kk * w0 * d.z(),
-              o.x() * o.x() + o.y() * o.y() - kk * w0 * w0,
-              [&](const Eigen::Vector3d& p) { return p.z() >= -h2 && p.z() <= h2; });
-    if (std::abs(d.z()) > 1e-15) {
-      const double t = (-h2 - o.z()) / d.z();
-      const Eigen::Vector3d p = o + t * d;
-      take(t, p.x() * p.x() + p.y() * p.y() <= r * r);
-    }
-  } else if (const auto* b = std::get_if<model::Box>(&shape)) {
-    const Eigen::Vector3d half = b->size() / 2;
-    double t0 = -kInf, t1 = kInf;
-    for (int i = 0; i < 3; ++i) {
-      if (std::abs(d[i]) < 1e-15) {
-        if (std::abs(o[i]) > half[i]) return kInf;
-        continue;
-      }
-      double a = (-half[i] - o[i]) / d[i], c = (half[i] - o[i]) / d[i];
-      if (a > c) std::swap(a, c);
-      t0 = std::max(t0, a);
-      t1 = std::min(t1, c);
-    }
-    if (t0 <= t1) take(t0, true);
-  }
-  return best;
-}
 
 // A primitive named `name` with pose (position, rotation) in W.
 inline model::Primitive Place(const model::Shape& shape, const Eigen::Vector3d& p_WP,
@@ -148,7 +87,7 @@ inline SingleView RenderSingleView(const std::vector<model::Primitive>& shapes_W
       double t = std::numeric_limits<double>::infinity();
       for (const auto& p : out.truth_C) {
         const Eigen::Isometry3d X_PC = p.X_WP.inverse();
-        t = std::min(t, RayHitP(p.shape, X_PC.translation(), X_PC.linear() * d_C));
+        t = std::min(t, sim::IntersectRay(p.shape, X_PC.translation(), X_PC.linear() * d_C));
       }
       if (!std::isfinite(t)) continue;
       Eigen::Vector3d q = t * d_C;

@@ -1,7 +1,8 @@
 #pragma once
-// Test helper: single-view clouds of known primitives, made by exact ray casting, and measures of a
-// mesh against the true shapes. W is the table's frame (z up, the table at z = 0); C the camera's
-// optical frame (x right, y down, z forward, the sensor at the origin).
+// Test helper: single-view clouds of known primitives, made by exact ray casting
+// (sim::IntersectRay), and measures of a mesh against the true shapes. W is the table's frame (z up,
+// the table at z = 0); C the camera's optical frame (x right, y down, z forward, the sensor at the
+// origin).
 
 #include <Eigen/Geometry>
 #include <algorithm>
@@ -12,10 +13,10 @@
 #include <vector>
 
 #include "model/mesh.h"
-#include "model/overloaded.h"
 #include "model/primitive.h"
 #include "model/signed_distance.h"
 #include "perception/point_cloud.h"
+#include "sim/ray_cast.h"
 
 namespace perception {
 namespace testing {
@@ -50,63 +51,20 @@ struct Hit {
   Eigen::Vector3d n_P = Eigen::Vector3d::Zero();
 };
 
-// First hit t > 0 of the ray o + t d (in P) with the solid. Cones are not needed here: no hit.
+// First hit t > 0 of the ray o + t d (in P) with the solid (sim::IntersectRay), with the outward
+// unit normal there: the gradient of the signed distance, by central differences of 1 µm.
 inline Hit RayCast(const model::Shape& shape, const Eigen::Vector3d& o, const Eigen::Vector3d& d) {
-  Hit best;
-  auto consider = [&](double t, const Eigen::Vector3d& n) {
-    if (t > 1e-9 && t < best.t) best = {t, n};
-  };
-  std::visit(model::Overloaded{
-                 [&](const model::Sphere& s) {
-                   const double b = o.dot(d), c = o.squaredNorm() - s.radius() * s.radius();
-                   const double disc = b * b - c;
-                   if (disc < 0) return;
-                   const double t = -b - std::sqrt(disc);
-                   consider(t, (o + t * d).normalized());
-                 },
-                 [&](const model::Cylinder& cy) {
-                   const double r = cy.radius(), hh = 0.5 * cy.height();
-                   const double a = d.head<2>().squaredNorm(), b = o.head<2>().dot(d.head<2>()),
-                                c = o.head<2>().squaredNorm() - r * r;
-                   if (a > 1e-15 && b * b - a * c >= 0) {
-                     const double t = (-b - std::sqrt(b * b - a * c)) / a;
-                     const Eigen::Vector3d p = o + t * d;
-                     if (std::abs(p.z()) <= hh)
-                       consider(t, Eigen::Vector3d(p.x(), p.y(), 0).normalized());
-                   }
-                   for (double s : {-1.0, 1.0}) {
-                     if (std::abs(d.z()) < 1e-15) continue;
-                     const double t = (s * hh - o.z()) / d.z();
-                     const Eigen::Vector3d p = o + t * d;
-                     if (p.head<2>().squaredNorm() <= r * r && d.z() * s < 0) {
-                       consider(t, Eigen::Vector3d(0, 0, s));
-                     }
-                   }
-                 },
-                 [&](const model::Box& bx) {
-                   const Eigen::Vector3d half = 0.5 * bx.size();
-                   double t_in = -std::numeric_limits<double>::infinity();
-                   double t_out = std::numeric_limits<double>::infinity();
-                   int axis = -1;
-                   for (int i = 0; i < 3; ++i) {
-                     if (std::abs(d[i]) < 1e-15) {
-                       if (std::abs(o[i]) > half[i]) return;
-                       continue;
-                     }
-                     double t0 = (-half[i] - o[i]) / d[i], t1 = (half[i] - o[i]) / d[i];
-                     if (t0 > t1) std::swap(t0, t1);
-                     if (t0 > t_in) t_in = t0, axis = i;
-                     t_out = std::min(t_out, t1);
-                   }
-                   if (axis < 0 || t_in > t_out) return;
-                   Eigen::Vector3d n = Eigen::Vector3d::Zero();
-                   n[axis] = d[axis] > 0 ? -1 : 1;
-                   consider(t_in, n);
-                 },
-                 [&](const model::Cone&) {},
-             },
-             shape);
-  return best;
+  Hit h;
+  h.t = sim::IntersectRay(shape, o, d);
+  if (!std::isfinite(h.t)) return h;
+  const Eigen::Vector3d p = o + h.t * d;
+  constexpr double kStep = 1e-6;
+  for (int i = 0; i < 3; ++i) {
+    const Eigen::Vector3d e = kStep * Eigen::Vector3d::Unit(i);
+    h.n_P[i] = model::SignedDistance(shape, p + e) - model::SignedDistance(shape, p - e);
+  }
+  h.n_P.normalize();
+  return h;
 }
 
 // The first hit of the ray (in the primitives' frame) with their union: the nearest of the hits.
