@@ -35,6 +35,15 @@ struct ObstacleMapBuilder {
 namespace internal {
 namespace {
 
+// Empty when `roi` is finite and not empty, else what is wrong with it, after `who`.
+std::string RoiError(const std::string& who, const Eigen::AlignedBox3d& roi) {
+  if (roi.min().allFinite() && roi.max().allFinite() && !roi.isEmpty()) return {};
+  std::ostringstream os;
+  os << who << ": roi_C must be finite and not empty; got min [" << roi.min().transpose()
+     << "] max [" << roi.max().transpose() << "]";
+  return os.str();
+}
+
 std::string Bad(const std::string& field, double value, const std::string& rule) {
   return "ObstacleMapOptions: " + field + " must be " + rule + "; got " + std::to_string(value);
 }
@@ -191,12 +200,8 @@ bool ObstacleMapOptions::IsValid(std::string* error) const {
     e = Bad("max_range", max_range, "finite and > 0");
   } else if (!std::isfinite(shadow_depth) || shadow_depth < 0) {
     e = Bad("shadow_depth", shadow_depth, "finite and >= 0");
-  } else if (roi_C &&
-             (!roi_C->min().allFinite() || !roi_C->max().allFinite() || roi_C->isEmpty())) {
-    std::ostringstream os;
-    os << "ObstacleMapOptions: roi_C must be finite and not empty; got min ["
-       << roi_C->min().transpose() << "] max [" << roi_C->max().transpose() << "]";
-    e = os.str();
+  } else if (roi_C) {
+    e = internal::RoiError("ObstacleMapOptions", *roi_C);
   }
   if (e.empty()) return true;
   if (error != nullptr) *error = e;
@@ -353,11 +358,9 @@ ObstacleMapResult SceneObstacleMap::For(int target,
                                         const std::optional<Eigen::AlignedBox3d>& roi_C) const {
   const Impl& m = *impl_;
   const ObstacleMapOptions& options = m.options;
-  if (roi_C && (!roi_C->min().allFinite() || !roi_C->max().allFinite() || roi_C->isEmpty())) {
-    std::ostringstream os;
-    os << "SceneObstacleMap::For: roi_C must be finite and not empty; got min ["
-       << roi_C->min().transpose() << "] max [" << roi_C->max().transpose() << "]";
-    throw std::invalid_argument(os.str());
+  if (roi_C) {
+    const std::string e = internal::RoiError("SceneObstacleMap::For", *roi_C);
+    if (!e.empty()) throw std::invalid_argument(e);
   }
   ObstacleMapResult r{MapFor(target), {}, m.rays, 0, m.support_points, m.beyond_range, 0, 0, {}};
   const octomap::OcTree& tree = ObstacleMapBuilder::Tree(r.map);
@@ -424,14 +427,13 @@ ObstacleMapResult SceneObstacleMap::For(int target,
 
 ObstacleMapResult BuildObstacleMap(const PointCloud& scene_C, const std::vector<PointLabel>& labels,
                                    const ObstacleMapOptions& options) {
-  std::string error;
-  if (!options.IsValid(&error)) throw std::invalid_argument(error);
+  // The count in the caller's terms; the scene map checks the options.
   if (!labels.empty() && labels.size() != scene_C.size()) {
     throw std::invalid_argument("BuildObstacleMap: labels must be empty or one per point; got " +
                                 std::to_string(labels.size()) + " labels for " +
                                 std::to_string(scene_C.size()) + " points");
   }
-  std::vector<int> owners(scene_C.size(), -1);
+  std::vector<int> owners(labels.size(), -1);
   for (size_t i = 0; i < labels.size(); ++i) {
     if (labels[i] == PointLabel::kTarget) owners[i] = 0;
     if (labels[i] == PointLabel::kSupport) owners[i] = kSupportOwner;

@@ -164,8 +164,8 @@ SceneFitResult FitCloud(const PointCloud& input, const SceneFitOptions& options)
     outlier_limit = m + options.clean.outlier_stddev * std::sqrt(var);
   }
   r.clean.seconds_outliers = watch.Lap();
-  const std::vector<Eigen::Vector3f> sample_normals =
-      neighbours->Normals(sample, options.clean.normal_radius, options.clean.normal_k);
+  const std::vector<Eigen::Vector3f> sample_normals = neighbours->Normals(
+      sample, options.clean.normal_radius, options.clean.normal_k, options.threads);
   PointCloud sample_cloud;
   for (size_t j = 0; j < sample.size(); ++j) {
     if (sample_normals[j].isZero()) continue;
