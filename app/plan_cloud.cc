@@ -95,7 +95,8 @@ std::vector<perception::ObstacleMapResult> TargetObstacleMaps(
   }
   std::vector<perception::ObstacleMapResult> maps(targets.size());
   model::ParallelFor(static_cast<int>(targets.size()), threads, [&](int i) {
-    maps[i] = scene_map.For(targets[i], RegionOfInterest(scenes[i], margin));
+    // The target's tree only when it is the one written (a single target).
+    maps[i] = scene_map.For(targets[i], RegionOfInterest(scenes[i], margin), targets.size() == 1);
   });
   return maps;
 }
@@ -134,6 +135,7 @@ int PlanCloud(const std::string& path, const PlanSettings& s, const CloudPlanSet
   map_options.resolution = cs.octree_resolution;
   map_options.max_range = cs.cloud.max_range;
   map_options.unknown_occupied = cs.unknown == "occupied";
+  map_options.threads = options.threads;
   std::string error;
   if (!map_options.IsValid(&error)) throw std::invalid_argument("--octree-resolution: " + error);
 

@@ -37,7 +37,8 @@ void AddCloudPlanSettings(CLI::App* sub, CloudPlanSettings* settings);
 Eigen::AlignedBox3d RegionOfInterest(const planning::GraspScene& scene, double margin);
 
 /// The obstacle map of each of `targets` (object indices; scenes[i] is the grasp scene of
-/// targets[i]) in its RegionOfInterest, on `threads` threads (the result does not depend on it).
+/// targets[i]) in its RegionOfInterest, on `threads` threads (the result does not depend on it);
+/// the maps' trees only for a single target (the one plan CLOUD writes).
 std::vector<perception::ObstacleMapResult> TargetObstacleMaps(
     const perception::SceneObstacleMap& scene_map, const std::vector<int>& targets,
     const std::vector<planning::GraspScene>& scenes, double margin, int threads);

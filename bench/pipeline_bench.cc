@@ -9,6 +9,7 @@
 #include <benchmark/benchmark.h>
 
 #include <chrono>
+#include <ctime>
 #include <filesystem>
 #include <string>
 
@@ -28,6 +29,11 @@ const std::string kMug = std::string(PRIMGRASP_BENCH_SHARED_DIR) +
 double Since(std::chrono::steady_clock::time_point t0) {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
 }
+
+// CPU seconds of the whole process (every thread) since `c0`: the work of a stage, which a busy
+// machine does not inflate as it does wall time (with one thread, about the wall time on a quiet
+// machine).
+double CpuSince(std::clock_t c0) { return static_cast<double>(std::clock() - c0) / CLOCKS_PER_SEC; }
 
 void StageCounters(const perception::SceneFitResult& r, benchmark::State* state) {
   state->counters["load_s"] = r.seconds_load;
@@ -71,17 +77,22 @@ void BM_WholeJob(benchmark::State& state) {
   const app::CloudPlanSettings settings;  // plan CLOUD's defaults (robust ranking)
   perception::SceneFitOptions fit_options;
   fit_options.threads = threads;
-  double fit_s = 0, maps_s = 0, cast_s = 0, plan_s = 0;
+  double fit_s = 0, maps_s = 0, cast_s = 0, plan_s = 0, fit_cpu = 0, maps_cpu = 0, plan_cpu = 0;
   int force_closure = 0, objects = 0;
   for (auto _ : state) {
     auto t0 = std::chrono::steady_clock::now();
+    std::clock_t c0 = std::clock();
     perception::SceneFitResult fit = perception::FitCloud(cloud, fit_options);
     fit_s = Since(t0);
+    fit_cpu = CpuSince(c0);
     options.generation.support = app::SupportOf(fit.scene);  // plan CLOUD's table rules
     force_closure = 0;
     objects = static_cast<int>(fit.objects.size());
     t0 = std::chrono::steady_clock::now();
-    const perception::SceneObstacleMap scene_map(fit.cloud, fit.labels);
+    c0 = std::clock();
+    perception::ObstacleMapOptions map_options;  // plan CLOUD's: the cast on its threads
+    map_options.threads = threads;
+    const perception::SceneObstacleMap scene_map(fit.cloud, fit.labels, map_options);
     cast_s = Since(t0);
     std::vector<int> targets;
     std::vector<planning::GraspScene> scenes;
@@ -94,7 +105,9 @@ void BM_WholeJob(benchmark::State& state) {
     std::vector<perception::ObstacleMapResult> maps =
         app::TargetObstacleMaps(scene_map, targets, scenes, app::kDefaultRoiMargin, threads);
     maps_s = Since(t0);
+    maps_cpu = CpuSince(c0);
     t0 = std::chrono::steady_clock::now();
+    c0 = std::clock();
     for (int t = 0; t < objects; ++t) {
       scenes[t].obstacle_voxels_W = std::move(maps[t].voxels_C);
       const planning::ObjectPlan plan =
@@ -102,6 +115,7 @@ void BM_WholeJob(benchmark::State& state) {
       force_closure += plan.stats.force_closure;
     }
     plan_s = Since(t0);
+    plan_cpu = CpuSince(c0);
     StageCounters(fit, &state);
   }
   state.counters["fit_s"] = fit_s;
@@ -109,6 +123,10 @@ void BM_WholeJob(benchmark::State& state) {
   state.counters["octree_cast_s"] = cast_s;
   state.counters["planning_s"] = plan_s;
   state.counters["all_s"] = fit_s + maps_s + plan_s;
+  state.counters["fit_cpu_s"] = fit_cpu;
+  state.counters["octrees_cpu_s"] = maps_cpu;
+  state.counters["planning_cpu_s"] = plan_cpu;
+  state.counters["all_cpu_s"] = fit_cpu + maps_cpu + plan_cpu;
   state.counters["force_closure"] = force_closure;
   state.counters["points"] = static_cast<double>(cloud.size());
 }

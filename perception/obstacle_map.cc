@@ -12,6 +12,7 @@
 #include <unordered_map>
 
 #include "model/atomic_file.h"
+#include "model/parallel_for.h"
 
 namespace perception {
 
@@ -87,6 +88,14 @@ class KeyMarks {
     const int64_t v = Index(k);
     return (bits_[v >> 6] >> (v & 63)) & 1;
   }
+  // Adds every key of `other`, a set over the same box.
+  void Merge(const KeyMarks& other) {
+    if (!dense_) {
+      set_.insert(other.set_.begin(), other.set_.end());
+      return;
+    }
+    for (size_t w = 0; w < bits_.size(); ++w) bits_[w] |= other.bits_[w];
+  }
   // In (z, y, x) order.
   std::vector<octomap::OcTreeKey> Sorted() const {
     std::vector<octomap::OcTreeKey> out;
@@ -124,17 +133,20 @@ class KeyMarks {
 // `out`, filtered by `roi` when set.
 void OccupiedCentres(const octomap::OcTree& tree, const std::optional<Eigen::AlignedBox3d>& roi,
                      std::vector<Eigen::Vector3d>* out) {
-  const double res = tree.getResolution();
+  const unsigned max_depth = tree.getTreeDepth();
   for (auto it = tree.begin_leafs(), end = tree.end_leafs(); it != end; ++it) {
     if (!tree.isNodeOccupied(*it)) continue;
-    const double size = it.getSize();
-    const int n = std::max(1, static_cast<int>(std::lround(size / res)));
-    const Eigen::Vector3d corner =
-        FromOcto(it.getCoordinate()) - Eigen::Vector3d::Constant(0.5 * size);
+    // The finest keys under the leaf: its key with the low (max_depth - depth) bits free. Centres
+    // come from the keys, so a voxel has the same centre however the tree was pruned.
+    const octomap::OcTreeKey k0 = it.getIndexKey();
+    const int n = 1 << (max_depth - it.getDepth());
     for (int i = 0; i < n; ++i)
       for (int j = 0; j < n; ++j)
         for (int k = 0; k < n; ++k) {
-          const Eigen::Vector3d c = corner + res * Eigen::Vector3d(i + 0.5, j + 0.5, k + 0.5);
+          const octomap::OcTreeKey key(static_cast<octomap::key_type>(k0[0] + i),
+                                       static_cast<octomap::key_type>(k0[1] + j),
+                                       static_cast<octomap::key_type>(k0[2] + k));
+          const Eigen::Vector3d c = FromOcto(tree.keyToCoord(key));
           if (!roi || roi->contains(c)) out->push_back(c);
         }
   }
@@ -203,6 +215,9 @@ bool ObstacleMapOptions::IsValid(std::string* error) const {
   } else if (roi_C) {
     e = internal::RoiError("ObstacleMapOptions", *roi_C);
   }
+  if (e.empty() && threads < 1) {
+    e = "ObstacleMapOptions: threads must be >= 1; got " + std::to_string(threads);
+  }
   if (e.empty()) return true;
   if (error != nullptr) *error = e;
   return false;
@@ -231,7 +246,22 @@ struct SceneObstacleMap::Impl {
   // For the shadows: the voxels some ray crossed or ended in (known, or an object's), and the
   // support's end voxels; finest keys, so no tree search per step.
   std::unique_ptr<internal::KeyMarks> known, support_ends;
+  // The centres of base's occupied voxels (finest resolution), for every target's export.
+  std::vector<Eigen::Vector3d> occupied_C;
   int rays = 0, support_points = 0, beyond_range = 0;
+
+  // The end voxels that are occupied in the map of `target` but not in base: those of the other
+  // objects (without obstacle or support points, which base has occupied already), sorted.
+  std::vector<octomap::OcTreeKey> OtherObjects(int target) const {
+    std::vector<octomap::OcTreeKey> others;
+    for (const auto& [key, e] : ends) {
+      if (e.obstacle || e.support || e.objects.empty()) continue;
+      if (target < 0 || (e.objects.size() == 1 && e.objects[0] == target)) continue;
+      others.push_back(key);
+    }
+    std::sort(others.begin(), others.end(), internal::KeyLess);
+    return others;
+  }
 };
 
 SceneObstacleMap::SceneObstacleMap(const PointCloud& scene_C, std::vector<int> owners,
@@ -298,35 +328,48 @@ SceneObstacleMap::SceneObstacleMap(const PointCloud& scene_C, std::vector<int> o
     if (m.ends.find(key) == m.ends.end()) targets.push_back(key);
   }
   std::sort(targets.begin(), targets.end(), internal::KeyLess);
-  internal::KeyMarks free_keys(lo, hi);
-  octomap::KeyRay ray;
-  for (const auto& key : targets) {
-    ++m.rays;
-    auto e = m.ends.find(key);
-    const octomap::point3d end = e != m.ends.end()
-                                     ? internal::ToOcto(e->second.sum / e->second.points)
-                                     : tree.keyToCoord(key);
-    if (!tree.computeRayKeys(origin, end, ray)) continue;
-    for (const auto& k : ray) free_keys.Insert(k);
+  m.rays = static_cast<int>(targets.size());
+  internal::KeyMarks end_keys(lo, hi);
+  m.support_ends = std::make_unique<internal::KeyMarks>(lo, hi);
+  for (const auto& [key, e] : m.ends) {
+    end_keys.Insert(key);
+    if (e.support) m.support_ends->Insert(key);
   }
+  // The rays' keys on `threads` threads, each into its own set over the same box (a set union:
+  // the same for any count).
+  const int chunks = std::max(1, std::min<int>(options.threads, static_cast<int>(targets.size())));
+  std::vector<internal::KeyMarks> chunk_free(chunks, internal::KeyMarks(lo, hi));
+  model::ParallelFor(chunks, chunks, [&](int c) {
+    octomap::KeyRay ray;
+    const size_t begin = targets.size() * c / chunks, end = targets.size() * (c + 1) / chunks;
+    for (size_t i = begin; i < end; ++i) {
+      const auto& key = targets[i];
+      auto e = m.ends.find(key);
+      const octomap::point3d to = e != m.ends.end()
+                                      ? internal::ToOcto(e->second.sum / e->second.points)
+                                      : tree.keyToCoord(key);
+      if (!tree.computeRayKeys(origin, to, ray)) continue;
+      for (const auto& k : ray) chunk_free[c].Insert(k);
+    }
+  });
+  internal::KeyMarks free_keys = std::move(chunk_free[0]);
+  for (int c = 1; c < chunks; ++c) free_keys.Merge(chunk_free[c]);
+  chunk_free.clear();
   // Free first, then occupied; end voxels are never free (objects' stay unknown).
   for (const auto& k : free_keys.Sorted()) {
-    if (m.ends.find(k) == m.ends.end()) tree.updateNode(k, false, /*lazy_eval=*/true);
+    if (!end_keys.Contains(k)) tree.updateNode(k, false, /*lazy_eval=*/true);
   }
   for (const auto& key : targets) {
     auto it = m.ends.find(key);
     if (it != m.ends.end() && (it->second.obstacle || it->second.support))
       tree.updateNode(key, true, /*lazy_eval=*/true);
   }
-  m.support_ends = std::make_unique<internal::KeyMarks>(lo, hi);
-  for (const auto& [key, e] : m.ends) {
-    free_keys.Insert(key);
-    if (e.support) m.support_ends->Insert(key);
-  }
+  free_keys.Merge(end_keys);
   m.known = std::make_unique<internal::KeyMarks>(std::move(free_keys));
   tree.updateInnerOccupancy();
   tree.toMaxLikelihood();
   tree.prune();
+  internal::OccupiedCentres(tree, std::nullopt, &m.occupied_C);
 }
 
 SceneObstacleMap::~SceneObstacleMap() = default;
@@ -336,17 +379,10 @@ SceneObstacleMap& SceneObstacleMap::operator=(SceneObstacleMap&&) noexcept = def
 ObstacleMap SceneObstacleMap::MapFor(int target) const {
   const Impl& m = *impl_;
   ObstacleMap map = ObstacleMapBuilder::Copy(m.base);
-  // The other objects' end voxels (those without obstacle or support points: those are occupied
-  // already) become occupied.
-  std::vector<octomap::OcTreeKey> others;
-  for (const auto& [key, e] : m.ends) {
-    if (e.obstacle || e.support || e.objects.empty()) continue;
-    if (target < 0 || (e.objects.size() == 1 && e.objects[0] == target)) continue;
-    others.push_back(key);
-  }
+  // The other objects' end voxels become occupied.
+  const std::vector<octomap::OcTreeKey> others = m.OtherObjects(target);
   if (others.empty()) return map;
   octomap::OcTree& tree = ObstacleMapBuilder::Tree(map);
-  std::sort(others.begin(), others.end(), internal::KeyLess);
   for (const auto& k : others) tree.updateNode(k, true, /*lazy_eval=*/true);
   tree.updateInnerOccupancy();
   tree.toMaxLikelihood();
@@ -354,20 +390,37 @@ ObstacleMap SceneObstacleMap::MapFor(int target) const {
   return map;
 }
 
-ObstacleMapResult SceneObstacleMap::For(int target,
-                                        const std::optional<Eigen::AlignedBox3d>& roi_C) const {
+ObstacleMapResult SceneObstacleMap::For(int target, const std::optional<Eigen::AlignedBox3d>& roi_C,
+                                        bool with_map) const {
   const Impl& m = *impl_;
   const ObstacleMapOptions& options = m.options;
   if (roi_C) {
     const std::string e = internal::RoiError("SceneObstacleMap::For", *roi_C);
     if (!e.empty()) throw std::invalid_argument(e);
   }
-  ObstacleMapResult r{MapFor(target), {}, m.rays, 0, m.support_points, m.beyond_range, 0, 0, {}};
-  const octomap::OcTree& tree = ObstacleMapBuilder::Tree(r.map);
+  ObstacleMapResult r{with_map ? MapFor(target) : ObstacleMap(options.resolution),
+                      {},
+                      m.rays,
+                      0,
+                      m.support_points,
+                      m.beyond_range,
+                      0,
+                      0,
+                      {}};
+  // Keys and coordinates: the scene's tree (the target's has the same geometry).
+  const octomap::OcTree& tree = ObstacleMapBuilder::Tree(m.base);
   for (int owner : m.owners) r.target_points += target >= 0 && owner == target;
 
+  // The target map's occupied voxels: the scene's, and the other objects' end voxels (what
+  // MapFor(target) has occupied, without building it).
   std::vector<Eigen::Vector3d> centres;
-  internal::OccupiedCentres(tree, roi_C, &centres);
+  for (const auto& c : m.occupied_C) {
+    if (!roi_C || roi_C->contains(c)) centres.push_back(c);
+  }
+  for (const auto& k : m.OtherObjects(target)) {
+    const Eigen::Vector3d c = internal::FromOcto(tree.keyToCoord(k));
+    if (!roi_C || roi_C->contains(c)) centres.push_back(c);
+  }
   r.occupied_voxels = static_cast<int>(centres.size());
 
   // Shadows: unknown voxels behind obstacle points (obstacles, and other objects for a target).
@@ -418,9 +471,9 @@ ObstacleMapResult SceneObstacleMap::For(int target,
   std::ostringstream os;
   os << m.points_C.size() << " points (" << r.target_points << " target, " << r.support_points
      << " support, " << r.beyond_range << " beyond " << options.max_range << " m) -> " << r.rays
-     << " rays; octree of " << tree.getNumLeafNodes() << " leaves at " << tree.getResolution() * 1e3
-     << " mm; exported " << r.occupied_voxels << " occupied + " << r.shadow_voxels
-     << " shadow voxels" << (roi_C ? " in the ROI" : "");
+     << " rays; scene octree of " << tree.getNumLeafNodes() << " leaves at "
+     << tree.getResolution() * 1e3 << " mm; exported " << r.occupied_voxels << " occupied + "
+     << r.shadow_voxels << " shadow voxels" << (roi_C ? " in the ROI" : "");
   r.message = os.str();
   return r;
 }

@@ -39,9 +39,12 @@ struct ObstacleMapOptions {
   /// (typically a box around the target, a little larger than the hand's reach). The octree
   /// itself always holds the whole scene.
   std::optional<Eigen::AlignedBox3d> roi_C;
+  /// Threads that cast the rays (the map is the same for any count).
+  int threads = 1;
 
   /// False (with the field and the bad value in `error`, if not null) unless resolution, max_range
-  /// are finite and > 0, shadow_depth finite and >= 0, and the ROI (if set) finite and not empty.
+  /// are finite and > 0, shadow_depth finite and >= 0, the ROI (if set) finite and not empty, and
+  /// threads >= 1.
   bool IsValid(std::string* error) const;
 };
 
@@ -128,8 +131,10 @@ class SceneObstacleMap {
   /// (fingers wrap behind the object; the mesh stands for it), nor the support's (it is under the
   /// table, which the fitted scene has as an obstacle box). target < 0 (or an index no point
   /// has): no object is the target and every object's end voxels stay unknown, the map of what is
-  /// not an object.
-  ObstacleMapResult For(int target, const std::optional<Eigen::AlignedBox3d>& roi_C) const;
+  /// not an object. with_map false leaves `map` empty (no tree is copied; the voxels are the
+  /// same): MapFor(target) gives it when it is wanted.
+  ObstacleMapResult For(int target, const std::optional<Eigen::AlignedBox3d>& roi_C,
+                        bool with_map = true) const;
   /// The octree alone of For(target), cheaper (no voxels exported, no shadows), e.g. to write.
   ObstacleMap MapFor(int target) const;
 

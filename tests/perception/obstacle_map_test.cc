@@ -142,9 +142,7 @@ TEST(SceneObstacleMapTest, EachTargetSeesTheOtherObjectsAsObstacles) {
   const Scene s = MakeScene();
   std::vector<int> owners;
   for (PointLabel l : s.labels) {
-    owners.push_back(l == PointLabel::kSupport  ? kSupportOwner
-                     : l == PointLabel::kTarget ? 0
-                                                : 1);
+    owners.push_back(l == PointLabel::kSupport ? kSupportOwner : l == PointLabel::kTarget ? 0 : 1);
   }
   const SceneObstacleMap scene(s.cloud_C, owners);
   const ObstacleMapResult for0 = scene.For(0, std::nullopt);
@@ -179,6 +177,49 @@ TEST(SceneObstacleMapTest, EachTargetSeesTheOtherObjectsAsObstacles) {
   EXPECT_LT(ShadowFraction(PointsOf(s, PointLabel::kTarget), 0.02, for0), 0.01);
   EXPECT_EQ(none.shadow_voxels, 0);
   EXPECT_THROW_MESSAGE(SceneObstacleMap(s.cloud_C, {0, 1}), "one per point");
+}
+
+// The voxels a target's map exports are the occupied leaves of its tree (in the ROI) plus the
+// shadows, whether or not the tree is built; and the cast on two threads gives the same tree and
+// voxels as on one.
+TEST(SceneObstacleMapTest, VoxelsWithoutTheTreeAndOnTwoThreadsAreTheSame) {
+  const Scene s = MakeScene();
+  std::vector<int> owners;
+  for (PointLabel l : s.labels) {
+    owners.push_back(l == PointLabel::kSupport ? kSupportOwner : l == PointLabel::kTarget ? 0 : 1);
+  }
+  ObstacleMapOptions two;
+  two.threads = 2;
+  const SceneObstacleMap one_thread(s.cloud_C, owners), two_threads(s.cloud_C, owners, two);
+  Eigen::AlignedBox3d roi;
+  for (const auto& p : PointsOf(s, PointLabel::kTarget)) roi.extend(p);
+  roi.min() -= Eigen::Vector3d::Constant(0.1);
+  roi.max() += Eigen::Vector3d::Constant(0.1);
+  for (int target : {0, 1, -1}) {
+    for (const std::optional<Eigen::AlignedBox3d>& box :
+         {std::optional<Eigen::AlignedBox3d>(), std::optional<Eigen::AlignedBox3d>(roi)}) {
+      const ObstacleMapResult with = one_thread.For(target, box);
+      const ObstacleMapResult without = one_thread.For(target, box, /*with_map=*/false);
+      const ObstacleMapResult other = two_threads.For(target, box);
+      EXPECT_EQ(without.map.num_leaves(), 0u);
+      EXPECT_EQ(with.voxels_C.centers_W, without.voxels_C.centers_W) << target;
+      EXPECT_EQ(with.voxels_C.centers_W, other.voxels_C.centers_W) << target;
+      EXPECT_EQ(with.map.num_leaves(), other.map.num_leaves());
+      EXPECT_EQ(with.occupied_voxels, without.occupied_voxels);
+      EXPECT_EQ(with.shadow_voxels, without.shadow_voxels);
+      // The occupied part is the tree's occupied leaves in the ROI.
+      std::set<Index> leaves;
+      for (const auto& c : with.map.OccupiedLeaves().centers_W) {
+        if (!box || box->contains(c)) leaves.insert(VoxelOf(c, with.voxels_C.resolution));
+      }
+      EXPECT_EQ(static_cast<int>(leaves.size()), without.occupied_voxels);
+      const std::set<Index> exported = VoxelSet(without.voxels_C);
+      for (const auto& v : leaves) EXPECT_TRUE(exported.count(v)) << target;
+    }
+  }
+  ObstacleMapOptions bad;
+  bad.threads = 0;
+  EXPECT_THROW_MESSAGE(SceneObstacleMap(s.cloud_C, owners, bad), "threads must be >= 1; got 0");
 }
 
 TEST(BuildObstacleMapTest, ObstacleShadowIsOccupiedOnlyWhenUnknownIsOccupied) {
