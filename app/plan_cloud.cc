@@ -79,6 +79,7 @@ planning::ObjectPlan PlanFittedObject(const model::Scene& fitted, const model::S
     other.objects[t].material = SlipperiestMaterial(hand);
     planning::GraspScene check = MakeGraspScene(other, other.objects[t], cache);
     check.obstacle_voxels_W = scene.obstacle_voxels_W;
+    check.obstacle_voxels_built = scene.obstacle_voxels_built;  // built once for both
     planning::CrossCheckAndRank(hand, std::move(check),
                                 on_primitives ? "reconstructed" : "primitives", options, &plan);
   }
@@ -99,6 +100,20 @@ std::vector<perception::ObstacleMapResult> TargetObstacleMaps(
     maps[i] = scene_map.For(targets[i], RegionOfInterest(scenes[i], margin), targets.size() == 1);
   });
   return maps;
+}
+
+void AttachObstacleVoxels(std::vector<perception::ObstacleMapResult>* maps,
+                          std::vector<planning::GraspScene>* scenes, int threads) {
+  if (maps->size() != scenes->size()) {
+    throw std::invalid_argument("AttachObstacleVoxels: one grasp scene per map; got " +
+                                std::to_string(scenes->size()) + " for " +
+                                std::to_string(maps->size()));
+  }
+  model::ParallelFor(static_cast<int>(maps->size()), threads, [&](int i) {
+    (*scenes)[i].obstacle_voxels_W = std::move((*maps)[i].voxels_C);
+    (*scenes)[i].obstacle_voxels_built =
+        planning::BuildVoxelObstacles((*scenes)[i].obstacle_voxels_W);
+  });
 }
 
 void AddCloudPlanSettings(CLI::App* sub, CloudPlanSettings* s) {
@@ -179,12 +194,12 @@ int PlanCloud(const std::string& path, const PlanSettings& s, const CloudPlanSet
   const perception::SceneObstacleMap scene_map(fit.cloud, fit.labels, map_options);
   std::vector<perception::ObstacleMapResult> maps =
       TargetObstacleMaps(scene_map, targets, grasp_scenes, cs.roi_margin, options.threads);
+  AttachObstacleVoxels(&maps, &grasp_scenes, options.threads);
   const double seconds_maps =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   for (size_t i = 0; i < targets.size(); ++i) {
     const int t = targets[i];
     std::cout << fit.scene.objects[t].name << " obstacles: " << maps[i].message << "\n";
-    grasp_scenes[i].obstacle_voxels_W = std::move(maps[i].voxels_C);
     if (targets.size() == 1) maps[i].map.WriteBt((fs::path(s.out_dir) / "obstacles.bt").string());
     plans.push_back(
         PlanFittedObject(fit.scene, tested, t, grasp_scenes[i], hand, options, cs, &meshes));

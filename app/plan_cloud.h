@@ -43,6 +43,12 @@ std::vector<perception::ObstacleMapResult> TargetObstacleMaps(
     const perception::SceneObstacleMap& scene_map, const std::vector<int>& targets,
     const std::vector<planning::GraspScene>& scenes, double margin, int threads);
 
+/// Moves each map's voxels into its grasp scene and builds them for collision tests there
+/// (planning::BuildVoxelObstacles, once per target for its plan and its cross-check), on
+/// `threads` threads. Throws std::invalid_argument unless there is one scene per map.
+void AttachObstacleVoxels(std::vector<perception::ObstacleMapResult>* maps,
+                          std::vector<planning::GraspScene>* scenes, int threads);
+
 /// Object `t` of a fitted scene planned as plan CLOUD plans it: in `scene` (its grasp scene, with
 /// its obstacles) from fitted.objects[t]'s primitives; with cs.ranking "robust", every
 /// force-closure grasp checked on the object's other model of `tested` (the scene the grasps are

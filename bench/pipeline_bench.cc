@@ -104,12 +104,12 @@ void BM_WholeJob(benchmark::State& state) {
     }
     std::vector<perception::ObstacleMapResult> maps =
         app::TargetObstacleMaps(scene_map, targets, scenes, app::kDefaultRoiMargin, threads);
+    app::AttachObstacleVoxels(&maps, &scenes, threads);
     maps_s = Since(t0);
     maps_cpu = CpuSince(c0);
     t0 = std::chrono::steady_clock::now();
     c0 = std::clock();
     for (int t = 0; t < objects; ++t) {
-      scenes[t].obstacle_voxels_W = std::move(maps[t].voxels_C);
       const planning::ObjectPlan plan =
           app::PlanFittedObject(fit.scene, fit.scene, t, scenes[t], hand, options, settings);
       force_closure += plan.stats.force_closure;

@@ -74,6 +74,37 @@ struct Hit {
 }  // namespace
 }  // namespace internal
 
+class VoxelObstacles {
+ public:
+  std::shared_ptr<fcl::OcTreed> tree;  // null for no voxels
+  size_t count = 0;
+  double resolution = 0;
+};
+
+std::shared_ptr<const VoxelObstacles> BuildVoxelObstacles(const model::OccupiedVoxels& voxels_W) {
+  auto out = std::make_shared<VoxelObstacles>();
+  out->count = voxels_W.centers_W.size();
+  out->resolution = voxels_W.resolution;
+  if (voxels_W.empty()) return out;
+  const double res = voxels_W.resolution;
+  if (!(res > 0) || !std::isfinite(res)) {
+    throw std::invalid_argument(
+        "GraspTester: obstacle_voxels_W.resolution must be finite and > 0; got " +
+        std::to_string(res));
+  }
+  auto tree = std::make_shared<octomap::OcTree>(res);
+  for (const auto& c : voxels_W.centers_W) {
+    if (!c.allFinite()) throw std::invalid_argument("GraspTester: a non-finite obstacle voxel");
+    // Lazily: the inner nodes are updated once at the end, not on every insertion.
+    tree->updateNode(octomap::point3d(static_cast<float>(c.x()), static_cast<float>(c.y()),
+                                      static_cast<float>(c.z())),
+                     true, /*lazy_eval=*/true);
+  }
+  tree->updateInnerOccupancy();
+  out->tree = std::make_shared<fcl::OcTreed>(std::shared_ptr<const octomap::OcTree>(tree));
+  return out;
+}
+
 bool TesterOptions::IsValid(std::string* error) const {
   std::ostringstream os;
   if (!(contact_tolerance > 0) || !std::isfinite(contact_tolerance)) {
@@ -186,23 +217,19 @@ GraspTester::GraspTester(const hand::HandModel& hand, GraspScene scene, TesterOp
   for (const auto& o : scene_.obstacles_W) {
     if (auto bvh = internal::MakeBvh<ObbBvh>(o)) impl_->obstacles.push_back(bvh);
   }
-  if (!scene_.obstacle_voxels_W.empty()) {
-    const double res = scene_.obstacle_voxels_W.resolution;
-    if (!(res > 0) || !std::isfinite(res)) {
+  if (scene_.obstacle_voxels_built) {
+    const VoxelObstacles& v = *scene_.obstacle_voxels_built;
+    if (v.count != scene_.obstacle_voxels_W.centers_W.size() ||
+        v.resolution != scene_.obstacle_voxels_W.resolution) {
       throw std::invalid_argument(
-          "GraspTester: obstacle_voxels_W.resolution must be finite and > 0; got " +
-          std::to_string(res));
+          "GraspTester: obstacle_voxels_built was not built from obstacle_voxels_W (" +
+          std::to_string(v.count) + " voxels of " + std::to_string(v.resolution) + " m, against " +
+          std::to_string(scene_.obstacle_voxels_W.centers_W.size()) + " of " +
+          std::to_string(scene_.obstacle_voxels_W.resolution) + " m)");
     }
-    auto tree = std::make_shared<octomap::OcTree>(res);
-    for (const auto& c : scene_.obstacle_voxels_W.centers_W) {
-      if (!c.allFinite()) throw std::invalid_argument("GraspTester: a non-finite obstacle voxel");
-      // Lazily: the inner nodes are updated once at the end, not on every insertion.
-      tree->updateNode(octomap::point3d(static_cast<float>(c.x()), static_cast<float>(c.y()),
-                                        static_cast<float>(c.z())),
-                       true, /*lazy_eval=*/true);
-    }
-    tree->updateInnerOccupancy();
-    impl_->voxels = std::make_shared<fcl::OcTreed>(std::shared_ptr<const octomap::OcTree>(tree));
+    impl_->voxels = v.tree;
+  } else if (!scene_.obstacle_voxels_W.empty()) {
+    impl_->voxels = BuildVoxelObstacles(scene_.obstacle_voxels_W)->tree;
   }
   for (const auto& link : hand_.links()) {
     impl_->links.push_back(internal::MakeBvh(link.collision_L));

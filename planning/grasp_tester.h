@@ -59,6 +59,13 @@ enum class Outcome {
 std::string OutcomeName(Outcome outcome);
 
 /// What the grasp must touch, and what it must not.
+/// Obstacle voxels made ready for collision tests (an FCL octree over an OctoMap tree): built
+/// once from a set of voxels and shared by the testers of every scene that has those voxels.
+class VoxelObstacles;
+/// Throws std::invalid_argument unless voxels_W is empty or has a finite resolution > 0 and finite
+/// centres.
+std::shared_ptr<const VoxelObstacles> BuildVoxelObstacles(const model::OccupiedVoxels& voxels_W);
+
 struct GraspScene {
   model::TriangleMesh object_W;             ///< The object's (true or reconstructed) mesh.
   std::string object_material = "plastic";  ///< For the friction table.
@@ -68,6 +75,9 @@ struct GraspScene {
   /// Occupied cells (e.g. an OctoMap of a cloud's other objects and table, with the unknown space
   /// behind them), collided with like obstacles. Empty: none.
   model::OccupiedVoxels obstacle_voxels_W;
+  /// Optional: BuildVoxelObstacles(obstacle_voxels_W), built already (e.g. once for a plan and its
+  /// cross-check); the tester then does not build it again. Null: the tester builds it.
+  std::shared_ptr<const VoxelObstacles> obstacle_voxels_built;
   /// When set, every pose of the palm must be reachable by this arm (see planning/reach.h).
   std::shared_ptr<const ReachChecker> arm;
 };

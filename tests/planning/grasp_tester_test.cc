@@ -295,6 +295,24 @@ TEST(GraspTesterTest, ObstacleVoxelsBlockLikeAnObstacleMesh) {
   ExpectBlockedThroughThreeBackoffs(s);
 }
 
+TEST(GraspTesterTest, PrebuiltObstacleVoxelsBlockTheSameAndMustMatch) {
+  // The same wall, built once and handed to the tester: blocked the same way.
+  GraspScene s = CylinderScene(0.035, 0.15);
+  s.obstacle_voxels_W = VoxelBlock({0.055, -0.3, -0.3}, {0.065, 0.3, 0.3}, 0.005);
+  s.obstacle_voxels_built = BuildVoxelObstacles(s.obstacle_voxels_W);
+  ExpectBlockedThroughThreeBackoffs(s);
+  // Voxels that are not the ones it was built from are refused.
+  GraspScene other = s;
+  other.obstacle_voxels_W.centers_W.pop_back();
+  EXPECT_THROW_MESSAGE(GraspTester(Barrett(), other, TesterOptions{}),
+                       "obstacle_voxels_built was not built from obstacle_voxels_W");
+  // No voxels, built: nothing in the way.
+  GraspScene empty = CylinderScene(0.035, 0.15);
+  empty.obstacle_voxels_built = BuildVoxelObstacles(empty.obstacle_voxels_W);
+  EXPECT_EQ(GraspTester(Barrett(), empty, TesterOptions{}).Test(SideCandidate(0.035, 0.09)).outcome,
+            Outcome::kEvaluated);
+}
+
 TEST(GraspTesterTest, FarObstacleVoxelsChangeNothing) {
   GraspScene s = CylinderScene(0.035, 0.15);
   const GraspTester plain(Barrett(), s, TesterOptions{});
