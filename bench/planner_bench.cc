@@ -4,7 +4,6 @@
 //   build/planner_bench --benchmark_filter=.   (from the repo root)
 
 #include <benchmark/benchmark.h>
-
 #include <fcl/geometry/bvh/BVH_model.h>
 #include <fcl/geometry/shape/box.h>
 #include <fcl/geometry/shape/cylinder.h>
@@ -14,6 +13,7 @@
 
 #include "hand/hand_model.h"
 #include "model/scene.h"
+#include "planning/fcl_mesh.h"
 #include "planning/planner.h"
 
 namespace {
@@ -24,13 +24,15 @@ struct Fixture {
   hand::HandModel hand = hand::HandModel::Load(kData + "/hands/barrett");
   model::Scene scene;
   planning::GraspScene grasp_scene;
-  explicit Fixture(const std::string& model) : scene(model::LoadScene(kData + "/models/" + model + ".yaml")) {
+  explicit Fixture(const std::string& model)
+      : scene(model::LoadScene(kData + "/models/" + model + ".yaml")) {
     const auto& o = scene.objects.at(0);
     grasp_scene.object_W = model::ReadPly(o.mesh_path);
     grasp_scene.object_material = o.material;
     grasp_scene.center_W = model::CenterOfMass(o);
     for (const auto& v : grasp_scene.object_W.vertices) {
-      grasp_scene.torque_scale = std::max(grasp_scene.torque_scale, (v - grasp_scene.center_W).norm());
+      grasp_scene.torque_scale =
+          std::max(grasp_scene.torque_scale, (v - grasp_scene.center_W).norm());
     }
   }
 };
@@ -82,17 +84,7 @@ BENCHMARK(BM_GraspTest)->Unit(benchmark::kMicrosecond);
 // them) against an OBB tree of the mug mesh, with the palm 6 cm from the mug, facing it.
 void BM_HandObjectCollision(benchmark::State& state) {
   Fixture& f = Get("mug");
-  using ObbBvh = fcl::BVHModel<fcl::OBBd>;
-  auto object = std::make_shared<ObbBvh>();
-  {
-    const auto& m = f.grasp_scene.object_W;
-    std::vector<fcl::Vector3d> v(m.vertices.begin(), m.vertices.end());
-    std::vector<fcl::Triangle> t;
-    for (const auto& tri : m.triangles) t.emplace_back(tri[0], tri[1], tri[2]);
-    object->beginModel();
-    object->addSubModel(v, t);
-    object->endModel();
-  }
+  const auto object = planning::MeshBvh<fcl::OBBd>(f.grasp_scene.object_W);
   std::vector<std::pair<std::shared_ptr<fcl::CollisionGeometryd>, Eigen::Isometry3d>> shapes;
   const auto state0 = hand::StateFromDofs(f.hand, f.hand.Preshape("cylindrical"));
   const auto X_HL = hand::LinkPoses(f.hand, state0);
@@ -102,7 +94,8 @@ void BM_HandObjectCollision(benchmark::State& state) {
   for (size_t l = 0; l < f.hand.links().size(); ++l) {
     for (const auto& piece : f.hand.links()[l].pieces_L) {
       std::shared_ptr<fcl::CollisionGeometryd> g;
-      if (const auto* b = std::get_if<model::Box>(&piece.shape)) g = std::make_shared<fcl::Boxd>(b->size());
+      if (const auto* b = std::get_if<model::Box>(&piece.shape))
+        g = std::make_shared<fcl::Boxd>(b->size());
       if (const auto* c = std::get_if<model::Cylinder>(&piece.shape)) {
         g = std::make_shared<fcl::Cylinderd>(c->radius(), c->height());
       }

@@ -14,6 +14,7 @@
 
 #include "model/overloaded.h"
 #include "model/pose.h"
+#include "planning/fcl_mesh.h"
 
 namespace planning {
 namespace internal {
@@ -36,20 +37,6 @@ Geometry FclShape(const model::Shape& shape) {
           },
           [](const model::Box& b) -> Geometry { return std::make_shared<fcl::Boxd>(b.size()); }},
       shape);
-}
-
-// An OBB tree of the mesh: FCL fits a primitive's OBB exactly and cheaply, so primitive-versus-
-// mesh tests are fastest against OBB trees (planning/grasp_tester.cc measured this).
-Geometry FclMesh(const model::TriangleMesh& mesh) {
-  auto model = std::make_shared<fcl::BVHModel<fcl::OBBd>>();
-  model->beginModel(static_cast<int>(mesh.triangles.size()),
-                    static_cast<int>(mesh.vertices.size()));
-  for (const Eigen::Vector3i& t : mesh.triangles) {
-    model->addTriangle(mesh.vertices[t[0]], mesh.vertices[t[1]], mesh.vertices[t[2]]);
-  }
-  model->endModel();
-  model->computeLocalAABB();
-  return model;
 }
 
 void CheckRigid(const Eigen::Isometry3d& X, const std::string& name) {
@@ -138,7 +125,8 @@ ArmReach::ArmReach(arm::ArmModel arm, const Eigen::Isometry3d& X_WB, const Eigen
     const model::TriangleMesh& mesh = obstacle_meshes_W[i];
     mesh.Validate("ArmReach: obstacle mesh " + std::to_string(i));
     if (mesh.empty()) continue;
-    im.obstacles.push_back({internal::FclMesh(mesh), Eigen::Isometry3d::Identity(), mesh.Bounds()});
+    im.obstacles.push_back(
+        {MeshBvh<fcl::OBBd>(mesh), Eigen::Isometry3d::Identity(), mesh.Bounds()});
   }
   for (const model::Primitive& p : obstacle_primitives_W) {
     internal::CheckRigid(p.X_WP, "obstacle primitive '" + p.name + "' X_WP");

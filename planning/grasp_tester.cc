@@ -18,6 +18,7 @@
 #include <stdexcept>
 
 #include "model/parallel_for.h"
+#include "planning/fcl_mesh.h"
 #include "planning/friction.h"
 
 namespace planning {
@@ -30,21 +31,6 @@ using ObbBvh = fcl::BVHModel<fcl::OBBd>;
 
 namespace internal {
 namespace {
-
-template <class BvhT = Bvh>
-std::shared_ptr<BvhT> MakeBvh(const model::TriangleMesh& m) {
-  if (m.triangles.empty()) return nullptr;
-  auto bvh = std::make_shared<BvhT>();
-  std::vector<fcl::Vector3d> v(m.vertices.begin(), m.vertices.end());
-  std::vector<fcl::Triangle> t;
-  t.reserve(m.triangles.size());
-  for (const auto& f : m.triangles) t.emplace_back(f[0], f[1], f[2]);
-  bvh->beginModel(static_cast<int>(t.size()), static_cast<int>(v.size()));
-  bvh->addSubModel(v, t);
-  bvh->endModel();
-  bvh->computeLocalAABB();
-  return bvh;
-}
 
 std::shared_ptr<fcl::CollisionGeometryd> MakeShape(const model::Shape& shape) {
   if (const auto* b = std::get_if<model::Box>(&shape))
@@ -211,11 +197,11 @@ GraspTester::GraspTester(const hand::HandModel& hand, GraspScene scene, TesterOp
   scene_.object_W.Validate("GraspTester object mesh");
   // The object's two trees (0.05-0.07 s each for 20k triangles) side by side.
   model::ParallelFor(2, options_.threads, [&](int i) {
-    if (i == 0) impl_->object = internal::MakeBvh(scene_.object_W);
-    if (i == 1) impl_->object_obb = internal::MakeBvh<ObbBvh>(scene_.object_W);
+    if (i == 0) impl_->object = MeshBvh<fcl::OBBRSSd>(scene_.object_W);
+    if (i == 1) impl_->object_obb = MeshBvh<fcl::OBBd>(scene_.object_W);
   });
   for (const auto& o : scene_.obstacles_W) {
-    if (auto bvh = internal::MakeBvh<ObbBvh>(o)) impl_->obstacles.push_back(bvh);
+    if (auto bvh = MeshBvh<fcl::OBBd>(o)) impl_->obstacles.push_back(bvh);
   }
   if (scene_.obstacle_voxels_built) {
     const VoxelObstacles& v = *scene_.obstacle_voxels_built;
@@ -232,7 +218,7 @@ GraspTester::GraspTester(const hand::HandModel& hand, GraspScene scene, TesterOp
     impl_->voxels = BuildVoxelObstacles(scene_.obstacle_voxels_W)->tree;
   }
   for (const auto& link : hand_.links()) {
-    impl_->links.push_back(internal::MakeBvh(link.collision_L));
+    impl_->links.push_back(MeshBvh<fcl::OBBRSSd>(link.collision_L));
     impl_->link_boxes_L.push_back(link.collision_L.Bounds());
     impl_->link_shapes.emplace_back();
     for (const auto& piece : link.pieces_L) {

@@ -10,6 +10,7 @@
 #include <optional>
 
 #include "model/pose.h"
+#include "planning/fcl_mesh.h"
 #include "planning/planner.h"
 #include "tests/common/test_util.h"
 
@@ -46,16 +47,7 @@ GraspCandidate SideCandidate(double radius, double standoff) {
 
 bool Penetrates(const hand::HandModel& hand, const GraspResult& r,
                 const model::TriangleMesh& mesh) {
-  auto make = [](const model::TriangleMesh& m) {
-    auto b = std::make_shared<fcl::BVHModel<fcl::OBBRSSd>>();
-    std::vector<fcl::Vector3d> v(m.vertices.begin(), m.vertices.end());
-    std::vector<fcl::Triangle> t;
-    for (const auto& f : m.triangles) t.emplace_back(f[0], f[1], f[2]);
-    b->beginModel();
-    b->addSubModel(v, t);
-    b->endModel();
-    return b;
-  };
+  auto make = [](const model::TriangleMesh& m) { return MeshBvh<fcl::OBBRSSd>(m); };
   const auto object = make(mesh);
   const auto X_HL = hand::LinkPoses(hand, r.closed);
   for (size_t l = 0; l < hand.links().size(); ++l) {
