@@ -11,7 +11,6 @@
 #include <cmath>
 #include <cstdint>
 #include <limits>
-#include <mutex>
 #include <numeric>
 #include <sstream>
 #include <stdexcept>
@@ -340,20 +339,6 @@ model::TriangleMesh LargestPiece(const model::TriangleMesh& mesh, int* pieces) {
     out.triangles.push_back(n);
   }
   return out;
-}
-
-model::TriangleMesh Decimate(const model::TriangleMesh& mesh, int max_triangles);
-
-// VTK sets up its object factories and pipeline on first use; objects' meshes are decimated on
-// several threads, so that first use happens once, on one of them, before any other.
-void WarmUpDecimation() {
-  static std::once_flag once;
-  std::call_once(once, [] {
-    model::TriangleMesh tetrahedron;
-    tetrahedron.vertices = {{0, 0, 0}, {1, 0, 0}, {0, 1, 0}, {0, 0, 1}};
-    tetrahedron.triangles = {{0, 2, 1}, {0, 1, 3}, {0, 3, 2}, {1, 2, 3}};
-    Decimate(tetrahedron, 2);
-  });
 }
 
 // `mesh` decimated by quadric edge collapse (VTK's, through PCL) to about `max_triangles`.
@@ -691,7 +676,6 @@ ObjectMeshResult BuildObjectMesh(const PointCloud& cluster_C,
   constexpr double kMaxDecimationVolumeChange = 0.02;
   std::ostringstream decimation;
   if (options.max_triangles > 0 && r.full_triangles > options.max_triangles) {
-    internal::WarmUpDecimation();
     model::TriangleMesh small = internal::Decimate(mesh, options.max_triangles);
     int small_pieces = 0;
     const double small_volume = small.empty() ? 0.0 : model::SignedVolume(small);
