@@ -1,6 +1,6 @@
 # Perception: recorded clouds to values the planner can use. PCL stays inside this folder's .cc files;
 # the public headers speak Eigen and model/ only.
-find_package(PCL 1.13 REQUIRED COMPONENTS common io filters kdtree search features sample_consensus segmentation surface)
+find_package(PCL 1.13 REQUIRED COMPONENTS common io filters kdtree search features sample_consensus segmentation)
 
 add_library(primgrasp_perception
   load_cloud.cc

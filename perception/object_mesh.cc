@@ -1,10 +1,7 @@
 #include "perception/object_mesh.h"
 
-#include <pcl/PolygonMesh.h>
-#include <pcl/conversions.h>
 #include <pcl/kdtree/kdtree_flann.h>
 #include <pcl/point_types.h>
-#include <pcl/surface/vtk_smoothing/vtk_mesh_quadric_decimation.h>
 
 #include <algorithm>
 #include <array>
@@ -341,47 +338,6 @@ model::TriangleMesh LargestPiece(const model::TriangleMesh& mesh, int* pieces) {
   return out;
 }
 
-// `mesh` decimated by quadric edge collapse (VTK's, through PCL) to about `max_triangles`.
-model::TriangleMesh Decimate(const model::TriangleMesh& mesh, int max_triangles) {
-  pcl::PointCloud<pcl::PointXYZ> vertices;
-  vertices.reserve(mesh.vertices.size());
-  for (const auto& v : mesh.vertices) {
-    vertices.push_back(pcl::PointXYZ(static_cast<float>(v.x()), static_cast<float>(v.y()),
-                                     static_cast<float>(v.z())));
-  }
-  auto input = std::make_shared<pcl::PolygonMesh>();
-  pcl::toPCLPointCloud2(vertices, input->cloud);
-  input->polygons.reserve(mesh.triangles.size());
-  for (const auto& t : mesh.triangles) {
-    pcl::Vertices f;
-    f.vertices = {static_cast<pcl::index_t>(t[0]), static_cast<pcl::index_t>(t[1]),
-                  static_cast<pcl::index_t>(t[2])};
-    input->polygons.push_back(std::move(f));
-  }
-  pcl::MeshQuadricDecimationVTK decimation;
-  decimation.setInputMesh(input);
-  decimation.setTargetReductionFactor(
-      static_cast<float>(1.0 - static_cast<double>(max_triangles) / mesh.triangles.size()));
-  pcl::PolygonMesh output;
-  decimation.process(output);
-  pcl::PointCloud<pcl::PointXYZ> out_vertices;
-  pcl::fromPCLPointCloud2(output.cloud, out_vertices);
-  model::TriangleMesh out;
-  out.vertices.reserve(out_vertices.size());
-  for (const auto& p : out_vertices) out.vertices.emplace_back(p.x, p.y, p.z);
-  const int n = static_cast<int>(out.vertices.size());
-  for (const auto& f : output.polygons) {
-    if (f.vertices.size() != 3) return {};  // not a triangle mesh: not used
-    Eigen::Vector3i t;
-    for (int c = 0; c < 3; ++c) {
-      if (f.vertices[c] < 0 || f.vertices[c] >= n) return {};
-      t[c] = static_cast<int>(f.vertices[c]);
-    }
-    out.triangles.push_back(t);
-  }
-  return out;
-}
-
 ObjectMeshResult Fallback(const std::vector<model::Primitive>& primitives,
                           const ObjectMeshOptions& options, const std::string& why,
                           ObjectMeshResult r) {
@@ -425,8 +381,6 @@ bool ObjectMeshOptions::IsValid(std::string* error) const {
     e = Bad("max_bulge", max_bulge, "finite and >= 0, as max_bulge_inset");
   } else if (fallback_segments < 8) {
     e = Bad("fallback_segments", fallback_segments, ">= 8");
-  } else if (max_triangles != 0 && max_triangles < 100) {
-    e = Bad("max_triangles", max_triangles, "0 (no decimation) or >= 100");
   }
   if (e.empty()) return true;
   if (error != nullptr) *error = e;
@@ -668,35 +622,14 @@ ObjectMeshResult BuildObjectMesh(const PointCloud& cluster_C,
        << " cm^3 (a hole in the points let the outside in)";
     return internal::Fallback(primitives_C, options, os.str(), r);
   }
-  r.full_triangles = static_cast<int>(mesh.triangles.size());
-  os << " -> " << mesh.vertices.size() << " vertices, " << mesh.triangles.size()
-     << " triangles, volume " << volume * 1e6 << " cm^3";
-  r.volume = volume;
-  // 5. Decimation, kept when the surface stays one closed outward piece of about the same volume.
-  constexpr double kMaxDecimationVolumeChange = 0.02;
-  std::ostringstream decimation;
-  if (options.max_triangles > 0 && r.full_triangles > options.max_triangles) {
-    model::TriangleMesh small = internal::Decimate(mesh, options.max_triangles);
-    int small_pieces = 0;
-    const double small_volume = small.empty() ? 0.0 : model::SignedVolume(small);
-    if (!small.empty() && model::AnalyzeTopology(small).closed() &&
-        internal::LargestPiece(small, &small_pieces).triangles.size() == small.triangles.size() &&
-        std::abs(small_volume - volume) <= kMaxDecimationVolumeChange * volume) {
-      decimation << "; decimated to " << small.triangles.size() << " triangles (volume "
-                 << small_volume * 1e6 << " cm^3)";
-      mesh = std::move(small);
-      r.volume = small_volume;
-      r.decimated = true;
-    } else {
-      decimation << "; kept whole (decimation to " << small.triangles.size()
-                 << " triangles did not give one closed surface of the same volume)";
-    }
-  }
   r.mesh_C = std::move(mesh);
   r.reconstructed = true;
+  r.volume = volume;
+  os << " -> " << r.mesh_C.vertices.size() << " vertices, " << r.mesh_C.triangles.size()
+     << " triangles, volume " << volume * 1e6 << " cm^3";
   if (pieces > 1) os << " (largest of " << pieces << " pieces)";
   if (pulled > 0) os << "; " << pulled << " vertices of rim bulges pulled in";
-  r.message = os.str() + decimation.str();
+  r.message = os.str();
   return r;
 }
 

@@ -48,17 +48,11 @@ struct ObjectMeshOptions {
   int min_points = 30;
   /// Segments around curved surfaces of the fallback tessellation (model::PrimitivesMesh).
   int fallback_segments = 48;
-  /// A reconstruction with more triangles than this is decimated to about this many by quadric
-  /// edge collapse (PCL's MeshQuadricDecimationVTK), which keeps the surface within a fraction of
-  /// a millimetre on objects of grasping size and makes the planner's collision trees several times
-  /// cheaper to build and query; the decimated mesh is kept only when it is still one closed,
-  /// outward surface enclosing within 2% of the full one's volume. 0: no decimation.
-  int max_triangles = 4000;
 
   /// False (with the field and the bad value in `error`, if not null) unless cell_size,
   /// max_mirror_distance and fill_radius are finite and > 0; smoothing and fill_spacing finite and
   /// >= 0; max_grid_vertices >= 1000; blend_radius finite and >= 0; min_points >= 1;
-  /// fallback_segments >= 8; max_triangles 0 or >= 100.
+  /// fallback_segments >= 8.
   bool IsValid(std::string* error) const;
 };
 
@@ -80,11 +74,6 @@ struct ObjectMeshResult {
   double cell_size = 0.0;
   /// Enclosed volume of mesh_C (m^3), 0 for an empty mesh.
   double volume = 0.0;
-  /// Triangles of the reconstruction before decimation (0 for the fallback); mesh_C has fewer
-  /// when it was decimated.
-  int full_triangles = 0;
-  /// Whether mesh_C is the decimated reconstruction.
-  bool decimated = false;
   /// One line for people: the counts, the grid, the mesh size, or why the fallback was used.
   std::string message;
 };
@@ -98,11 +87,11 @@ struct ObjectMeshResult {
 /// points' oriented planes (f < 0 inside) on a grid over the completed points' bounds, intersected
 /// with the half-space above `support_plane_C` when given ((nhat_C, d), nhat·p + d = 0, d > 0 on
 /// the sensor side, |nhat| = 1), extracted by marching tetrahedra (which cannot leave cracks), and
-/// the largest connected piece is kept, then decimated to about max_triangles. When the cloud has
-/// fewer than min_points points above the support, or the reconstruction is not a closed outward
-/// surface, the result falls back to model::PrimitivesMesh of `primitives_C` and says why.
-/// Deterministic. Throws std::invalid_argument for invalid options, normals missing or not one per
-/// point, or a support plane that is not finite with a unit normal.
+/// the largest connected piece is kept. When the cloud has fewer than min_points points above the
+/// support, or the reconstruction is not a closed outward surface, the result falls back to
+/// model::PrimitivesMesh of `primitives_C` and says why. Deterministic.
+/// Throws std::invalid_argument for invalid options, normals missing or not one per point, or a
+/// support plane that is not finite with a unit normal.
 ObjectMeshResult BuildObjectMesh(const PointCloud& cluster_C,
                                  const std::vector<model::Primitive>& primitives_C,
                                  const std::optional<Eigen::Vector4d>& support_plane_C,

@@ -141,37 +141,6 @@ TEST(BuildObjectMeshTest, FittedPrimitivesSomewhatOffStillGiveAnAccurateMesh) {
   ExpectGoodMesh(s, BuildObjectMesh(s.cloud_C, testing::Transformed(fitted_W, X_CW), s.plane_C));
 }
 
-TEST(BuildObjectMeshTest, DecimationKeepsTheSurfaceWithinAMillimetre) {
-  // The mug: the full reconstruction has several times max_triangles triangles; the decimated one
-  // is closed, outward, about max_triangles, and every full vertex is within 1 mm of it.
-  const std::vector<model::Primitive> truth{
-      Prim("body", model::Cylinder(0.04, 0.10), {0, 0, 0.05}),
-      Prim("handle", model::Box(0.03, 0.012, 0.07), {0.052, 0, 0.05})};
-  const Scenario s = MakeScenario(truth, {0.01, 0, 0.05}, 0.09, 1.0, 4);
-  ObjectMeshOptions whole;
-  whole.max_triangles = 0;
-  const ObjectMeshResult full = BuildObjectMesh(s.cloud_C, s.truth_C, s.plane_C, whole);
-  const ObjectMeshResult small = BuildObjectMesh(s.cloud_C, s.truth_C, s.plane_C);
-  ASSERT_TRUE(full.reconstructed && small.reconstructed) << small.message;
-  EXPECT_FALSE(full.decimated);
-  ASSERT_TRUE(small.decimated) << small.message;
-  const int max_triangles = ObjectMeshOptions{}.max_triangles;
-  ASSERT_GT(full.mesh_C.triangles.size(), 3u * max_triangles);
-  EXPECT_EQ(small.full_triangles, static_cast<int>(full.mesh_C.triangles.size()));
-  EXPECT_LE(small.mesh_C.triangles.size(), static_cast<size_t>(max_triangles) + 2);
-  EXPECT_GT(small.mesh_C.triangles.size(), static_cast<size_t>(max_triangles) * 9 / 10);
-  EXPECT_TRUE(model::AnalyzeTopology(small.mesh_C).closed());
-  EXPECT_NEAR(small.volume / full.volume, 1.0, 0.02);
-  std::vector<double> d;
-  for (size_t i = 0; i < full.mesh_C.vertices.size(); i += 3) {
-    d.push_back(testing::DistanceToMesh(small.mesh_C, full.mesh_C.vertices[i]));
-  }
-  EXPECT_LT(testing::Quantile(d, 1.0), 1e-3);
-  std::printf("  %s\n  full vertices to the decimated mesh: median %.3f mm, max %.3f mm\n",
-              small.message.c_str(), testing::Quantile(d, 0.5) * 1e3,
-              testing::Quantile(d, 1.0) * 1e3);
-}
-
 TEST(BuildObjectMeshTest, SameInputGivesTheSameMesh) {
   const std::vector<model::Primitive> truth{Prim("ball", model::Sphere(0.04), {0, 0, 0.04})};
   const Scenario s = MakeScenario(truth, {0, 0, 0.04}, 0.05, 0.0, 5);
@@ -232,9 +201,6 @@ TEST(BuildObjectMeshTest, BadInputThrowsNamingTheField) {
   std::string error;
   EXPECT_FALSE(o.IsValid(&error));
   EXPECT_NE(error.find("blend_radius"), std::string::npos) << error;
-  o = {};
-  o.max_triangles = 50;
-  EXPECT_THROW_MESSAGE(BuildObjectMesh(c, {}, std::nullopt, o), "max_triangles.*50");
   EXPECT_TRUE(ObjectMeshOptions{}.IsValid(nullptr));
 }
 
