@@ -45,6 +45,18 @@ std::shared_ptr<fcl::CollisionGeometryd> MakeShape(const model::Shape& shape) {
                               model::ToString(shape));
 }
 
+// Half sizes of the bounds of a link piece's shape in its own frame.
+Eigen::Vector3d HalfSizes(const model::Shape& shape) {
+  if (const auto* b = std::get_if<model::Box>(&shape)) return 0.5 * b->size();
+  if (const auto* c = std::get_if<model::Cylinder>(&shape)) {
+    return {c->radius(), c->radius(), 0.5 * c->height()};
+  }
+  if (const auto* s = std::get_if<model::Sphere>(&shape)) {
+    return Eigen::Vector3d::Constant(s->radius());
+  }
+  throw std::invalid_argument("GraspTester: no bounds for a hand link's " + model::ToString(shape));
+}
+
 // Distance of the part of `p` orthogonal to the unit axis through the origin.
 double RadialDistance(const Eigen::Vector3d& p, const Eigen::Vector3d& axis) {
   return (p - p.dot(axis) * axis).norm();
@@ -65,6 +77,64 @@ class VoxelObstacles {
   std::shared_ptr<fcl::OcTreed> tree;  // null for no voxels
   size_t count = 0;
   double resolution = 0;
+
+  // False when no voxel overlaps `box_W` (then nothing in it can collide with them); true when
+  // one may. A summed-volume table of the voxels' cells answers in eight lookups, where FCL's
+  // octree query descends the tree and tests shapes at its leaves.
+  bool MayOverlap(const Eigen::AlignedBox3d& box_W) const {
+    if (!tree) return false;
+    if (table_.empty()) return true;  // too large a grid for a table: ask FCL
+    Eigen::Vector3i lo, hi;
+    for (int a = 0; a < 3; ++a) {
+      lo[a] = static_cast<int>(std::floor((box_W.min()[a] - origin_[a]) / resolution));
+      hi[a] = static_cast<int>(std::floor((box_W.max()[a] - origin_[a]) / resolution));
+      lo[a] = std::max(lo[a], 0);
+      hi[a] = std::min(hi[a], dims_[a] - 1);
+      if (lo[a] > hi[a]) return false;
+    }
+    auto at = [&](int x, int y, int z) {  // cells with indices < (x, y, z)
+      return table_[(static_cast<size_t>(z) * (dims_.y() + 1) + y) * (dims_.x() + 1) + x];
+    };
+    const int x0 = lo.x(), y0 = lo.y(), z0 = lo.z(), x1 = hi.x() + 1, y1 = hi.y() + 1,
+              z1 = hi.z() + 1;
+    const int64_t n = at(x1, y1, z1) - at(x0, y1, z1) - at(x1, y0, z1) - at(x1, y1, z0) +
+                      at(x0, y0, z1) + at(x0, y1, z0) + at(x1, y0, z0) - at(x0, y0, z0);
+    return n > 0;
+  }
+
+  // The table over the cells of `centres_W` (on a lattice of `resolution`).
+  void BuildTable(const std::vector<Eigen::Vector3d>& centres_W) {
+    Eigen::AlignedBox3d bounds;
+    for (const auto& c : centres_W) bounds.extend(c);
+    origin_ = bounds.min() - Eigen::Vector3d::Constant(0.5 * resolution);
+    const Eigen::Vector3d cells = (bounds.sizes() / resolution).array().round() + 1;
+    if (cells.prod() > kMaxTableCells) return;
+    dims_ = cells.cast<int>();
+    const size_t sx = dims_.x() + 1, sy = dims_.y() + 1, sz = dims_.z() + 1;
+    table_.assign(sx * sy * sz, 0);
+    for (const auto& c : centres_W) {
+      const Eigen::Vector3i i = ((c - origin_) / resolution).array().floor().cast<int>();
+      ++table_[((static_cast<size_t>(i.z()) + 1) * sy + i.y() + 1) * sx + i.x() + 1];
+    }
+    for (size_t z = 1; z < sz; ++z)  // prefix sums along x, then y, then z
+      for (size_t y = 1; y < sy; ++y)
+        for (size_t x = 1; x < sx; ++x)
+          table_[(z * sy + y) * sx + x] += table_[(z * sy + y) * sx + x - 1];
+    for (size_t z = 1; z < sz; ++z)
+      for (size_t y = 1; y < sy; ++y)
+        for (size_t x = 1; x < sx; ++x)
+          table_[(z * sy + y) * sx + x] += table_[(z * sy + y - 1) * sx + x];
+    for (size_t z = 1; z < sz; ++z)
+      for (size_t y = 1; y < sy; ++y)
+        for (size_t x = 1; x < sx; ++x)
+          table_[(z * sy + y) * sx + x] += table_[((z - 1) * sy + y) * sx + x];
+  }
+
+ private:
+  static constexpr double kMaxTableCells = 3.2e7;  // 128 MB of counts
+  Eigen::Vector3d origin_ = Eigen::Vector3d::Zero();
+  Eigen::Vector3i dims_ = Eigen::Vector3i::Zero();
+  std::vector<int32_t> table_;  // (dims + 1)^3 counts of the cells below each corner
 };
 
 std::shared_ptr<const VoxelObstacles> BuildVoxelObstacles(const model::OccupiedVoxels& voxels_W) {
@@ -88,7 +158,12 @@ std::shared_ptr<const VoxelObstacles> BuildVoxelObstacles(const model::OccupiedV
   }
   tree->updateInnerOccupancy();
   out->tree = std::make_shared<fcl::OcTreed>(std::shared_ptr<const octomap::OcTree>(tree));
+  out->BuildTable(voxels_W.centers_W);
   return out;
+}
+
+bool MayOverlap(const VoxelObstacles& voxels, const Eigen::AlignedBox3d& box_W) {
+  return voxels.MayOverlap(box_W);
 }
 
 bool TesterOptions::IsValid(std::string* error) const {
@@ -146,9 +221,25 @@ struct GraspTester::Impl {
       link_shapes;
   std::vector<Eigen::AlignedBox3d> link_boxes_L;  // each link's bounds in its own frame
   std::vector<std::shared_ptr<ObbBvh>> obstacles;
-  std::shared_ptr<fcl::OcTreed> voxels;  // null when the scene has no obstacle voxels
+  std::shared_ptr<const VoxelObstacles> voxels;  // null when the scene has no obstacle voxels
+  // Per link, per primitive piece: its pose X_LG and the half sizes of its bounds in G.
+  std::vector<std::vector<std::pair<Eigen::Isometry3d, Eigen::Vector3d>>> piece_halves;
   std::vector<FingerInfo> fingers;
   std::vector<double> link_friction;  // μ of each link on the object
+
+  // The world bounds of link's primitive pieces at X_WL, grown by 1 mm.
+  Eigen::AlignedBox3d PiecesBox(int link, const Eigen::Isometry3d& X_WL) const {
+    Eigen::AlignedBox3d box;
+    for (const auto& [X_LG, half] : piece_halves[link]) {
+      const Eigen::Isometry3d X_WG = X_WL * X_LG;
+      const Eigen::Vector3d r = X_WG.linear().cwiseAbs() * half;
+      box.extend(X_WG.translation() - r);
+      box.extend(X_WG.translation() + r);
+    }
+    box.min() -= Eigen::Vector3d::Constant(1e-3);
+    box.max() += Eigen::Vector3d::Constant(1e-3);
+    return box;
+  }
 
   internal::Hit LinkHit(int link, const Eigen::Isometry3d& X_WL) const {
     internal::Hit h;
@@ -171,7 +262,9 @@ struct GraspTester::Impl {
       h.obstacle = collides(*o);
     }
     // The occupancy cells (an fcl::OcTree) collide through the same call.
-    if (!h.obstacle && voxels) h.obstacle = collides(*voxels);
+    if (!h.obstacle && voxels && voxels->MayOverlap(PiecesBox(link, X_WL))) {
+      h.obstacle = collides(*voxels->tree);
+    }
     return h;
   }
 
@@ -213,16 +306,18 @@ GraspTester::GraspTester(const hand::HandModel& hand, GraspScene scene, TesterOp
           std::to_string(scene_.obstacle_voxels_W.centers_W.size()) + " of " +
           std::to_string(scene_.obstacle_voxels_W.resolution) + " m)");
     }
-    impl_->voxels = v.tree;
+    if (v.tree) impl_->voxels = scene_.obstacle_voxels_built;
   } else if (!scene_.obstacle_voxels_W.empty()) {
-    impl_->voxels = BuildVoxelObstacles(scene_.obstacle_voxels_W)->tree;
+    impl_->voxels = BuildVoxelObstacles(scene_.obstacle_voxels_W);
   }
   for (const auto& link : hand_.links()) {
     impl_->links.push_back(MeshBvh<fcl::OBBRSSd>(link.collision_L));
     impl_->link_boxes_L.push_back(link.collision_L.Bounds());
     impl_->link_shapes.emplace_back();
+    impl_->piece_halves.emplace_back();
     for (const auto& piece : link.pieces_L) {
       impl_->link_shapes.back().emplace_back(internal::MakeShape(piece.shape), piece.X_LG);
+      impl_->piece_halves.back().emplace_back(piece.X_LG, internal::HalfSizes(piece.shape));
     }
     impl_->link_friction.push_back(FrictionCoefficient(link.material, scene_.object_material));
   }

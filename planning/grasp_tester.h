@@ -65,6 +65,11 @@ class VoxelObstacles;
 /// Throws std::invalid_argument unless voxels_W is empty or has a finite resolution > 0 and finite
 /// centres.
 std::shared_ptr<const VoxelObstacles> BuildVoxelObstacles(const model::OccupiedVoxels& voxels_W);
+/// False when no voxel's cube overlaps box_W, so nothing inside box_W can collide with the voxels
+/// (the tester then skips FCL's octree query for a link whose bounds are box_W); true when one
+/// may. Never false when a voxel overlaps the box. Eight lookups in a summed-volume table of the
+/// voxels' cells.
+bool MayOverlap(const VoxelObstacles& voxels, const Eigen::AlignedBox3d& box_W);
 
 struct GraspScene {
   model::TriangleMesh object_W;             ///< The object's (true or reconstructed) mesh.

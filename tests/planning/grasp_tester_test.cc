@@ -7,7 +7,9 @@
 
 #include <atomic>
 #include <cmath>
+#include <limits>
 #include <optional>
+#include <random>
 
 #include "model/pose.h"
 #include "planning/fcl_mesh.h"
@@ -303,6 +305,44 @@ TEST(GraspTesterTest, PrebuiltObstacleVoxelsBlockTheSameAndMustMatch) {
   empty.obstacle_voxels_built = BuildVoxelObstacles(empty.obstacle_voxels_W);
   EXPECT_EQ(GraspTester(Barrett(), empty, TesterOptions{}).Test(SideCandidate(0.035, 0.09)).outcome,
             Outcome::kEvaluated);
+}
+
+TEST(GraspTesterTest, VoxelPrefilterNeverMissesAnOverlapAndRejectsFarBoxes) {
+  // An L of 5 mm voxels; random boxes: MayOverlap is true whenever a voxel's cube overlaps the
+  // box (brute force), and false for most boxes more than a cell away from every voxel.
+  model::OccupiedVoxels v = VoxelBlock({0.0, 0.0, 0.0}, {0.1, 0.02, 0.02}, 0.005);
+  const model::OccupiedVoxels leg = VoxelBlock({0.0, 0.02, 0.0}, {0.02, 0.1, 0.02}, 0.005);
+  v.centers_W.insert(v.centers_W.end(), leg.centers_W.begin(), leg.centers_W.end());
+  const auto built = BuildVoxelObstacles(v);
+  std::mt19937 rng(3);
+  std::uniform_real_distribution<double> where(-0.04, 0.12), height(-0.05, 0.05), size(0.0, 0.03);
+  int overlaps = 0, far = 0, rejected = 0;
+  for (int i = 0; i < 3000; ++i) {
+    const Eigen::Vector3d lo(where(rng), where(rng), height(rng));
+    const Eigen::AlignedBox3d box(lo, lo + Eigen::Vector3d(size(rng), size(rng), size(rng)));
+    bool overlap = false;
+    double gap = std::numeric_limits<double>::infinity();  // box to the nearest cube
+    for (const auto& c : v.centers_W) {
+      const Eigen::AlignedBox3d cube(c - Eigen::Vector3d::Constant(0.0025),
+                                     c + Eigen::Vector3d::Constant(0.0025));
+      overlap = overlap || box.intersects(cube);
+      const Eigen::Vector3d apart = (box.min() - cube.max())
+                                        .cwiseMax(cube.min() - box.max())
+                                        .cwiseMax(Eigen::Vector3d::Zero());
+      gap = std::min(gap, apart.norm());
+    }
+    const bool may = MayOverlap(*built, box);
+    if (overlap) {
+      ++overlaps;
+      EXPECT_TRUE(may) << box.min().transpose() << " / " << box.max().transpose();
+    } else if (gap > 0.005) {
+      ++far;
+      rejected += !may;
+    }
+  }
+  EXPECT_GT(overlaps, 100);
+  EXPECT_GT(far, 1000);
+  EXPECT_EQ(rejected, far);
 }
 
 TEST(GraspTesterTest, FarObstacleVoxelsChangeNothing) {
