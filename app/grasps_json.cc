@@ -108,6 +108,11 @@ nlohmann::ordered_json GraspsJson(const GraspsFileInfo& info,
           j["check"] = {{"outcome", planning::OutcomeName(c.outcome)},
                         {"force_closure", c.quality.force_closure},
                         {"epsilon", Clean(c.quality.epsilon, 1e-12)}};
+          if (std::isfinite(c.holding_friction)) {
+            j["check"]["holding_friction"] = Clean(c.holding_friction, 1e-12);
+          } else {
+            j["check"]["holding_friction"] = nullptr;
+          }
         } else {
           j["check"] = nullptr;
         }

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <sstream>
 #include <stdexcept>
 
@@ -45,6 +46,16 @@ const double kMaxClimb = std::sin(10 * M_PI / 180);
 constexpr double kSupportTilt = 25 * M_PI / 180;
 // A primitive this much longer along its longest horizontal extent than across it gets tilted wraps.
 constexpr double kElongated = 1.5;
+// A cylinder or cone whose axis is more than this from the support's normal lies on its side
+// (a lying cone's axis rises by its half-angle, up to 45° for the generator's cones).
+const double kLyingCos = std::cos(40 * M_PI / 180);
+// An upright cylinder's axis is within this of the normal.
+const double kUprightCos = std::cos(20 * M_PI / 180);
+// How far above the support (support_end) or the cylinder's lower end (support_neck) the palm's
+// edge stays, m.
+constexpr double kPalmClearance = 0.01;
+// support_neck's descending wrap.
+constexpr double kNeckDescent = 20 * M_PI / 180;
 
 struct Builder {
   const model::Primitive& primitive;
@@ -74,14 +85,15 @@ struct Builder {
   }
   // A support-rule candidate in W: approach z_W aiming at p_W, thumb along x_W.
   void AddW(const std::string& rule, const std::string& preshape, const Eigen::Vector3d& p_W,
-            const Eigen::Vector3d& z_W, const Eigen::Vector3d& x_W) {
+            const Eigen::Vector3d& z_W, const Eigen::Vector3d& x_W, double standoff = 0) {
     GraspCandidate c;
     c.primitive = primitive.name;
     c.rule = rule;
     c.preshape = preshape;
     c.p_W_target = p_W;
     c.X_WH_start.linear() = model::RotationFromZX(z_W, x_W);
-    c.X_WH_start.translation() = p_W - options.support_standoff * c.X_WH_start.linear().col(2);
+    c.X_WH_start.translation() =
+        p_W - (standoff > 0 ? standoff : options.support_standoff) * c.X_WH_start.linear().col(2);
     out.push_back(c);
   }
   // Rotations of the thumb about the approach z_P, starting from x0_P: `count` equal steps of 360°.
@@ -202,6 +214,87 @@ double SupportExtent(const model::Shape& shape, const Eigen::Vector3d& v_P) {
   return v_P.cwiseAbs().dot(half);
 }
 
+// The rule `support_end` (see the header) for a lying cylinder or cone.
+void EndGrasps(const model::Primitive& primitive, const SupportPlane& support, Builder* b) {
+  const auto* cylinder = std::get_if<model::Cylinder>(&primitive.shape);
+  const auto* cone = std::get_if<model::Cone>(&primitive.shape);
+  if (!cylinder && !cone) return;
+  const Eigen::Vector3d n = support.nhat_W;
+  const Eigen::Vector3d a = primitive.X_WP.linear().col(2);
+  const Eigen::Vector3d c = primitive.X_WP.translation();
+  const double h = cylinder ? cylinder->height() : cone->height();
+  const double r = cylinder ? cylinder->radius() : cone->radius();
+  const double R = b->options.palm_radius;
+  auto height = [&](const Eigen::Vector3d& x) { return (x - support.p_W).dot(n); };
+  if (std::abs(a.dot(n)) >= kLyingCos) return;
+  // End faces: outward normal e at centre c + e h/2 (a cone only its base, at -h/2).
+  std::vector<Eigen::Vector3d> ends = {-a};
+  if (cylinder) ends.push_back(a);
+  for (const Eigen::Vector3d& e : ends) {
+    const Eigen::Vector3d z = -e;
+    if (z.dot(n) > kMaxClimb) continue;
+    const Eigen::Vector3d face = c + h / 2 * e;
+    const Eigen::Vector3d up = (n - n.dot(z) * z).normalized();
+    const double s = up.dot(n);
+    const Eigen::Vector3d across = up.cross(z).normalized();
+    for (const Eigen::Vector3d& x : {across, Eigen::Vector3d(-across)}) {
+      for (const char* preshape : {"cylindrical", "cylindrical_claw"}) {
+        // The lowest point of the hand with its palm on the face's centre: the palm's edge, or
+        // the open hand's vertices where they are known.
+        const Eigen::Matrix3d R_WH = model::RotationFromZX(z, x);
+        double low = height(face) - R * s;
+        const auto it = b->options.preshape_points_H.find(preshape);
+        if (it != b->options.preshape_points_H.end()) {
+          low = std::numeric_limits<double>::infinity();
+          for (const auto& v : it->second) low = std::min(low, height(face + R_WH * v));
+        }
+        const double raise = std::max(0.0, (kPalmClearance - low) / s);
+        if (raise > r + R - kPalmClearance) continue;  // the palm would miss the face
+        const bool claw = std::string(preshape) == "cylindrical_claw";
+        b->AddW("support_end", preshape, face + raise * up, z, x, claw ? 0.0 : b->options.standoff);
+      }
+    }
+  }
+}
+
+// The rule `support_neck` (see the header): an upright cylinder or cone, or a primitive standing
+// on another one (its lowest point more than kPalmClearance above the support: a flask's neck,
+// whatever primitive the fit gave it).
+void NeckGrasps(const model::Primitive& primitive, const SupportPlane& support,
+                const SamplingParams& p, Builder* b) {
+  const Eigen::Vector3d n = support.nhat_W;
+  const Eigen::Matrix3d R_WP = primitive.X_WP.linear();
+  const Eigen::Vector3d c = primitive.X_WP.translation();
+  auto extent = [&](const Eigen::Vector3d& v_W) {
+    return SupportExtent(primitive.shape, R_WP.transpose() * v_W);
+  };
+  const bool round = std::holds_alternative<model::Cylinder>(primitive.shape) ||
+                     std::holds_alternative<model::Cone>(primitive.shape);
+  const bool upright = round && std::abs(R_WP.col(2).dot(n)) >= kUprightCos;
+  const double bottom = -extent(-n), top = extent(n);  // heights relative to the centre
+  const bool raised = (c - support.p_W).dot(n) + bottom > kPalmClearance;
+  if (!upright && !raised) return;
+  // The palm's centre R + clearance above the lower end, at most 5 mm below the upper one, and
+  // above the middle (the paper's wraps cover the middle).
+  const double along = std::min(bottom + b->options.palm_radius + kPalmClearance, top - 0.005);
+  if (along <= 0) return;
+  const Eigen::Vector3d line = c + along * n;
+  // Horizontal directions out of the vertical line through the centre, from the primitive's
+  // first axis that is not vertical.
+  Eigen::Vector3d x0 = R_WP.col(0) - R_WP.col(0).dot(n) * n;
+  if (x0.norm() < 1e-6) x0 = R_WP.col(1) - R_WP.col(1).dot(n) * n;
+  x0.normalize();
+  for (int i = 0; i < p.divisions; ++i) {
+    const Eigen::Vector3d out = Eigen::AngleAxisd(2 * M_PI * i / p.divisions, n) * x0;
+    const Eigen::Vector3d tangent = n.cross(out).normalized();
+    const Eigen::Vector3d target = line + extent(out) * out;
+    for (double descent : {0.0, kNeckDescent}) {
+      const Eigen::Vector3d z = Eigen::AngleAxisd(-descent, tangent) * -out;  // down
+      b->AddW("support_neck", "cylindrical", target, z, tangent, b->options.standoff);
+    }
+  }
+}
+
 // Approaches from above an object on the support (see the header): the rules `support_top` and
 // `support_tilted`.
 void SupportGrasps(const model::Primitive& primitive, const SupportPlane& support,
@@ -255,6 +348,8 @@ void SupportGrasps(const model::Primitive& primitive, const SupportPlane& suppor
       b->AddW(rule, "spherical_claw", target, z, Eigen::AngleAxisd(k * M_PI / 6, z) * across);
     }
   }
+  EndGrasps(primitive, support, b);
+  NeckGrasps(primitive, support, p, b);
 }
 
 }  // namespace
@@ -321,6 +416,10 @@ bool GenerationOptions::IsValid(std::string* error) const {
     if (error) {
       *error = "support_standoff must be finite and > 0; got " + std::to_string(support_standoff);
     }
+    return false;
+  }
+  if (!(palm_radius > 0) || !std::isfinite(palm_radius)) {
+    if (error) *error = "palm_radius must be finite and > 0; got " + std::to_string(palm_radius);
     return false;
   }
   if (support && !support->IsValid(error)) return false;

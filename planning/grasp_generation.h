@@ -31,7 +31,19 @@
 ///   apart).
 /// - `support_tilted`: for a primitive longer along that extent than across it (a lying cylinder,
 ///   cone or box), the same wraps leaning 25° to either side about it.
+/// - `support_end`: a lying cylinder's end faces and a lying cone's base face (axis more than 40°
+///   from the support's normal): the palm flat on the face, raised along it until the open hand
+///   (or the palm's edge) is 1 cm above the support, the thumb horizontal (both ways),
+///   `cylindrical` and `cylindrical_claw`. The palm pushes along the axis, which a side squeeze of
+///   a cone steeper than the friction cone cannot.
+/// - `support_neck`: an upright cylinder or cone (axis within 20° of the normal), or any primitive
+///   standing on another (its lowest point more than 1 cm above the support: a flask's neck,
+///   whatever the fit made of it), wrapped from the side at `divisions` azimuths (8) with the palm's centre the
+///   palm's radius + 1 cm above the primitive's lowest point (so the palm touches it, not what it
+///   stands on; at most 5 mm below its top, and only above its middle), level and descending 20°,
+///   `cylindrical`, thumb horizontal.
 
+#include <map>
 #include <optional>
 #include <string>
 #include <vector>
@@ -76,6 +88,12 @@ struct GenerationOptions {
   std::optional<SupportPlane> support;
   /// Standoff of the support rules' candidates, m (> 0): their claw preshapes reach further.
   double support_standoff = 0.14;
+  /// The palm's largest distance from the approach axis, m (> 0): where `support_neck` puts the
+  /// palm's centre, and how far `support_end` raises it when the hand's points are not known.
+  double palm_radius = 0.045;
+  /// The open hand's collision vertices in H per preshape, where known: `support_end` raises the
+  /// hand until the lowest of them is 1 cm above the support (else only the palm's edge).
+  std::map<std::string, std::vector<Eigen::Vector3d>> preshape_points_H;
   bool IsValid(std::string* error) const;
 };
 

@@ -251,6 +251,16 @@ double GraspTester::PreshapeReach(const std::string& preshape) const {
   return reach;
 }
 
+double GraspTester::PalmRadius() const {
+  const Eigen::Isometry3d X_HR = hand::LinkPoses(
+      hand_, hand::StateFromDofs(hand_, Eigen::VectorXd::Zero(hand_.dofs().size())))[0];
+  double radius = 0;
+  for (const auto& v : hand_.links()[0].collision_L.vertices) {
+    radius = std::max(radius, (X_HR * v).head<2>().norm());
+  }
+  return radius;
+}
+
 GraspResult GraspTester::Test(const GraspCandidate& candidate) const {
   const Impl& im = *impl_;
   const double tol = options_.contact_tolerance;

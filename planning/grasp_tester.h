@@ -106,6 +106,8 @@ class GraspTester {
   /// The hand's largest extent along +z_H in `preshape` (open), m: how far in front of the palm the
   /// open hand reaches, so a start pose that far (plus a margin) from the surface is clear of it.
   double PreshapeReach(const std::string& preshape) const;
+  /// The palm's (root link's) largest distance from the approach axis z_H, m.
+  double PalmRadius() const;
 
   const hand::HandModel& hand() const { return hand_; }
   const GraspScene& scene() const { return scene_; }

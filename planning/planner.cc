@@ -50,6 +50,14 @@ ObjectPlan PlanObject(const std::string& name, const std::vector<model::Primitiv
     if (preshapes.count(claw)) claw_reach = std::max(claw_reach, tester.PreshapeReach(claw));
   }
   gen.support_standoff = std::max(gen.standoff, claw_reach + options.standoff_margin);
+  gen.palm_radius = tester.PalmRadius();
+  for (const auto& [name, dofs] : preshapes) {
+    const auto X_HL = hand::LinkPoses(hand, hand::StateFromDofs(hand, dofs));
+    auto& points = gen.preshape_points_H[name];
+    for (size_t l = 0; l < X_HL.size(); ++l) {
+      for (const auto& v : hand.links()[l].collision_L.vertices) points.push_back(X_HL[l] * v);
+    }
+  }
   for (const auto& p : primitives) {
     for (auto& c : GenerateGrasps(p, gen)) {
       if (preshapes.count(c.preshape)) plan.candidates.push_back(std::move(c));
@@ -87,6 +95,40 @@ ObjectPlan PlanObject(const std::string& name, const std::vector<model::Primitiv
   return plan;
 }
 
+namespace {
+
+// Force closure of `contacts` with every friction set to `mu` (a property that depends on neither
+// the torque reference point nor the torque scale).
+bool HoldsAt(std::vector<Contact> contacts, double mu) {
+  if (contacts.size() < 2) return false;
+  for (auto& c : contacts) c.friction = mu;
+  QualityOptions q;
+  q.compute_volume = false;
+  return EvaluateQuality(contacts, q).force_closure;
+}
+
+std::vector<Contact> ContactsOf(const GraspResult& g) {
+  std::vector<Contact> out;
+  for (const auto& c : g.contacts) out.push_back(c.contact);
+  return out;
+}
+
+}  // namespace
+
+double HoldingFriction(const std::vector<Contact>& contacts, double mu_max, double tolerance) {
+  if (!(mu_max >= 0) || !(tolerance > 0)) {
+    throw std::invalid_argument("HoldingFriction: need mu_max >= 0 and tolerance > 0");
+  }
+  if (!HoldsAt(contacts, mu_max)) return std::numeric_limits<double>::infinity();
+  double lo = 0, hi = mu_max;  // fails at lo (or lo = 0), holds at hi
+  if (HoldsAt(contacts, 0)) return 0;
+  while (hi - lo > tolerance) {
+    const double mid = 0.5 * (lo + hi);
+    (HoldsAt(contacts, mid) ? hi : lo) = mid;
+  }
+  return hi;
+}
+
 void CrossCheckAndRank(const hand::HandModel& hand, GraspScene other, const std::string& checked_on,
                        const PlannerOptions& options, ObjectPlan* plan) {
   std::string error;
@@ -108,12 +150,22 @@ void CrossCheckAndRank(const hand::HandModel& hand, GraspScene other, const std:
     c.outcome = r.outcome;
     if (r.outcome == Outcome::kEvaluated) c.quality = r.quality;
     c.robust_epsilon = std::min(g.quality.epsilon, c.quality.epsilon);
+    if (r.outcome == Outcome::kEvaluated) {
+      // Up to the highest friction any contact of the plan had: the plan's own closure holds there.
+      double mu_max = 0;
+      for (const auto& k : g.contacts) mu_max = std::max(mu_max, k.contact.friction);
+      c.holding_friction =
+          std::max(HoldingFriction(ContactsOf(g), mu_max), HoldingFriction(ContactsOf(r), mu_max));
+    }
   });
   std::vector<int> order(n);
   std::iota(order.begin(), order.end(), 0);
   std::sort(order.begin(), order.end(), [&](int a, int b) {
     if (checks[a].robust_epsilon != checks[b].robust_epsilon) {
       return checks[a].robust_epsilon > checks[b].robust_epsilon;
+    }
+    if (checks[a].holding_friction != checks[b].holding_friction) {
+      return checks[a].holding_friction < checks[b].holding_friction;
     }
     return a < b;  // the former rank: the plan's epsilon, then volume, then generation order
   });

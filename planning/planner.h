@@ -5,6 +5,7 @@
 /// Results are identical whatever the number of threads: each candidate is tested independently,
 /// results are stored by candidate index, and ties are broken by that index.
 
+#include <limits>
 #include <map>
 #include <string>
 #include <vector>
@@ -41,6 +42,10 @@ struct CrossCheck {
   QualityResult quality;  ///< Zero unless `outcome` is kEvaluated.
   /// The worse of the two epsilons (0 when not tested or not evaluated): what the ranking uses.
   double robust_epsilon = 0;
+  /// The smallest friction coefficient that, given to every contact of both models (the plan's
+  /// and the check's), still gives force closure on both, to 0.005; infinity when the check was
+  /// not evaluated (or not tested). The ranking's second key: the grasp that needs least friction.
+  double holding_friction = std::numeric_limits<double>::infinity();
 };
 
 struct ObjectPlan {
@@ -62,11 +67,20 @@ ObjectPlan PlanObject(const std::string& name, const std::vector<model::Primitiv
 /// Robust ranking, for a plan made on an uncertain model of the object (a mesh reconstructed from
 /// one view): re-executes every force-closure grasp of `plan` in `other` (another model of the same
 /// object, e.g. its fitted primitives, with the same obstacles), records the checks under the name
-/// `checked_on`, and re-ranks by the worse of the two epsilons, then the plan's epsilon, then
-/// volume, then the former rank. So a grasp that holds on both models comes before one that holds
-/// on one only. Deterministic for any `options.threads`.
+/// `checked_on`, and re-ranks by the worse of the two epsilons, then (among grasps whose worse
+/// epsilon ties, e.g. every grasp failing the check) by the friction each needs to hold on both
+/// models (CrossCheck::holding_friction, ascending), then by the former rank (the plan's epsilon,
+/// volume, generation order). So a grasp that holds on both models comes before one that holds on
+/// one only, and when the check rejects every grasp, the one nearest to holding comes first.
+/// Deterministic for any `options.threads`.
 void CrossCheckAndRank(const hand::HandModel& hand, GraspScene other, const std::string& checked_on,
                        const PlannerOptions& options, ObjectPlan* plan);
+
+/// The smallest friction coefficient mu in [0, mu_max] such that `contacts` with every friction set
+/// to mu have force closure, to within `tolerance` (bisection: force closure only grows with mu);
+/// infinity when even mu_max gives none.
+double HoldingFriction(const std::vector<Contact>& contacts, double mu_max,
+                       double tolerance = 0.005);
 
 /// Epsilon, then volume, descending; ties by generation order (the `index` of each result).
 bool RanksBefore(const GraspResult& a, int index_a, const GraspResult& b, int index_b);

@@ -197,7 +197,9 @@ TEST(GraspGenerationTest, WithASupportNoStartComesFromBelowTheTable) {
         const Eigen::Vector3d z = c.X_WH_start.linear().col(2);
         EXPECT_LE(z.dot(table.nhat_W), max_climb) << c.rule << " " << model::ToString(s);
         EXPECT_GE((c.X_WH_start.translation() - table.p_W).dot(table.nhat_W), 0) << c.rule;
-        if (c.rule.rfind("support_", 0) == 0) {
+        if (c.rule == "support_end" || c.rule == "support_neck") {
+          ++support_rules;  // from the side: their own tests below
+        } else if (c.rule.rfind("support_", 0) == 0) {
           ++support_rules;
           // From above: straight down, or leaning 25 degrees.
           EXPECT_LE(z.dot(table.nhat_W), -std::cos(25 * M_PI / 180) + kTol) << c.rule;
@@ -242,6 +244,88 @@ TEST(GraspGenerationTest, SupportRulesTiltOnlyForPrimitivesLongerThanWide) {
   }
 }
 
+TEST(GraspGenerationTest, SupportEndPutsThePalmOnALyingConesBaseWithTheHandAboveTheTable) {
+  const Eigen::Matrix3d lying = Eigen::AngleAxisd(M_PI / 2 + 0.2, Eigen::Vector3d::UnitX()).toRotationMatrix();
+  // Stand-in hand points: the palm (a disc of radius 45 mm) and fingers 40 mm in front, 60 mm out.
+  std::vector<Eigen::Vector3d> hand_H;
+  for (int k = 0; k < 16; ++k) {
+    const double a = 2 * M_PI * k / 16;
+    hand_H.emplace_back(0.045 * std::cos(a), 0.045 * std::sin(a), 0);
+    hand_H.emplace_back(0.06 * std::cos(a), 0.06 * std::sin(a), 0.04);
+  }
+  for (const model::Shape& shape : {model::Shape(model::Cone(0.03, 0.12)), model::Shape(model::Cylinder(0.03, 0.12))}) {
+    const auto [primitive, table] = OnTable(shape, lying);
+    GenerationOptions o;
+    o.support = table;
+    o.preshape_points_H = {{"cylindrical", hand_H}, {"cylindrical_claw", hand_H}};
+    const Eigen::Vector3d a = primitive.X_WP.linear().col(2);
+    const bool cone = std::holds_alternative<model::Cone>(shape);
+    const double h = 0.12;
+    int ends = 0;
+    std::map<int, int> per_face;  // +1: the face at +h/2, -1: at -h/2
+    for (const auto& c : GenerateGrasps(primitive, o)) {
+      if (c.rule != "support_end") continue;
+      ++ends;
+      const Eigen::Matrix3d R = c.X_WH_start.linear();
+      // Along the axis, into an end face; never climbing more than 10 degrees.
+      const double along = R.col(2).dot(a);
+      EXPECT_NEAR(std::abs(along), 1, kTol);
+      EXPECT_LE(R.col(2).dot(table.nhat_W), std::sin(10 * M_PI / 180) + kTol);
+      const int face = along > 0 ? -1 : 1;
+      ++per_face[face];
+      // The target lies in that face's plane, within the face's radius plus the palm's.
+      const Eigen::Vector3d centre = primitive.X_WP * Eigen::Vector3d(0, 0, face * h / 2);
+      EXPECT_NEAR((c.p_W_target - centre).dot(a), 0, kTol);
+      EXPECT_LT((c.p_W_target - centre).norm(), 0.03 + 0.045);
+      // The thumb is horizontal, and the hand with its palm on the target clears the table by 1 cm.
+      EXPECT_NEAR(R.col(0).dot(table.nhat_W), 0, kTol);
+      double low = 1e9;
+      for (const auto& v : hand_H) low = std::min(low, (c.p_W_target + R * v - table.p_W).dot(table.nhat_W));
+      EXPECT_GE(low, 0.01 - 1e-9) << c.preshape;
+      EXPECT_TRUE(c.preshape == "cylindrical" || c.preshape == "cylindrical_claw");
+    }
+    // A cone's base only (its apex has no face); both ends of a cylinder, unless one climbs.
+    if (cone) {
+      EXPECT_EQ(ends, 4);
+      EXPECT_EQ(per_face[-1], 4);
+    } else {
+      EXPECT_EQ(ends, 4 * static_cast<int>(per_face.size()));
+      EXPECT_GE(per_face.size(), 1u);
+    }
+  }
+}
+
+TEST(GraspGenerationTest, SupportNeckWrapsAnUprightCylinderAboveItsLowerEnd) {
+  const auto [neck, table] = OnTable(model::Cylinder(0.015, 0.06), Eigen::Matrix3d::Identity());
+  const auto [lying, table2] = OnTable(model::Cylinder(0.015, 0.06), Eigen::AngleAxisd(M_PI / 2, Eigen::Vector3d::UnitX()).toRotationMatrix());
+  GenerationOptions o;
+  o.support = table;
+  const Eigen::Vector3d a = neck.X_WP.linear().col(2);
+  int wraps = 0, descending = 0;
+  for (const auto& c : GenerateGrasps(neck, o)) {
+    if (c.rule != "support_neck") continue;
+    ++wraps;
+    const Eigen::Matrix3d R = c.X_WH_start.linear();
+    EXPECT_EQ(c.preshape, "cylindrical");
+    // Aimed at the side, the palm's lower edge (radius 45 mm) at least 0 mm above the lower end
+    // and the target at most 5 mm below the upper one.
+    EXPECT_NEAR(LineDistance(c.p_W_target, neck.X_WP.translation(), a), 0.015, kTol);
+    const double t = (c.p_W_target - neck.X_WP.translation()).dot(a);
+    EXPECT_LE(t, 0.03 - 0.005 + kTol);
+    EXPECT_GT(t, 0);
+    // Level or descending 20 degrees, the thumb horizontal.
+    const double down = -R.col(2).dot(table.nhat_W);
+    EXPECT_TRUE(std::abs(down) < 1e-9 || std::abs(down - std::sin(20 * M_PI / 180)) < 1e-9) << down;
+    descending += down > 0.1;
+    EXPECT_NEAR(R.col(0).dot(table.nhat_W), 0, kTol);
+  }
+  EXPECT_EQ(wraps, 16);
+  EXPECT_EQ(descending, 8);
+  GenerationOptions o2;
+  o2.support = table2;
+  for (const auto& c : GenerateGrasps(lying, o2)) EXPECT_NE(c.rule, "support_neck");
+}
+
 TEST(GraspGenerationTest, ABadSupportPlaneIsRejected) {
   GenerationOptions o;
   o.support = SupportPlane{};
@@ -253,6 +337,9 @@ TEST(GraspGenerationTest, ABadSupportPlaneIsRejected) {
   o.support->p_W.x() = 0;
   o.support_standoff = 0;
   EXPECT_THROW_MESSAGE(GenerateGrasps(Make(model::Sphere(0.04)), o), "support_standoff must be");
+  o.support_standoff = 0.14;
+  o.palm_radius = -1;
+  EXPECT_THROW_MESSAGE(GenerateGrasps(Make(model::Sphere(0.04)), o), "palm_radius must be");
 }
 
 }  // namespace

@@ -10,6 +10,7 @@
 #include <optional>
 
 #include "model/pose.h"
+#include "model/scene.h"
 #include "planning/planner.h"
 #include "tests/common/test_util.h"
 
@@ -270,6 +271,130 @@ TEST(PlannerTest, SupportRulesGraspALyingCanTheTableLetsFewPaperGraspsHold) {
     EXPECT_TRUE(Barrett().preshapes().count(c.preshape)) << c.preshape;
     EXPECT_LE(c.X_WH_start.linear().col(2).z(), std::sin(10 * M_PI / 180)) << c.rule;
   }
+}
+
+// A table whose top is the plane z = 0 (a box 2 cm thick), and its plane.
+std::pair<model::TriangleMesh, SupportPlane> TableAtZero() {
+  model::TriangleMesh table = model::Tessellate(model::Box(0.8, 0.8, 0.02));
+  for (auto& v : table.vertices) v.z() -= 0.01;
+  return {table, SupportPlane{}};
+}
+
+TEST(PlannerTest, AGlassFlaskOnATableIsHeldByItsNeck) {
+  // The generator's flask (a cone body, a cylinder neck) at the size of sim seed 12, glass: the
+  // body's half-angle (12.3 deg) is steeper than the friction cone of glass on plastic links
+  // (mu 0.2, 11.3 deg), so only the neck can hold it.
+  const double sh = 0.17588549928582445 / 0.175, sr = 0.03824428614171656 / 0.051;
+  model::SceneObject flask;
+  flask.name = "flask";
+  flask.material = "glass";
+  flask.primitives = {
+      {"body", model::Cone(0.051 * sr, 0.175 * sh), model::MakePose(Eigen::Vector3d(0, 0, 0.0875 * sh), {0, 0, 0, 1}), std::nullopt, std::nullopt},
+      {"neck", model::Cylinder(0.018 * sr, 0.055 * sh), model::MakePose(Eigen::Vector3d(0, 0, 0.1525 * sh), {0, 0, 0, 1}), std::nullopt, std::nullopt}};
+  GraspScene scene;
+  scene.object_W = model::PrimitivesMesh(flask);
+  scene.object_material = "glass";
+  scene.center_W = model::CenterOfMass(flask);
+  scene.torque_scale = 0.15;
+  auto [table, top] = TableAtZero();
+  scene.obstacles_W.push_back(table);
+  PlannerOptions options;
+  options.tester.compute_volume = false;
+  options.generation.support = top;
+  const ObjectPlan plan = PlanObject("flask", flask.primitives, Barrett(), scene, options);
+  ASSERT_GT(plan.stats.force_closure, 0);
+  const double neck_bottom = (0.1525 - 0.0275) * sh;
+  for (const auto& g : plan.ranked) {
+    if (!g.quality.force_closure) continue;
+    int on_neck = 0;
+    for (const auto& c : g.contacts) on_neck += c.contact.p_W.z() > neck_bottom - 1e-3;
+    EXPECT_GE(on_neck, 2) << g.candidate.rule << " on " << g.candidate.primitive;
+  }
+}
+
+TEST(PlannerTest, ALyingConeOnATableGetsAnEndGraspThatHoldsAtPlasticFriction) {
+  // Sim seed 19's lying cone (r 44.5 mm, h 175 mm, plastic): apex and base rim on the table, the
+  // axis rising from the apex at the half-angle. The palm on its base face pushes it along the axis.
+  const double r = 0.04452956003249732, h = 0.17526879544555962, alpha = std::atan(r / h);
+  // z_P (toward the apex) descends by alpha; the lowest generatrix lies on z = 0.
+  Eigen::Isometry3d X_WP = Eigen::Isometry3d::Identity();
+  X_WP.linear() = model::RotationFromZX(Eigen::Vector3d(std::cos(alpha), 0, -std::sin(alpha)),
+                                        Eigen::Vector3d(std::sin(alpha), 0, std::cos(alpha)));
+  // The apex at the origin (on the table); the centre h/2 back along the axis.
+  X_WP.translation() = -h / 2 * X_WP.linear().col(2);
+  const model::Primitive body{"body", model::Cone(r, h), X_WP, std::nullopt, std::nullopt};
+  GraspScene scene;
+  scene.object_W = model::Tessellate(model::Cone(r, h), 64);
+  for (auto& v : scene.object_W.vertices) v = X_WP * v;
+  scene.object_material = "plastic";
+  scene.center_W = X_WP * Eigen::Vector3d(0, 0, -h / 4);
+  scene.torque_scale = std::hypot(r, 0.75 * h);
+  double low = 1e9;
+  for (const auto& v : scene.object_W.vertices) low = std::min(low, v.z());
+  ASSERT_NEAR(low, 0, 1e-6);
+  auto [table, top] = TableAtZero();
+  scene.obstacles_W.push_back(table);
+  PlannerOptions options;
+  options.tester.compute_volume = false;
+  options.generation.support = top;
+  const ObjectPlan plan = PlanObject("cone", {body}, Barrett(), scene, options);
+  int ends = 0, end_closures = 0;
+  for (const auto& g : plan.ranked) {
+    if (g.candidate.rule != "support_end") continue;
+    ++ends;
+    end_closures += g.quality.force_closure;
+    // Every closed hand stays above the table (the start clears it by 1 cm).
+    EXPECT_GT(g.X_WH.translation().z(), 0) << g.candidate.preshape;
+  }
+  EXPECT_GT(ends, 0);
+  EXPECT_GT(end_closures, 0);
+  for (const auto& g : plan.ranked) {
+    if (!g.quality.force_closure) continue;
+    for (const auto& c : g.contacts) EXPECT_NEAR(c.contact.friction, 0.3, 1e-12);
+  }
+}
+
+TEST(PlannerTest, HoldingFrictionIsTheSmallestFrictionWithForceClosure) {
+  // Three contacts at +x, +y, +z of the unit sphere, normals to the centre: force closure exactly
+  // for mu > 1/sqrt(2) (docs/quality.md).
+  std::vector<Contact> three;
+  for (int k = 0; k < 3; ++k) three.push_back(Contact{Eigen::Vector3d::Unit(k), -Eigen::Vector3d::Unit(k), 0});
+  const double mu = HoldingFriction(three, 1.0, 1e-4);
+  EXPECT_NEAR(mu, 1 / std::sqrt(2.0), 2e-4);
+  EXPECT_GE(mu, 1 / std::sqrt(2.0));
+  EXPECT_TRUE(std::isinf(HoldingFriction(three, 0.6)));
+  // Two antipodal point contacts never resist the torque about their line.
+  EXPECT_TRUE(std::isinf(HoldingFriction({three[0], Contact{-Eigen::Vector3d::UnitX(), Eigen::Vector3d::UnitX(), 0}}, 2.0)));
+  EXPECT_THROW(HoldingFriction(three, -1), std::invalid_argument);
+}
+
+TEST(PlannerTest, WhenTheCheckRejectsEveryGraspTheLeastFrictionNeededComesFirst) {
+  const model::Primitive body{"body", model::Cylinder(0.035, 0.15), Eigen::Isometry3d::Identity(),
+                              std::nullopt, std::nullopt};
+  PlannerOptions options;
+  options.tester.compute_volume = false;
+  const ObjectPlan plan = PlanObject("can", {body}, Barrett(), CylinderScene(0.035, 0.15), options);
+  ASSERT_GT(plan.stats.force_closure, 1);
+  // The same can without friction: every check fails, so the robust epsilons tie at 0.
+  GraspScene slippery = CylinderScene(0.035, 0.15);
+  slippery.object_material = "frictionless";
+  ObjectPlan robust = plan;
+  CrossCheckAndRank(Barrett(), slippery, "frictionless", options, &robust);
+  double previous = 0;
+  int finite = 0;
+  for (size_t i = 0; i < robust.ranked.size(); ++i) {
+    const CrossCheck& c = robust.checks[i];
+    EXPECT_EQ(c.robust_epsilon, 0);
+    EXPECT_GE(c.holding_friction, previous) << "rank " << i + 1;
+    previous = c.holding_friction;
+    if (std::isfinite(c.holding_friction)) {
+      ++finite;
+      // The same geometry held at plastic's 0.3 in the plan.
+      EXPECT_LE(c.holding_friction, 0.3 + 1e-12);
+      EXPECT_TRUE(robust.ranked[i].quality.force_closure);
+    }
+  }
+  EXPECT_EQ(finite, plan.stats.force_closure);
 }
 
 // Occupied voxels on the grid of `resolution` filling the axis-aligned box [lo, hi].
