@@ -104,15 +104,15 @@ nlohmann::ordered_json GraspsJson(const GraspsFileInfo& info,
       if (i < plan.checks.size()) {
         const planning::CrossCheck& c = plan.checks[i];
         j["robust_epsilon"] = Clean(c.robust_epsilon, 1e-12);
+        if (std::isfinite(c.holding_friction)) {
+          j["holding_friction"] = Clean(c.holding_friction, 1e-12);
+        } else {
+          j["holding_friction"] = nullptr;
+        }
         if (c.tested) {
           j["check"] = {{"outcome", planning::OutcomeName(c.outcome)},
                         {"force_closure", c.quality.force_closure},
                         {"epsilon", Clean(c.quality.epsilon, 1e-12)}};
-          if (std::isfinite(c.holding_friction)) {
-            j["check"]["holding_friction"] = Clean(c.holding_friction, 1e-12);
-          } else {
-            j["check"]["holding_friction"] = nullptr;
-          }
         } else {
           j["check"] = nullptr;
         }

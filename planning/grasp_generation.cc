@@ -54,8 +54,8 @@ const double kUprightCos = std::cos(20 * M_PI / 180);
 // How far above the support (support_end) or the cylinder's lower end (support_neck) the palm's
 // edge stays, m.
 constexpr double kPalmClearance = 0.01;
-// support_neck's descending wrap.
-constexpr double kNeckDescent = 20 * M_PI / 180;
+// support_neck's second wrap is this much lower, m.
+constexpr double kNeckStep = 0.01;
 
 struct Builder {
   const model::Primitive& primitive;
@@ -272,8 +272,22 @@ void NeckGrasps(const model::Primitive& primitive, const SupportPlane& support,
                      std::holds_alternative<model::Cone>(primitive.shape);
   const bool upright = round && std::abs(R_WP.col(2).dot(n)) >= kUprightCos;
   const double bottom = -extent(-n), top = extent(n);  // heights relative to the centre
-  const bool raised = (c - support.p_W).dot(n) + bottom > kPalmClearance;
-  if (!upright && !raised) return;
+  // Standing on a sibling: above the support, the centre above the sibling's and over its
+  // horizontal extent.
+  bool stands = false;
+  if ((c - support.p_W).dot(n) + bottom > kPalmClearance) {
+    for (const auto& o : b->options.siblings) {
+      const Eigen::Matrix3d R_WO = o.X_WP.linear();
+      auto o_extent = [&](const Eigen::Vector3d& v_W) {
+        return SupportExtent(o.shape, R_WO.transpose() * v_W);
+      };
+      const Eigen::Vector3d d = c - o.X_WP.translation();
+      const Eigen::Vector3d across = d - d.dot(n) * n;
+      const bool over = across.norm() < 1e-9 || across.norm() <= o_extent(across.normalized());
+      if (over && d.dot(n) > 0) stands = true;
+    }
+  }
+  if (!upright && !stands) return;
   // The palm's centre R + clearance above the lower end, at most 5 mm below the upper one, and
   // above the middle (the paper's wraps cover the middle).
   const double along = std::min(bottom + b->options.palm_radius + kPalmClearance, top - 0.005);
@@ -287,10 +301,11 @@ void NeckGrasps(const model::Primitive& primitive, const SupportPlane& support,
   for (int i = 0; i < p.divisions; ++i) {
     const Eigen::Vector3d out = Eigen::AngleAxisd(2 * M_PI * i / p.divisions, n) * x0;
     const Eigen::Vector3d tangent = n.cross(out).normalized();
-    const Eigen::Vector3d target = line + extent(out) * out;
-    for (double descent : {0.0, kNeckDescent}) {
-      const Eigen::Vector3d z = Eigen::AngleAxisd(-descent, tangent) * -out;  // down
-      b->AddW("support_neck", "cylindrical", target, z, tangent, b->options.standoff);
+    // And kNeckStep lower: a fitted neck's ends are a few millimetres off.
+    for (double lower : {0.0, kNeckStep}) {
+      if (along - lower <= 0) continue;
+      const Eigen::Vector3d target = line - lower * n + extent(out) * out;
+      b->AddW("support_neck", "cylindrical", target, -out, tangent, b->options.standoff);
     }
   }
 }

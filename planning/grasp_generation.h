@@ -37,11 +37,12 @@
 ///   `cylindrical` and `cylindrical_claw`. The palm pushes along the axis, which a side squeeze of
 ///   a cone steeper than the friction cone cannot.
 /// - `support_neck`: an upright cylinder or cone (axis within 20° of the normal), or any primitive
-///   standing on another (its lowest point more than 1 cm above the support: a flask's neck,
-///   whatever the fit made of it), wrapped from the side at `divisions` azimuths (8) with the palm's centre the
-///   palm's radius + 1 cm above the primitive's lowest point (so the palm touches it, not what it
-///   stands on; at most 5 mm below its top, and only above its middle), level and descending 20°,
-///   `cylindrical`, thumb horizontal.
+///   standing on another of its object (`siblings`: its lowest point more than 1 cm above the
+///   support, its centre above the other's and over its horizontal extent: a flask's neck,
+///   whatever the fit made of it; not a mug's handle), wrapped level from the side at `divisions` azimuths (8) with
+///   the palm's centre the palm's radius + 1 cm above the primitive's lowest point (so the palm
+///   touches it, not what it stands on; at most 5 mm below its top, and only above its middle),
+///   and 1 cm lower; `cylindrical`, thumb horizontal.
 
 #include <map>
 #include <optional>
@@ -94,6 +95,9 @@ struct GenerationOptions {
   /// The open hand's collision vertices in H per preshape, where known: `support_end` raises the
   /// hand until the lowest of them is 1 cm above the support (else only the palm's edge).
   std::map<std::string, std::vector<Eigen::Vector3d>> preshape_points_H;
+  /// The object's other primitives (the planner sets them): `support_neck` wraps a primitive that
+  /// stands on one of them.
+  std::vector<model::Primitive> siblings;
   bool IsValid(std::string* error) const;
 };
 

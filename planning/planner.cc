@@ -8,6 +8,7 @@
 #include <stdexcept>
 
 #include "model/parallel_for.h"
+#include "planning/friction.h"
 
 namespace planning {
 
@@ -58,8 +59,12 @@ ObjectPlan PlanObject(const std::string& name, const std::vector<model::Primitiv
       for (const auto& v : hand.links()[l].collision_L.vertices) points.push_back(X_HL[l] * v);
     }
   }
-  for (const auto& p : primitives) {
-    for (auto& c : GenerateGrasps(p, gen)) {
+  for (size_t k = 0; k < primitives.size(); ++k) {
+    gen.siblings.clear();
+    for (size_t j = 0; j < primitives.size(); ++j) {
+      if (j != k) gen.siblings.push_back(primitives[j]);
+    }
+    for (auto& c : GenerateGrasps(primitives[k], gen)) {
       if (preshapes.count(c.preshape)) plan.candidates.push_back(std::move(c));
     }
   }
@@ -141,8 +146,17 @@ void CrossCheckAndRank(const hand::HandModel& hand, GraspScene other, const std:
   const GraspTester tester(hand, std::move(other), tester_options);
   const int n = static_cast<int>(plan->ranked.size());
   std::vector<CrossCheck> checks(n);
+  // The most friction any contact could have: the hand's contact links on the grippiest material.
+  double mu_cap = 0;
+  for (const auto& link : hand.links()) {
+    if (!link.can_contact) continue;
+    for (const auto& m : KnownMaterials()) {
+      mu_cap = std::max(mu_cap, FrictionCoefficient(link.material, m));
+    }
+  }
   model::ParallelFor(n, options.threads, [&](int i) {
     const GraspResult& g = plan->ranked[i];
+    checks[i].holding_friction = HoldingFriction(ContactsOf(g), mu_cap);
     if (!g.quality.force_closure) return;
     const GraspResult r = tester.Test(g.candidate);
     CrossCheck& c = checks[i];
@@ -150,13 +164,6 @@ void CrossCheckAndRank(const hand::HandModel& hand, GraspScene other, const std:
     c.outcome = r.outcome;
     if (r.outcome == Outcome::kEvaluated) c.quality = r.quality;
     c.robust_epsilon = std::min(g.quality.epsilon, c.quality.epsilon);
-    if (r.outcome == Outcome::kEvaluated) {
-      // Up to the highest friction any contact of the plan had: the plan's own closure holds there.
-      double mu_max = 0;
-      for (const auto& k : g.contacts) mu_max = std::max(mu_max, k.contact.friction);
-      c.holding_friction =
-          std::max(HoldingFriction(ContactsOf(g), mu_max), HoldingFriction(ContactsOf(r), mu_max));
-    }
   });
   std::vector<int> order(n);
   std::iota(order.begin(), order.end(), 0);

@@ -42,9 +42,11 @@ struct CrossCheck {
   QualityResult quality;  ///< Zero unless `outcome` is kEvaluated.
   /// The worse of the two epsilons (0 when not tested or not evaluated): what the ranking uses.
   double robust_epsilon = 0;
-  /// The smallest friction coefficient that, given to every contact of both models (the plan's
-  /// and the check's), still gives force closure on both, to 0.005; infinity when the check was
-  /// not evaluated (or not tested). The ranking's second key: the grasp that needs least friction.
+  /// The smallest friction coefficient that, given to every contact of the plan's grasp (on the
+  /// model it was planned on), gives force closure, to 0.005; up to the most friction the hand's
+  /// contact links have with any material, infinity beyond. Set for every grasp, tested or not:
+  /// the ranking's second key, so that when the check rejects every grasp (or the plan has no
+  /// force closure) the grasp nearest to holding comes first.
   double holding_friction = std::numeric_limits<double>::infinity();
 };
 
@@ -68,9 +70,9 @@ ObjectPlan PlanObject(const std::string& name, const std::vector<model::Primitiv
 /// one view): re-executes every force-closure grasp of `plan` in `other` (another model of the same
 /// object, e.g. its fitted primitives, with the same obstacles), records the checks under the name
 /// `checked_on`, and re-ranks by the worse of the two epsilons, then (among grasps whose worse
-/// epsilon ties, e.g. every grasp failing the check) by the friction each needs to hold on both
-/// models (CrossCheck::holding_friction, ascending), then by the former rank (the plan's epsilon,
-/// volume, generation order). So a grasp that holds on both models comes before one that holds on
+/// epsilon ties, e.g. every grasp failing the check) by the friction each needs to hold on the
+/// plan's model (CrossCheck::holding_friction, ascending), then by the former rank (the plan's
+/// epsilon, volume, generation order). So a grasp that holds on both models comes before one that holds on
 /// one only, and when the check rejects every grasp, the one nearest to holding comes first.
 /// Deterministic for any `options.threads`.
 void CrossCheckAndRank(const hand::HandModel& hand, GraspScene other, const std::string& checked_on,

@@ -301,29 +301,52 @@ TEST(GraspGenerationTest, SupportNeckWrapsAnUprightCylinderAboveItsLowerEnd) {
   GenerationOptions o;
   o.support = table;
   const Eigen::Vector3d a = neck.X_WP.linear().col(2);
-  int wraps = 0, descending = 0;
+  int wraps = 0, lower = 0;
   for (const auto& c : GenerateGrasps(neck, o)) {
     if (c.rule != "support_neck") continue;
     ++wraps;
     const Eigen::Matrix3d R = c.X_WH_start.linear();
     EXPECT_EQ(c.preshape, "cylindrical");
-    // Aimed at the side, the palm's lower edge (radius 45 mm) at least 0 mm above the lower end
-    // and the target at most 5 mm below the upper one.
+    // Aimed at the side: the palm's centre 45 + 10 mm above the lower end, clipped to 5 mm below
+    // the upper one (25 mm above the centre), or 1 cm lower.
     EXPECT_NEAR(LineDistance(c.p_W_target, neck.X_WP.translation(), a), 0.015, kTol);
     const double t = (c.p_W_target - neck.X_WP.translation()).dot(a);
-    EXPECT_LE(t, 0.03 - 0.005 + kTol);
-    EXPECT_GT(t, 0);
-    // Level or descending 20 degrees, the thumb horizontal.
-    const double down = -R.col(2).dot(table.nhat_W);
-    EXPECT_TRUE(std::abs(down) < 1e-9 || std::abs(down - std::sin(20 * M_PI / 180)) < 1e-9) << down;
-    descending += down > 0.1;
+    EXPECT_TRUE(std::abs(t - 0.025) < kTol || std::abs(t - 0.015) < kTol) << t;
+    lower += t < 0.02;
+    // Level, toward the axis, the thumb horizontal.
+    EXPECT_NEAR(R.col(2).dot(table.nhat_W), 0, kTol);
+    EXPECT_NEAR(LineDistance(c.p_W_target + 0.1 * R.col(2), neck.X_WP.translation(), a), 0.085, kTol);
     EXPECT_NEAR(R.col(0).dot(table.nhat_W), 0, kTol);
   }
   EXPECT_EQ(wraps, 16);
-  EXPECT_EQ(descending, 8);
+  EXPECT_EQ(lower, 8);
   GenerationOptions o2;
   o2.support = table2;
   for (const auto& c : GenerateGrasps(lying, o2)) EXPECT_NE(c.rule, "support_neck");
+}
+
+TEST(GraspGenerationTest, SupportNeckWrapsWhatStandsOnItsObjectButNotAHandleBesideIt) {
+  // On the table z = 0: a cone body, a box 'neck' on its top, a box 'handle' beside it (both
+  // raised off the table; neither is upright round, so only standing on the body counts).
+  GenerationOptions o;
+  o.support = SupportPlane{};
+  const model::Primitive body = Make(model::Cone(0.04, 0.15), model::MakePose(Eigen::Vector3d(0, 0, 0.075), {0, 0, 0, 1}));
+  const model::Primitive neck = Make(model::Box(0.03, 0.03, 0.05), model::MakePose(Eigen::Vector3d(0, 0, 0.16), {0, 0, 0, 1}));
+  const model::Primitive handle = Make(model::Box(0.02, 0.01, 0.06), model::MakePose(Eigen::Vector3d(0.07, 0, 0.07), {0, 0, 0, 1}));
+  auto necks = [&](const model::Primitive& p, std::vector<model::Primitive> siblings) {
+    o.siblings = std::move(siblings);
+    int count = 0;
+    for (const auto& c : GenerateGrasps(p, o)) count += c.rule == "support_neck";
+    return count;
+  };
+  EXPECT_EQ(necks(neck, {body, handle}), 16);
+  EXPECT_EQ(necks(neck, {}), 0);  // alone it is a box floating above the table
+  EXPECT_EQ(necks(handle, {body, neck}), 0);
+  // An upright cone gets them when it is short (the palm's centre 55 mm above its lower end is
+  // above its middle); the 15 cm body does not (its middle is the paper's).
+  EXPECT_EQ(necks(body, {neck, handle}), 0);
+  const model::Primitive stub = Make(model::Cone(0.04, 0.06), model::MakePose(Eigen::Vector3d(0.3, 0, 0.03), {0, 0, 0, 1}));
+  EXPECT_EQ(necks(stub, {}), 16);
 }
 
 TEST(GraspGenerationTest, ABadSupportPlaneIsRejected) {

@@ -387,11 +387,14 @@ TEST(PlannerTest, WhenTheCheckRejectsEveryGraspTheLeastFrictionNeededComesFirst)
     EXPECT_EQ(c.robust_epsilon, 0);
     EXPECT_GE(c.holding_friction, previous) << "rank " << i + 1;
     previous = c.holding_friction;
-    if (std::isfinite(c.holding_friction)) {
+    // The plan's contacts all had plastic's 0.3: its force-closure grasps hold at 0.3 or less, the
+    // others need more (up to rubber's 1.0) or cannot hold.
+    if (robust.ranked[i].quality.force_closure) {
       ++finite;
-      // The same geometry held at plastic's 0.3 in the plan.
       EXPECT_LE(c.holding_friction, 0.3 + 1e-12);
-      EXPECT_TRUE(robust.ranked[i].quality.force_closure);
+    } else {
+      EXPECT_GT(c.holding_friction, 0.3 - 0.005);
+      EXPECT_TRUE(std::isinf(c.holding_friction) || c.holding_friction <= 1.0);
     }
   }
   EXPECT_EQ(finite, plan.stats.force_closure);
