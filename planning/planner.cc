@@ -8,6 +8,7 @@
 #include <stdexcept>
 
 #include "model/parallel_for.h"
+#include "planning/friction.h"
 
 namespace planning {
 
@@ -50,8 +51,20 @@ ObjectPlan PlanObject(const std::string& name, const std::vector<model::Primitiv
     if (preshapes.count(claw)) claw_reach = std::max(claw_reach, tester.PreshapeReach(claw));
   }
   gen.support_standoff = std::max(gen.standoff, claw_reach + options.standoff_margin);
-  for (const auto& p : primitives) {
-    for (auto& c : GenerateGrasps(p, gen)) {
+  gen.palm_radius = tester.PalmRadius();
+  for (const auto& [name, dofs] : preshapes) {
+    const auto X_HL = hand::LinkPoses(hand, hand::StateFromDofs(hand, dofs));
+    auto& points = gen.preshape_points_H[name];
+    for (size_t l = 0; l < X_HL.size(); ++l) {
+      for (const auto& v : hand.links()[l].collision_L.vertices) points.push_back(X_HL[l] * v);
+    }
+  }
+  for (size_t k = 0; k < primitives.size(); ++k) {
+    gen.siblings.clear();
+    for (size_t j = 0; j < primitives.size(); ++j) {
+      if (j != k) gen.siblings.push_back(primitives[j]);
+    }
+    for (auto& c : GenerateGrasps(primitives[k], gen)) {
       if (preshapes.count(c.preshape)) plan.candidates.push_back(std::move(c));
     }
   }
@@ -87,6 +100,40 @@ ObjectPlan PlanObject(const std::string& name, const std::vector<model::Primitiv
   return plan;
 }
 
+namespace {
+
+// Force closure of `contacts` with every friction set to `mu` (a property that depends on neither
+// the torque reference point nor the torque scale).
+bool HoldsAt(std::vector<Contact> contacts, double mu) {
+  if (contacts.size() < 2) return false;
+  for (auto& c : contacts) c.friction = mu;
+  QualityOptions q;
+  q.compute_volume = false;
+  return EvaluateQuality(contacts, q).force_closure;
+}
+
+std::vector<Contact> ContactsOf(const GraspResult& g) {
+  std::vector<Contact> out;
+  for (const auto& c : g.contacts) out.push_back(c.contact);
+  return out;
+}
+
+}  // namespace
+
+double HoldingFriction(const std::vector<Contact>& contacts, double mu_max, double tolerance) {
+  if (!(mu_max >= 0) || !(tolerance > 0)) {
+    throw std::invalid_argument("HoldingFriction: need mu_max >= 0 and tolerance > 0");
+  }
+  if (!HoldsAt(contacts, mu_max)) return std::numeric_limits<double>::infinity();
+  double lo = 0, hi = mu_max;  // fails at lo (or lo = 0), holds at hi
+  if (HoldsAt(contacts, 0)) return 0;
+  while (hi - lo > tolerance) {
+    const double mid = 0.5 * (lo + hi);
+    (HoldsAt(contacts, mid) ? hi : lo) = mid;
+  }
+  return hi;
+}
+
 void CrossCheckAndRank(const hand::HandModel& hand, GraspScene other, const std::string& checked_on,
                        const PlannerOptions& options, ObjectPlan* plan) {
   std::string error;
@@ -99,8 +146,17 @@ void CrossCheckAndRank(const hand::HandModel& hand, GraspScene other, const std:
   const GraspTester tester(hand, std::move(other), tester_options);
   const int n = static_cast<int>(plan->ranked.size());
   std::vector<CrossCheck> checks(n);
+  // The most friction any contact could have: the hand's contact links on the grippiest material.
+  double mu_cap = 0;
+  for (const auto& link : hand.links()) {
+    if (!link.can_contact) continue;
+    for (const auto& m : KnownMaterials()) {
+      mu_cap = std::max(mu_cap, FrictionCoefficient(link.material, m));
+    }
+  }
   model::ParallelFor(n, options.threads, [&](int i) {
     const GraspResult& g = plan->ranked[i];
+    checks[i].holding_friction = HoldingFriction(ContactsOf(g), mu_cap);
     if (!g.quality.force_closure) return;
     const GraspResult r = tester.Test(g.candidate);
     CrossCheck& c = checks[i];
@@ -114,6 +170,9 @@ void CrossCheckAndRank(const hand::HandModel& hand, GraspScene other, const std:
   std::sort(order.begin(), order.end(), [&](int a, int b) {
     if (checks[a].robust_epsilon != checks[b].robust_epsilon) {
       return checks[a].robust_epsilon > checks[b].robust_epsilon;
+    }
+    if (checks[a].holding_friction != checks[b].holding_friction) {
+      return checks[a].holding_friction < checks[b].holding_friction;
     }
     return a < b;  // the former rank: the plan's epsilon, then volume, then generation order
   });
