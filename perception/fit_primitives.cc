@@ -62,6 +62,9 @@ struct Model {
 // The points being fitted, as doubles.
 struct Points {
   std::vector<Vector3d> p, n;
+  // Each point's normal neighbourhood (FitOptions::normal_radius / normal_k; indices into p, the
+  // point itself included), or empty.
+  std::vector<std::vector<int>> neighbours;
   size_t size() const { return p.size(); }
 };
 
@@ -179,6 +182,11 @@ double NormalSign(const Model& m, bool finite, const Points& pts, const std::vec
     if (std::abs(d) < gate) sum += pts.n[i].dot(nm);
   }
   return sum >= 0 ? 1.0 : -1.0;
+}
+
+// Height of p above the plane (n, d).
+double Height(const Eigen::Vector4d& plane, const Vector3d& p) {
+  return plane.head<3>().dot(p) + plane[3];
 }
 
 std::vector<int> Iota(size_t n) {
@@ -551,10 +559,124 @@ std::optional<Model> ConeClosedForm(const Points& pts, const std::vector<int>& i
   return ConeFromApexAxis(apex, eig.eigenvectors().col(0), pts, idx);
 }
 
+// The points of idx whose normal is at least `min_angle` from the direction a, up to sign.
+std::vector<int> OffAxisNormals(const Points& pts, const std::vector<int>& idx, const Vector3d& a,
+                                double min_angle) {
+  const double c = std::cos(min_angle);
+  std::vector<int> out;
+  for (int i : idx)
+    if (std::abs(pts.n[i].dot(a)) < c) out.push_back(i);
+  return out;
+}
+
+// Cylinder with the axis direction a: a circle (Kasa) through the points projected across it.
+std::optional<Model> CylinderAlongAxis(const Vector3d& a, const Points& pts,
+                                       const std::vector<int>& idx) {
+  if (idx.size() < 10) return std::nullopt;
+  const Matrix3d F = FrameFromZ(a);
+  const Vector3d mean = Mean(pts.p, idx);
+  std::vector<Eigen::Vector2d> q;
+  q.reserve(idx.size());
+  for (int i : idx) {
+    const Vector3d v = pts.p[i] - mean;
+    q.emplace_back(F.col(0).dot(v), F.col(1).dot(v));
+  }
+  Eigen::Vector2d c;
+  double r = 0;
+  if (!Circle2(q, &c, &r)) return std::nullopt;
+  Model m;
+  m.type = Type::kCylinder;
+  m.a = a;
+  m.c = mean + F.col(0) * c.x() + F.col(1) * c.y();
+  m.r = r;
+  return m;
+}
+
+// Of the cones make(theta, side) for the half-angles `degrees` and both sides, the one that is,
+// after `iterations` of least squares on the infinite surface (unweighted; 0: none), nearest to
+// the points idx (sum of squared distances truncated at the threshold).
+template <class Make>
+std::optional<Model> BestConeOfGrid(const Make& make, const std::vector<double>& degrees,
+                                    int iterations, const Points& pts, const std::vector<int>& idx,
+                                    const FitOptions& o) {
+  const VectorXd ones = VectorXd::Ones(static_cast<Eigen::Index>(idx.size()));
+  const double thr2 = o.distance_threshold * o.distance_threshold;
+  std::optional<Model> best;
+  double best_cost = kInf;
+  for (double deg : degrees) {
+    for (double side : {1.0, -1.0}) {
+      Model m = make(deg * M_PI / 180, side);
+      if (iterations > 0) m = LevenbergMarquardt(m, false, pts, idx, ones, iterations);
+      double cost = 0;
+      Vector3d nm;
+      for (int i : idx) cost += std::min(std::pow(Distance(m, false, pts.p[i], &nm), 2), thr2);
+      if (cost < best_cost && std::isfinite(m.theta) && m.c.allFinite()) {
+        best_cost = cost;
+        best = m;
+      }
+    }
+  }
+  return best;
+}
+
+// A cone seen from its base: the flat end (the points whose normals are within 15 degrees of the
+// most common one, facing the sensor) is its base; its centre and radius come from those points'
+// centroid and second moment (a full disc: mean rho^2 = R^2 / 2); the apex lies behind it at a
+// distance BestConeOfGrid finds from the side's points. The normals of a flat end say nothing
+// about the cone behind it, so the other generators miss it.
+std::optional<Model> ConeBehindEnd(const Points& pts, const std::vector<int>& idx,
+                                   const FitOptions& o) {
+  // The end's normal (mean of the normals within 15 degrees of the most common one).
+  const double cos15 = std::cos(15.0 * M_PI / 180.0);
+  const size_t stride = std::max<size_t>(1, idx.size() / 60);
+  int most = -1;
+  Vector3d n = Vector3d::UnitZ();
+  for (size_t s = 0; s < idx.size(); s += stride) {
+    int count = 0;
+    for (int i : idx) count += pts.n[i].dot(pts.n[idx[s]]) >= cos15;
+    if (count > most) {
+      most = count;
+      n = pts.n[idx[s]];
+    }
+  }
+  std::vector<int> end, side;
+  Vector3d sum = Vector3d::Zero();
+  for (int i : idx) {
+    if (pts.n[i].dot(n) >= cos15) {
+      end.push_back(i);
+      sum += pts.n[i];
+    } else if (pts.n[i].dot(n) < std::cos(30.0 * M_PI / 180.0)) {
+      side.push_back(i);
+    }
+  }
+  if (end.size() < 20 || side.size() < 20) return std::nullopt;
+  n = sum.normalized();  // outward: the cloud's normals face the sensor
+  const Vector3d centre = Mean(pts.p, end);
+  double rho2 = 0;
+  for (int i : end) {
+    const Vector3d v = pts.p[i] - centre;
+    rho2 += (v - v.dot(n) * n).squaredNorm();
+  }
+  const double radius = std::sqrt(2 * rho2 / static_cast<double>(end.size()));
+  // The base is known, so the half-angle is searched alone (every 2 degrees up to 40), with no
+  // least squares: on the few side points it drifted to a cylinder.
+  std::vector<double> degrees;
+  for (double d = 4; d <= 40; d += 2) degrees.push_back(d);
+  auto make = [&](double theta, double) {  // the apex is behind the end, away from the sensor
+    Model m;
+    m.type = Type::kCone;
+    m.theta = theta;
+    m.a = n;
+    m.c = centre - (radius / std::tan(theta)) * n;
+    return m;
+  };
+  return BestConeOfGrid(make, degrees, 0, pts, side, o);
+}
+
 // Cones from a refined cylinder: its points within 3 thresholds (a cone's side departs from the
 // best cylinder by up to half its length times the half-angle's tangent) whose normals agree,
 // (1) by ConeClosedForm, (2) with the cylinder's axis and the apex on it that lies nearest to
-// every tangent plane n·(x - p) = 0.
+// every tangent plane n·(x - p) = 0, (3) from a few half-angles along the cylinder (below).
 std::vector<Model> ConesFromCylinder(const Model& cylinder, const Points& pts,
                                      const std::vector<int>& sample, const FitOptions& o) {
   const std::vector<int> near = Select(cylinder, false, pts, sample, 3 * o.distance_threshold,
@@ -572,6 +694,23 @@ std::vector<Model> ConesFromCylinder(const Model& cylinder, const Points& pts,
   if (den > 0) {
     if (auto m = ConeFromApexAxis(cylinder.c - (num / den) * cylinder.a, cylinder.a, pts, near))
       out.push_back(*m);
+  }
+  // (3) Cones along the cylinder with a few half-angles, either end the apex, meeting it at the
+  // middle of its extent. A thin cone seen from one side is fitted almost as well by a cylinder
+  // along its nearest generator; its apex and half-angle show only in the points near the apex,
+  // whose normals (averaged over a neighbourhood that wraps around it) the generators above
+  // depend on.
+  if (cylinder.t1 > cylinder.t0) {
+    const Vector3d mid = cylinder.c + 0.5 * (cylinder.t0 + cylinder.t1) * cylinder.a;
+    auto make = [&](double theta, double side) {
+      Model m;
+      m.type = Type::kCone;
+      m.theta = theta;
+      m.a = side * cylinder.a;
+      m.c = mid - (cylinder.r / std::tan(theta)) * m.a;
+      return m;
+    };
+    if (auto m = BestConeOfGrid(make, {5, 10, 17, 28}, 10, pts, near, o)) out.push_back(*m);
   }
   return out;
 }
@@ -832,6 +971,55 @@ void BoundHiddenFaces(Model* m, const Points& pts, const std::vector<int>& idx,
   m->half = 0.5 * (bhi - blo);
 }
 
+// A part's face that no point holds (a box's side or a cylinder's end with fewer than
+// min_inliers / 3 inliers) and that faces the body within 2.5 thresholds is moved out to the
+// body's surface: the part's points next to the body were explained by it (within 1.5
+// thresholds), so the part was fitted without them, and it is attached there (a mug's handle
+// came out 7-10 mm short of the body, 25% of its length).
+void ReachBody(Model* m, const Model& body, const Points& pts, const std::vector<int>& idx,
+               const FitOptions& o) {
+  if (m->type != Type::kBox && m->type != Type::kCylinder) return;
+  const std::vector<int> inliers =
+      Select(*m, true, pts, idx, o.distance_threshold, std::cos(o.max_normal_angle));
+  const int held = std::max(1, o.min_inliers / 3);
+  const double reach = 2.5 * o.distance_threshold;
+  // Faces: outward normal, centre, inliers; a cylinder's two ends, a box's six sides.
+  struct Face {
+    Vector3d f, q;
+    int count = 0;
+  };
+  std::vector<Face> faces;
+  if (m->type == Type::kCylinder) {
+    faces.push_back({-m->a, m->c + m->t0 * m->a});
+    faces.push_back({m->a, m->c + m->t1 * m->a});
+  } else {
+    for (int k = 0; k < 3; ++k)
+      for (double side : {-1.0, 1.0})
+        faces.push_back({side * m->R.col(k), m->c + side * m->half[k] * m->R.col(k)});
+  }
+  Vector3d nm;
+  for (int i : inliers) {
+    Distance(*m, true, pts.p[i], &nm);
+    for (Face& face : faces) face.count += nm.dot(face.f) > 0.99;
+  }
+  for (size_t j = 0; j < faces.size(); ++j) {
+    const Face& face = faces[j];
+    if (face.count >= held) continue;
+    Vector3d nb;
+    const double d = Distance(body, true, face.q, &nb);
+    const double facing = -nb.dot(face.f);
+    if (!(d > 0 && d <= reach && facing > 0.5)) continue;
+    const double step = std::min(d / facing, reach);
+    if (m->type == Type::kCylinder) {
+      if (j == 0) m->t0 -= step;
+      else m->t1 += step;
+    } else {
+      m->half[static_cast<int>(j / 2)] += 0.5 * step;
+      m->c += 0.5 * step * face.f;
+    }
+  }
+}
+
 // The same along a cylinder's or cone's axis: its ends may not lie beyond the points near its
 // side by more than the threshold (a hidden end is unconstrained in least squares).
 void ClampAxial(Model* m, const Points& pts, const std::vector<int>& idx, const FitOptions& o) {
@@ -945,11 +1133,23 @@ struct Scored {
 void Score(Scored* s, const Points& pts, const std::vector<int>& idx, const FitOptions& o) {
   const double thr = o.distance_threshold, cos_max = std::cos(o.max_normal_angle);
   const double sign = NormalSign(s->model, true, pts, idx, thr);
+  // The model's normals averaged over each point's normal neighbourhood: what a normal estimated
+  // from the points of this surface would be.
+  std::vector<Vector3d> model_normal;
+  if (!pts.neighbours.empty()) {
+    model_normal.resize(pts.size());
+    for (size_t i = 0; i < pts.size(); ++i) Distance(s->model, true, pts.p[i], &model_normal[i]);
+  }
   double sum = 0, sum_in = 0;
   Vector3d nm;
   s->inliers.clear();
   for (int i : idx) {
     const double d = Distance(s->model, true, pts.p[i], &nm);
+    if (!model_normal.empty()) {
+      Vector3d mean = Vector3d::Zero();
+      for (int j : pts.neighbours[i]) mean += model_normal[j];
+      if (mean.norm() > 1e-9) nm = mean.normalized();
+    }
     if (std::abs(d) < thr && sign * pts.n[i].dot(nm) >= cos_max) {
       s->inliers.push_back(i);
       sum += d * d;
@@ -1017,6 +1217,16 @@ std::vector<Scored> Hypotheses(const Points& pts, const std::vector<int>& idx,
       "ransac");
   add(ConeClosedForm(pts, sample), "closed_form");
   add(BoxFromNormals(pts, sample, plane), "normals_box");
+  // An object standing on the support: a cylinder along its normal, through the points whose
+  // normals are across it (the side). The generators above miss it when a flat top (a mug seen
+  // from above) or a part (its handle) holds many of the points.
+  if (plane) {
+    const Vector3d up = plane->head<3>();
+    add(CylinderAlongAxis(up, pts, OffAxisNormals(pts, sample, up, 60 * M_PI / 180)),
+        "support_axis");
+  }
+
+  add(ConeBehindEnd(pts, sample, o), "end_cone");
 
   std::vector<Scored> out;
   auto refine_and_score = [&](const Seed& seed) {
@@ -1141,6 +1351,10 @@ bool FitOptions::IsValid(std::string* error) const {
     e = Bad("pcl_iterations", pcl_iterations, ">= 0");
   else if (!(pcl_normal_distance_weight >= 0 && pcl_normal_distance_weight <= 1))
     e = Bad("pcl_normal_distance_weight", pcl_normal_distance_weight, "in [0, 1]");
+  else if (!(std::isfinite(normal_radius) && normal_radius >= 0))
+    e = Bad("normal_radius", normal_radius, "finite and >= 0");
+  else if (normal_k < 0)
+    e = Bad("normal_k", normal_k, ">= 0");
   else if (!(max_incidence_angle > 0 && max_incidence_angle <= M_PI / 2))
     e = Bad("max_incidence_angle", max_incidence_angle, "in (0, pi/2] rad");
   else if (lm_iterations < 1)
@@ -1214,17 +1428,45 @@ FitResult FitPrimitives(const PointCloud& object,
     pts.p.push_back(object.points[i].cast<double>());
     pts.n.push_back(object.normals[i].cast<double>().normalized());
   }
+  if (options.normal_radius > 0 || options.normal_k > 0) {
+    auto cloud = std::make_shared<pcl::PointCloud<pcl::PointXYZ>>();
+    cloud->resize(n);
+    for (size_t i = 0; i < n; ++i) (*cloud)[i].getVector3fMap() = object.points[i];
+    pcl::search::KdTree<pcl::PointXYZ> tree(false);  // unsorted: only their sum is used
+    tree.setInputCloud(cloud);
+    pts.neighbours.resize(n);
+    std::vector<float> sqr;
+    for (size_t i = 0; i < n; ++i) {
+      if (options.normal_k > 0)
+        tree.nearestKSearch((*cloud)[i], options.normal_k, pts.neighbours[i], sqr);
+      else
+        tree.radiusSearch((*cloud)[i], options.normal_radius, pts.neighbours[i], sqr);
+    }
+  }
+  double object_floor = kInf;  // the lowest point's height above the support
+  if (support_plane)
+    for (const Vector3d& p : pts.p) object_floor = std::min(object_floor, Height(*support_plane, p));
   std::mt19937 rng(options.seed);
   const double cover = 1.5 * options.distance_threshold;
   const size_t min_part = std::max(static_cast<size_t>(options.leftover_min_points),
                                    static_cast<size_t>(std::ceil(options.leftover_fraction * n)));
 
+  Model body;                         // the main primitive
   std::vector<int> work = Iota(n);    // the points the next primitive is fitted to
   std::vector<char> explained(n, 0);  // covered by some primitive
   std::ostringstream msg;
   msg.precision(4);
   for (int k = 0; k < options.max_primitives; ++k) {
-    std::vector<Scored> h = Hypotheses(pts, work, support_plane, options, &rng);
+    // A part stands on the support only when its points reach as low as the object's (a mug's
+    // handle, 2 cm up, does not: its bottom is not hidden by the table, and snapping it down made
+    // it 40% too tall).
+    FitOptions o = options;
+    if (k > 0 && support_plane) {
+      double floor = kInf;
+      for (int i : work) floor = std::min(floor, Height(*support_plane, pts.p[i]));
+      if (floor > object_floor + options.distance_threshold) o.support_snap_distance = 0;
+    }
+    std::vector<Scored> h = Hypotheses(pts, work, support_plane, o, &rng);
     const int best = Best(h);
     if (k == 0) {
       for (size_t j = 0; j < h.size(); ++j) {
@@ -1259,10 +1501,11 @@ FitResult FitPrimitives(const PointCloud& object,
     // box's hidden faces are then bounded for its reported size (the mixed-depth pixels past
     // them stay with it rather than forming a part).
     const Model selected = h[best].model;
-    if (h[best].model.type == Type::kBox) {
-      BoundHiddenFaces(&h[best].model, pts, work, support_plane, options);
-      Score(&h[best], pts, work, options);
-    }
+    if (h[best].model.type == Type::kBox)
+      BoundHiddenFaces(&h[best].model, pts, work, support_plane, o);
+    if (k > 0) ReachBody(&h[best].model, body, pts, work, o);
+    if (h[best].model.type == Type::kBox || k > 0) Score(&h[best], pts, work, o);
+    if (k == 0) body = h[best].model;
     const Scored& s = h[best];
     const std::string name = k == 0 ? "body" : "part" + std::to_string(k);
     model::Primitive prim = ToPrimitive(s.model, support_plane, name);

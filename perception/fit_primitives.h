@@ -31,6 +31,15 @@ struct FitOptions {
   /// PCL's normal distance weight for its cylinder and cone (0: distance only; PCL 1.13 mixes
   /// radians with metres through it).
   double pcl_normal_distance_weight = 0.0;
+  /// The neighbourhood the cloud's normals were estimated over (CleanOptions::normal_radius, or
+  /// the normal_k nearest points when normal_k > 0): a point's normal, a mean over that
+  /// neighbourhood, is compared in model selection with the model's normals averaged over the
+  /// same neighbours, not with the normal at the point (where the surface curves within the
+  /// neighbourhood, near a cone's apex, across a thin cylinder, at a silhouette, the two differ).
+  /// normal_radius = 0 and normal_k = 0: the model's normal at the point. FitCloud sets both
+  /// from its CleanOptions.
+  double normal_radius = 0.015;
+  int normal_k = 0;
   /// Least squares leaves out points whose normal is more than this from their view ray (seen
   /// at grazing incidence: at silhouettes, the noisiest, and pushed back by mixed-depth pixels).
   double max_incidence_angle = 70.0 * 3.14159265358979323846 / 180.0;

@@ -319,9 +319,13 @@ SceneFitResult FitCloud(const PointCloud& input, const SceneFitOptions& options)
   }
   // Each cluster's primitives, then its mesh, on `threads` threads (each call depends only on its
   // cluster, so the results do not depend on the thread count).
+  // The fit compares normals with its models' over the neighbourhood they were estimated on.
+  FitOptions fit = options.fit;
+  fit.normal_radius = options.clean.normal_radius;
+  fit.normal_k = options.clean.normal_k;
   t0 = std::chrono::steady_clock::now();
   model::ParallelFor(clusters, options.threads, [&](int i) {
-    if (flat_height[i] < 0) fitted[i].fit = FitPrimitives(fitted[i].cloud, plane, options.fit);
+    if (flat_height[i] < 0) fitted[i].fit = FitPrimitives(fitted[i].cloud, plane, fit);
   });
   r.seconds_fit = internal::Since(t0);
   if (options.build_meshes) {

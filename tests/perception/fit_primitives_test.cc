@@ -8,6 +8,7 @@
 #include <string>
 #include <vector>
 
+#include "model/pose.h"
 #include "tests/common/test_util.h"
 #include "tests/perception/single_view.h"
 
@@ -125,6 +126,13 @@ struct Summary {
   }
 };
 
+void PrintHypotheses(const FitResult& r) {
+  for (const auto& h : r.hypotheses)
+    std::printf("  %s/%s valid=%d in=%.2f rms=%.2fmm score=%.1f %s\n", h.type.c_str(),
+                h.source.c_str(), h.valid, h.inlier_fraction, h.rms * 1000, h.score,
+                h.why.c_str());
+}
+
 // Fits the main primitive of one object over the six views.
 Summary FitOverViews(const std::vector<model::Primitive>& shapes_W, double target_z) {
   Summary s;
@@ -140,10 +148,7 @@ Summary FitOverViews(const std::vector<model::Primitive>& shapes_W, double targe
     if (!e.type_ok) {
       ADD_FAILURE() << "view at " << v.distance << " m, " << v.elevation / kDeg << " deg: expected "
                     << model::TypeName(view.truth_C[0].shape) << ", got " << r.message;
-      for (const auto& h : r.hypotheses)
-        std::printf("  %s/%s valid=%d in=%.2f rms=%.2fmm score=%.1f %s\n", h.type.c_str(),
-                    h.source.c_str(), h.valid, h.inlier_fraction, h.rms * 1000, h.score,
-                    h.why.c_str());
+      PrintHypotheses(r);
     }
     s.Add(e);
   }
@@ -166,6 +171,67 @@ TEST(FitPrimitivesTest, LyingCylinder) {
 
 TEST(FitPrimitivesTest, UprightConeStandsOnTheTable) {
   FitOverViews({Place(model::Cone(0.045, 0.12), {0, 0, 0.06})}, 0.06).Expect("cone");
+}
+
+// A cone on its side as sim::GenerateScene lays it: apex and base rim on the table, one generator
+// line on it, the axis rising from the apex at the half-angle; yawed by `yaw`.
+model::Primitive LyingCone(double r, double h, double yaw) {
+  const double theta = std::atan2(r, h), slant = std::hypot(r, h);
+  const Vector3d a = Yaw(yaw) * Vector3d(std::cos(theta), 0, std::sin(theta));  // apex to base
+  const Vector3d apex = Yaw(yaw) * Vector3d(-slant / 2, 0, 0);
+  return Place(model::Cone(r, h), apex + 0.5 * h * a,
+               model::RotationFromZX(-a, Yaw(yaw) * Vector3d::UnitY()));
+}
+
+// The half-angle (deg) of the main primitive when it is a cone.
+double HalfAngleDeg(const model::Primitive& p) {
+  const auto* c = std::get_if<model::Cone>(&p.shape);
+  return c ? std::atan2(c->radius(), c->height()) / kDeg : 0;
+}
+
+// Thin cones seen from the side are explained almost as well by a cylinder along the generator
+// nearest the camera: the half-angle shows in the points near the apex, whose normals (from a
+// 15 mm neighbourhood that wraps around the tip) are unreliable. They must still come out as
+// cones with the right half-angle.
+TEST(FitPrimitivesTest, ThinLyingConesAreConesWithTheirHalfAngle) {
+  struct Case {
+    double r, h, yaw;
+    int wrong_allowed;
+  };
+  // Seen from its base (the first view of the first case), a cone's side is foreshortened and
+  // the flat base dominates: end_cone. The third case's second view, from its base too, is a
+  // box: the table band cuts the base's lowest part, so its centre and radius come out short.
+  for (const Case& c : {Case{0.022, 0.135, 0.3, 0}, Case{0.034, 0.174, -0.5, 0},
+                        Case{0.03, 0.09, 1.2, 1}}) {
+    const model::Primitive truth = LyingCone(c.r, c.h, c.yaw);
+    const double true_deg = std::atan2(c.r, c.h) / kDeg;
+    Summary s;
+    std::vector<double> angle_error;
+    for (const ViewSpec& v : Views(c.r)) {
+      const SingleView view = RenderSingleView({truth}, v);
+      const FitResult r = FitPrimitives(view.cloud, view.plane_C);
+      ASSERT_FALSE(r.primitives.empty()) << r.message;
+      const Errors e = Compare(r.primitives[0], view.truth_C[0]);
+      if (!e.type_ok) {
+        std::printf("cone r %.3f h %.3f, view at %.2f m, %.0f deg: %s\n", c.r, c.h, v.distance,
+                    v.elevation / kDeg, r.message.c_str());
+        PrintHypotheses(r);
+      }
+      if (e.type_ok) angle_error.push_back(std::abs(HalfAngleDeg(r.primitives[0]) - true_deg));
+      s.Add(e);
+    }
+    char what[64];
+    std::snprintf(what, sizeof what, "lying cone %.0f deg", true_deg);
+    s.Expect(what, true, c.wrong_allowed);
+    std::printf("  half-angle %.1f deg, median error %.2f deg\n", true_deg, Median(angle_error));
+    EXPECT_LE(Median(angle_error), 1.0) << what;
+  }
+}
+
+TEST(FitPrimitivesTest, ThinUprightConeIsACone) {
+  // 10.4 deg: within 15 mm of the apex its cross-section is under 3 mm across.
+  const model::Primitive truth = Place(model::Cone(0.0235, 0.1287), {0, 0, 0.1287 / 2});
+  FitOverViews({truth}, 0.06).Expect("thin cone");
 }
 
 TEST(FitPrimitivesTest, BoxOnAFaceTurnedAboutTheVertical) {
@@ -210,13 +276,24 @@ TEST(FitPrimitivesTest, MugIsACylinderAndAHandle) {
     body.Add(Compare(r.primitives[0], view.truth_C[0]));
     // The handle: a further primitive near it.
     double best = 1;
-    for (size_t k = 1; k < r.primitives.size(); ++k)
-      best = std::min(
-          best, (r.primitives[k].X_WP.translation() - view.truth_C[1].X_WP.translation()).norm());
+    size_t handle = 0;
+    for (size_t k = 1; k < r.primitives.size(); ++k) {
+      const double d =
+          (r.primitives[k].X_WP.translation() - view.truth_C[1].X_WP.translation()).norm();
+      if (d < best) best = d, handle = k;
+    }
     EXPECT_LE(best, kHandleTol) << r.message;
+    // As a box it is neither stood on the table (its bottom is 2 cm up: 40% too tall when it was)
+    // nor cut short where it meets the body (the body explains the points within 1.5
+    // thresholds of it: 25% too short).
+    if (handle > 0 && std::holds_alternative<model::Box>(r.primitives[handle].shape)) {
+      const Errors e = Compare(r.primitives[handle], view.truth_C[1]);
+      std::printf("  handle box: centre %.1f mm, worst side %.0f%%\n", e.centre * 1000,
+                  e.radius * 100);
+      EXPECT_LE(e.radius, 0.2) << r.message;
+    }
   }
-  // Seen steeply from above (70 deg, 1.05 m) the open top dominates and a box wins.
-  body.Expect("mug body", true, 1);
+  body.Expect("mug body");
 }
 
 TEST(FitPrimitivesTest, FlaskIsAConeAndANeck) {
@@ -233,8 +310,8 @@ TEST(FitPrimitivesTest, FlaskIsAConeAndANeck) {
   }
   body.Expect("flask body");
   // The neck's lower part is within the threshold of the cone, so the neck is fitted to its upper
-  // part (height not checked); in two views a short cone or box takes it.
-  neck.Expect("flask neck", false, 2, 0.010);
+  // part (height not checked).
+  neck.Expect("flask neck", false, 0, 0.010);
 }
 
 TEST(FitPrimitivesTest, SameInputSameOutput) {
