@@ -478,13 +478,10 @@ std::optional<Model> CylinderFrom2(const Vector3d& p1, const Vector3d& n1, const
   return m;
 }
 
-// Cylinder from all points: the axis is the direction least along the normals (smallest
-// eigenvector of sum n n^T), then a circle through the points projected across it.
-std::optional<Model> CylinderClosedForm(const Points& pts, const std::vector<int>& idx) {
-  Matrix3d M = Matrix3d::Zero();
-  for (int i : idx) M += pts.n[i] * pts.n[i].transpose();
-  const Eigen::SelfAdjointEigenSolver<Matrix3d> eig(M);
-  const Vector3d a = eig.eigenvectors().col(0);
+// Cylinder with the axis direction a: a circle (Kasa) through the points projected across it.
+std::optional<Model> CylinderAlongAxis(const Vector3d& a, const Points& pts,
+                                       const std::vector<int>& idx) {
+  if (idx.size() < 10) return std::nullopt;
   const Matrix3d F = FrameFromZ(a);
   const Vector3d mean = Mean(pts.p, idx);
   std::vector<Eigen::Vector2d> q;
@@ -502,6 +499,15 @@ std::optional<Model> CylinderClosedForm(const Points& pts, const std::vector<int
   m.c = mean + F.col(0) * c.x() + F.col(1) * c.y();
   m.r = r;
   return m;
+}
+
+// Cylinder from all points: the axis is the direction least along the normals (smallest
+// eigenvector of sum n n^T), then a circle through the points projected across it.
+std::optional<Model> CylinderClosedForm(const Points& pts, const std::vector<int>& idx) {
+  Matrix3d M = Matrix3d::Zero();
+  for (int i : idx) M += pts.n[i] * pts.n[i].transpose();
+  const Eigen::SelfAdjointEigenSolver<Matrix3d> eig(M);
+  return CylinderAlongAxis(eig.eigenvectors().col(0), pts, idx);
 }
 
 // Completes a cone from its apex and unsigned axis: the axis is turned toward the points, the
@@ -567,29 +573,6 @@ std::vector<int> OffAxisNormals(const Points& pts, const std::vector<int>& idx, 
   for (int i : idx)
     if (std::abs(pts.n[i].dot(a)) < c) out.push_back(i);
   return out;
-}
-
-// Cylinder with the axis direction a: a circle (Kasa) through the points projected across it.
-std::optional<Model> CylinderAlongAxis(const Vector3d& a, const Points& pts,
-                                       const std::vector<int>& idx) {
-  if (idx.size() < 10) return std::nullopt;
-  const Matrix3d F = FrameFromZ(a);
-  const Vector3d mean = Mean(pts.p, idx);
-  std::vector<Eigen::Vector2d> q;
-  q.reserve(idx.size());
-  for (int i : idx) {
-    const Vector3d v = pts.p[i] - mean;
-    q.emplace_back(F.col(0).dot(v), F.col(1).dot(v));
-  }
-  Eigen::Vector2d c;
-  double r = 0;
-  if (!Circle2(q, &c, &r)) return std::nullopt;
-  Model m;
-  m.type = Type::kCylinder;
-  m.a = a;
-  m.c = mean + F.col(0) * c.x() + F.col(1) * c.y();
-  m.r = r;
-  return m;
 }
 
 // Of the cones make(theta, side) for the half-angles `degrees` and both sides, the one that is,
