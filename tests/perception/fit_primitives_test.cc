@@ -371,6 +371,14 @@ TEST(FitPrimitivesTest, TooFewPointsOrBadInputAreHandled) {
   std::string error;
   EXPECT_FALSE(cone.IsValid(&error));
   EXPECT_NE(error.find("max_cone_half_angle"), std::string::npos) << error;
+  FitOptions normals;
+  normals.normal_radius = -0.01;
+  EXPECT_THROW_MESSAGE(FitPrimitives(few, std::nullopt, normals), "normal_radius");
+  normals.normal_radius = 0;
+  normals.normal_k = -1;
+  EXPECT_THROW_MESSAGE(FitPrimitives(few, std::nullopt, normals), "normal_k");
+  normals.normal_k = 0;  // both 0: the model's normal at the point
+  EXPECT_TRUE(normals.IsValid(nullptr));
   EXPECT_TRUE(FitOptions{}.IsValid(nullptr));
 }
 
