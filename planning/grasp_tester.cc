@@ -32,29 +32,22 @@ using ObbBvh = fcl::BVHModel<fcl::OBBd>;
 namespace internal {
 namespace {
 
+// The FCL shape of a hand link's piece, with its local bounds (aabb_local) computed.
 std::shared_ptr<fcl::CollisionGeometryd> MakeShape(const model::Shape& shape) {
-  if (const auto* b = std::get_if<model::Box>(&shape))
-    return std::make_shared<fcl::Boxd>(b->size());
+  std::shared_ptr<fcl::CollisionGeometryd> g;
+  if (const auto* b = std::get_if<model::Box>(&shape)) g = std::make_shared<fcl::Boxd>(b->size());
   if (const auto* c = std::get_if<model::Cylinder>(&shape)) {
-    return std::make_shared<fcl::Cylinderd>(c->radius(), c->height());
+    g = std::make_shared<fcl::Cylinderd>(c->radius(), c->height());
   }
   if (const auto* s = std::get_if<model::Sphere>(&shape)) {
-    return std::make_shared<fcl::Sphered>(s->radius());
+    g = std::make_shared<fcl::Sphered>(s->radius());
   }
-  throw std::invalid_argument("GraspTester: no FCL primitive for a hand link's " +
-                              model::ToString(shape));
-}
-
-// Half sizes of the bounds of a link piece's shape in its own frame.
-Eigen::Vector3d HalfSizes(const model::Shape& shape) {
-  if (const auto* b = std::get_if<model::Box>(&shape)) return 0.5 * b->size();
-  if (const auto* c = std::get_if<model::Cylinder>(&shape)) {
-    return {c->radius(), c->radius(), 0.5 * c->height()};
+  if (!g) {
+    throw std::invalid_argument("GraspTester: no FCL primitive for a hand link's " +
+                                model::ToString(shape));
   }
-  if (const auto* s = std::get_if<model::Sphere>(&shape)) {
-    return Eigen::Vector3d::Constant(s->radius());
-  }
-  throw std::invalid_argument("GraspTester: no bounds for a hand link's " + model::ToString(shape));
+  g->computeLocalAABB();
+  return g;
 }
 
 // Distance of the part of `p` orthogonal to the unit axis through the origin.
@@ -222,19 +215,20 @@ struct GraspTester::Impl {
   std::vector<Eigen::AlignedBox3d> link_boxes_L;  // each link's bounds in its own frame
   std::vector<std::shared_ptr<ObbBvh>> obstacles;
   std::shared_ptr<const VoxelObstacles> voxels;  // null when the scene has no obstacle voxels
-  // Per link, per primitive piece: its pose X_LG and the half sizes of its bounds in G.
-  std::vector<std::vector<std::pair<Eigen::Isometry3d, Eigen::Vector3d>>> piece_halves;
   std::vector<FingerInfo> fingers;
   std::vector<double> link_friction;  // μ of each link on the object
 
-  // The world bounds of link's primitive pieces at X_WL, grown by 1 mm.
+  // The world bounds of link's primitive pieces at X_WL (from their FCL local bounds), grown by
+  // 1 mm.
   Eigen::AlignedBox3d PiecesBox(int link, const Eigen::Isometry3d& X_WL) const {
     Eigen::AlignedBox3d box;
-    for (const auto& [X_LG, half] : piece_halves[link]) {
+    for (const auto& [shape, X_LG] : link_shapes[link]) {
       const Eigen::Isometry3d X_WG = X_WL * X_LG;
-      const Eigen::Vector3d r = X_WG.linear().cwiseAbs() * half;
-      box.extend(X_WG.translation() - r);
-      box.extend(X_WG.translation() + r);
+      const fcl::AABBd& local = shape->aabb_local;
+      const Eigen::Vector3d c = X_WG * local.center();
+      const Eigen::Vector3d r = X_WG.linear().cwiseAbs() * (0.5 * (local.max_ - local.min_));
+      box.extend(c - r);
+      box.extend(c + r);
     }
     box.min() -= Eigen::Vector3d::Constant(1e-3);
     box.max() += Eigen::Vector3d::Constant(1e-3);
@@ -314,10 +308,8 @@ GraspTester::GraspTester(const hand::HandModel& hand, GraspScene scene, TesterOp
     impl_->links.push_back(MeshBvh<fcl::OBBRSSd>(link.collision_L));
     impl_->link_boxes_L.push_back(link.collision_L.Bounds());
     impl_->link_shapes.emplace_back();
-    impl_->piece_halves.emplace_back();
     for (const auto& piece : link.pieces_L) {
       impl_->link_shapes.back().emplace_back(internal::MakeShape(piece.shape), piece.X_LG);
-      impl_->piece_halves.back().emplace_back(piece.X_LG, internal::HalfSizes(piece.shape));
     }
     impl_->link_friction.push_back(FrictionCoefficient(link.material, scene_.object_material));
   }
