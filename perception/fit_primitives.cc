@@ -15,6 +15,8 @@
 #include <algorithm>
 #include <cmath>
 #include <complex>
+#include <cstdint>
+#include <cstring>
 #include <limits>
 #include <random>
 #include <sstream>
@@ -82,6 +84,28 @@ Matrix3d FrameFromZ(const Vector3d& z) {
   return R;
 }
 
+// cos, sin and tan of a cone's half-angle, memoized per thread: the fitter evaluates one model on
+// every point in a row, and the trigonometry was a third of the distance's cost. Keyed on the
+// bits of theta, so -0 and +0 (whose sines differ in sign) are not confused.
+struct HalfAngleTrig {
+  bool set = false;
+  uint64_t bits = 0;
+  double ct = 0, st = 0, tn = 0;
+};
+const HalfAngleTrig& Trig(double theta) {
+  thread_local HalfAngleTrig t;
+  uint64_t bits = 0;
+  std::memcpy(&bits, &theta, sizeof bits);
+  if (!t.set || bits != t.bits) {
+    t.set = true;
+    t.bits = bits;
+    t.ct = std::cos(theta);
+    t.st = std::sin(theta);
+    t.tn = std::tan(theta);
+  }
+  return t;
+}
+
 // Signed distance of p to the surface (positive outside) and the outward normal there.
 // `finite` false: the infinite side surface (cylinder, cone) used while fitting.
 double Distance(const Model& m, bool finite, const Vector3d& p, Vector3d* nhat) {
@@ -125,7 +149,8 @@ double Distance(const Model& m, bool finite, const Vector3d& p, Vector3d* nhat) 
       const Vector3d w = v - h * m.a;
       const double rho = w.norm();
       const Vector3d u = rho > 0 ? Vector3d(w / rho) : FrameFromZ(m.a).col(0);
-      const double ct = std::cos(m.theta), st = std::sin(m.theta);
+      const HalfAngleTrig& trig = Trig(m.theta);
+      const double ct = trig.ct, st = trig.st;
       const Vector3d side = ct * u - st * m.a;
       if (!finite) {
         if (h * ct + rho * st < 0) {  // nearest to the apex
@@ -136,7 +161,7 @@ double Distance(const Model& m, bool finite, const Vector3d& p, Vector3d* nhat) 
         *nhat = side;
         return rho * ct - h * st;
       }
-      const double R = m.t1 * std::tan(m.theta);
+      const double R = m.t1 * trig.tn;
       // 2-D (rho, h): lateral segment apex (0,0) to rim (R, t1); base segment (0,t1) to (R,t1).
       const double len2 = R * R + m.t1 * m.t1;
       const double s = std::clamp((rho * R + h * m.t1) / len2, 0.0, 1.0);
@@ -662,8 +687,8 @@ std::optional<Model> ConeBehindEnd(const Points& pts, const std::vector<int>& id
 // every tangent plane n·(x - p) = 0, (3) from a few half-angles along the cylinder (below).
 std::vector<Model> ConesFromCylinder(const Model& cylinder, const Points& pts,
                                      const std::vector<int>& sample, const FitOptions& o) {
-  const std::vector<int> near = Select(cylinder, false, pts, sample, 3 * o.distance_threshold,
-                                       std::cos(o.max_normal_angle));
+  const std::vector<int> near =
+      Select(cylinder, false, pts, sample, 3 * o.distance_threshold, std::cos(o.max_normal_angle));
   std::vector<Model> out;
   if (near.size() < 10) return out;
   if (auto m = ConeClosedForm(pts, near)) out.push_back(*m);
@@ -994,8 +1019,10 @@ void ReachBody(Model* m, const Model& body, const Points& pts, const std::vector
     if (!(d > 0 && d <= reach && facing > 0.5)) continue;
     const double step = std::min(d / facing, reach);
     if (m->type == Type::kCylinder) {
-      if (j == 0) m->t0 -= step;
-      else m->t1 += step;
+      if (j == 0)
+        m->t0 -= step;
+      else
+        m->t1 += step;
     } else {
       m->half[static_cast<int>(j / 2)] += 0.5 * step;
       m->c += 0.5 * step * face.f;
@@ -1428,7 +1455,8 @@ FitResult FitPrimitives(const PointCloud& object,
   }
   double object_floor = kInf;  // the lowest point's height above the support
   if (support_plane)
-    for (const Vector3d& p : pts.p) object_floor = std::min(object_floor, Height(*support_plane, p));
+    for (const Vector3d& p : pts.p)
+      object_floor = std::min(object_floor, Height(*support_plane, p));
   std::mt19937 rng(options.seed);
   const double cover = 1.5 * options.distance_threshold;
   const size_t min_part = std::max(static_cast<size_t>(options.leftover_min_points),
