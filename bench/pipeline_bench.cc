@@ -94,13 +94,18 @@ void BM_WholeJob(benchmark::State& state) {
     map_options.threads = threads;
     const perception::SceneObstacleMap scene_map(fit.cloud, fit.labels, map_options);
     cast_s = Since(t0);
+    // The reconstructed meshes as plan CLOUD has them (it writes each and reads it back; here
+    // they stay in memory): each target's object, and every other target's obstacle.
+    app::MeshCache meshes;
     std::vector<int> targets;
-    std::vector<planning::GraspScene> scenes;
     for (int t = 0; t < objects; ++t) {
-      fit.scene.objects[t].mesh_path.clear();
+      fit.scene.objects[t].mesh_path = "memory:" + fit.scene.objects[t].name;
+      meshes[fit.scene.objects[t].mesh_path] = fit.objects[t].mesh.mesh_C;
       targets.push_back(t);
-      scenes.push_back(app::MakeGraspScene(fit.scene, fit.scene.objects[t]));
-      scenes.back().object_W = fit.objects[t].mesh.mesh_C;
+    }
+    std::vector<planning::GraspScene> scenes;
+    for (int t : targets) {
+      scenes.push_back(app::MakeGraspScene(fit.scene, fit.scene.objects[t], &meshes));
     }
     std::vector<perception::ObstacleMapResult> maps =
         app::TargetObstacleMaps(scene_map, targets, scenes, app::kDefaultRoiMargin, threads);
@@ -110,8 +115,8 @@ void BM_WholeJob(benchmark::State& state) {
     t0 = std::chrono::steady_clock::now();
     c0 = std::clock();
     for (int t = 0; t < objects; ++t) {
-      const planning::ObjectPlan plan =
-          app::PlanFittedObject(fit.scene, fit.scene, t, scenes[t], hand, options, settings);
+      const planning::ObjectPlan plan = app::PlanFittedObject(fit.scene, fit.scene, t, scenes[t],
+                                                              hand, options, settings, &meshes);
       force_closure += plan.stats.force_closure;
     }
     plan_s = Since(t0);
