@@ -80,10 +80,43 @@ planning::ObjectPlan PlanFittedObject(const model::Scene& fitted, const model::S
     planning::GraspScene check = MakeGraspScene(other, other.objects[t], cache);
     check.obstacle_voxels_W = scene.obstacle_voxels_W;
     check.obstacle_voxels_built = scene.obstacle_voxels_built;  // built once for both
+    // The same obstacles (only object t differs between the scenes), built once for both.
+    if (check.obstacles_W.size() == scene.obstacles_W.size()) {
+      check.obstacles_built = scene.obstacles_built;
+    }
     planning::CrossCheckAndRank(hand, std::move(check),
                                 on_primitives ? "reconstructed" : "primitives", options, &plan);
   }
   return plan;
+}
+
+void AttachCollisionMeshes(const model::Scene& tested, const std::vector<int>& targets,
+                           std::vector<planning::GraspScene>* scenes, const MeshCache* cache,
+                           int threads) {
+  if (scenes->size() != targets.size()) {
+    throw std::invalid_argument("AttachCollisionMeshes: one grasp scene per target; got " +
+                                std::to_string(scenes->size()) + " for " +
+                                std::to_string(targets.size()));
+  }
+  // Objects, then obstacles: MakeGraspScene's order. The targets' trees also for distances.
+  const int objects = static_cast<int>(tested.objects.size());
+  std::vector<bool> target(objects, false);
+  for (int t : targets) target.at(t) = true;
+  std::vector<std::shared_ptr<const planning::CollisionMesh>> built(objects +
+                                                                    tested.obstacles.size());
+  model::ParallelFor(static_cast<int>(built.size()), threads, [&](int i) {
+    const model::SceneObject& o =
+        i < objects ? tested.objects[i] : tested.obstacles[static_cast<size_t>(i - objects)];
+    built[i] = planning::BuildCollisionMesh(ObjectMesh(o, cache), i < objects && target[i]);
+  });
+  for (size_t i = 0; i < targets.size(); ++i) {
+    planning::GraspScene& s = (*scenes)[i];
+    s.object_built = built.at(targets[i]);
+    s.obstacles_built.clear();
+    for (int j = 0; j < static_cast<int>(built.size()); ++j) {
+      if (j != targets[i]) s.obstacles_built.push_back(built[j]);
+    }
+  }
 }
 
 std::vector<perception::ObstacleMapResult> TargetObstacleMaps(
@@ -197,6 +230,7 @@ int PlanCloud(const std::string& path, const PlanSettings& s, const CloudPlanSet
   AttachObstacleVoxels(&maps, &grasp_scenes, options.threads);
   const double seconds_maps =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  AttachCollisionMeshes(tested, targets, &grasp_scenes, &meshes, options.threads);
   for (size_t i = 0; i < targets.size(); ++i) {
     const int t = targets[i];
     std::cout << fit.scene.objects[t].name << " obstacles: " << maps[i].message << "\n";

@@ -49,6 +49,15 @@ std::vector<perception::ObstacleMapResult> TargetObstacleMaps(
 void AttachObstacleVoxels(std::vector<perception::ObstacleMapResult>* maps,
                           std::vector<planning::GraspScene>* scenes, int threads);
 
+/// Builds the collision tree of each object and obstacle mesh of `tested` once
+/// (planning::BuildCollisionMesh, on `threads` threads) and shares them between the grasp scenes
+/// of `targets` (scenes[i], made by MakeGraspScene(tested, tested.objects[targets[i]], cache)): an
+/// object is one target's object and every other target's obstacle. Throws std::invalid_argument
+/// unless there is one scene per target.
+void AttachCollisionMeshes(const model::Scene& tested, const std::vector<int>& targets,
+                           std::vector<planning::GraspScene>* scenes, const MeshCache* cache,
+                           int threads);
+
 /// Object `t` of a fitted scene planned as plan CLOUD plans it: in `scene` (its grasp scene, with
 /// its obstacles) from fitted.objects[t]'s primitives; with cs.ranking "robust", every
 /// force-closure grasp checked on the object's other model of `tested` (the scene the grasps are

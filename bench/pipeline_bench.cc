@@ -114,6 +114,7 @@ void BM_WholeJob(benchmark::State& state) {
     maps_cpu = CpuSince(c0);
     t0 = std::chrono::steady_clock::now();
     c0 = std::clock();
+    app::AttachCollisionMeshes(fit.scene, targets, &scenes, &meshes, threads);
     for (int t = 0; t < objects; ++t) {
       const planning::ObjectPlan plan = app::PlanFittedObject(fit.scene, fit.scene, t, scenes[t],
                                                               hand, options, settings, &meshes);

@@ -130,6 +130,25 @@ class VoxelObstacles {
   std::vector<int32_t> table_;  // (dims + 1)^3 counts of the cells below each corner
 };
 
+class CollisionMesh {
+ public:
+  std::shared_ptr<ObbBvh> tree;        // for collision tests
+  std::shared_ptr<Bvh> distance_tree;  // for the contacts' distances; null unless asked for
+  size_t vertices = 0, triangles = 0;
+};
+
+std::shared_ptr<const CollisionMesh> BuildCollisionMesh(const model::TriangleMesh& mesh_W,
+                                                        bool distances) {
+  if (mesh_W.triangles.empty()) return nullptr;
+  mesh_W.Validate("BuildCollisionMesh mesh");
+  auto out = std::make_shared<CollisionMesh>();
+  out->tree = MeshBvh<fcl::OBBd>(mesh_W);
+  if (distances) out->distance_tree = MeshBvh<fcl::OBBRSSd>(mesh_W);
+  out->vertices = mesh_W.vertices.size();
+  out->triangles = mesh_W.triangles.size();
+  return out;
+}
+
 std::shared_ptr<const VoxelObstacles> BuildVoxelObstacles(const model::OccupiedVoxels& voxels_W) {
   auto out = std::make_shared<VoxelObstacles>();
   out->count = voxels_W.centers_W.size();
@@ -282,13 +301,44 @@ GraspTester::GraspTester(const hand::HandModel& hand, GraspScene scene, TesterOp
   if (!options_.IsValid(&error)) throw std::invalid_argument("TesterOptions: " + error);
   if (scene_.object_W.empty()) throw std::invalid_argument("GraspTester: the object mesh is empty");
   scene_.object_W.Validate("GraspTester object mesh");
-  // The object's two trees (0.05-0.07 s each for 20k triangles) side by side.
+  // Meshes built already must be the scene's: the same counts, in the same order.
+  auto check_built = [](const CollisionMesh* built, const model::TriangleMesh& mesh,
+                        const std::string& what) {
+    const size_t v = built ? built->vertices : 0, t = built ? built->triangles : 0;
+    if (t != mesh.triangles.size() || (built && v != mesh.vertices.size())) {
+      throw std::invalid_argument("GraspTester: " + what + " was not built from its mesh (" +
+                                  std::to_string(v) + " vertices and " + std::to_string(t) +
+                                  " triangles, against " + std::to_string(mesh.vertices.size()) +
+                                  " and " + std::to_string(mesh.triangles.size()) + ")");
+    }
+  };
+  if (scene_.object_built) check_built(scene_.object_built.get(), scene_.object_W, "object_built");
+  if (!scene_.obstacles_built.empty()) {
+    if (scene_.obstacles_built.size() != scene_.obstacles_W.size()) {
+      throw std::invalid_argument("GraspTester: obstacles_built has " +
+                                  std::to_string(scene_.obstacles_built.size()) + " entries for " +
+                                  std::to_string(scene_.obstacles_W.size()) + " obstacles_W");
+    }
+    for (size_t i = 0; i < scene_.obstacles_W.size(); ++i) {
+      check_built(scene_.obstacles_built[i].get(), scene_.obstacles_W[i],
+                  "obstacles_built[" + std::to_string(i) + "]");
+    }
+  }
+  // The object's two trees (0.05-0.07 s each for 20k triangles) side by side, unless they are
+  // built already.
+  if (scene_.object_built) {
+    impl_->object_obb = scene_.object_built->tree;
+    impl_->object = scene_.object_built->distance_tree;
+  }
   model::ParallelFor(2, options_.threads, [&](int i) {
-    if (i == 0) impl_->object = MeshBvh<fcl::OBBRSSd>(scene_.object_W);
-    if (i == 1) impl_->object_obb = MeshBvh<fcl::OBBd>(scene_.object_W);
+    if (i == 0 && !impl_->object) impl_->object = MeshBvh<fcl::OBBRSSd>(scene_.object_W);
+    if (i == 1 && !impl_->object_obb) impl_->object_obb = MeshBvh<fcl::OBBd>(scene_.object_W);
   });
-  for (const auto& o : scene_.obstacles_W) {
-    if (auto bvh = MeshBvh<fcl::OBBd>(o)) impl_->obstacles.push_back(bvh);
+  for (size_t i = 0; i < scene_.obstacles_W.size(); ++i) {
+    std::shared_ptr<const CollisionMesh> built = scene_.obstacles_built.empty()
+                                                     ? BuildCollisionMesh(scene_.obstacles_W[i])
+                                                     : scene_.obstacles_built[i];
+    if (built) impl_->obstacles.push_back(built->tree);
   }
   if (scene_.obstacle_voxels_built) {
     const VoxelObstacles& v = *scene_.obstacle_voxels_built;

@@ -71,6 +71,18 @@ std::shared_ptr<const VoxelObstacles> BuildVoxelObstacles(const model::OccupiedV
 /// voxels' cells.
 bool MayOverlap(const VoxelObstacles& voxels, const Eigen::AlignedBox3d& box_W);
 
+/// A triangle mesh made ready for the tester's collision tests (an FCL OBB tree): built once and
+/// shared by the testers of every scene that has the mesh (in a cloud's plan, each object is one
+/// target's object and every other target's obstacle, in its plan and in its cross-check).
+class CollisionMesh;
+
+/// Null for a mesh without triangles. With `distances`, also the tree the tester measures the
+/// contacts' distances on (an OBBRSS tree; a scene's object needs it, its obstacles do not).
+/// Throws std::invalid_argument for a triangle that indexes no vertex
+/// (model::TriangleMesh::Validate).
+std::shared_ptr<const CollisionMesh> BuildCollisionMesh(const model::TriangleMesh& mesh_W,
+                                                        bool distances = false);
+
 struct GraspScene {
   model::TriangleMesh object_W;             ///< The object's (true or reconstructed) mesh.
   std::string object_material = "plastic";  ///< For the friction table.
@@ -83,6 +95,13 @@ struct GraspScene {
   /// Optional: BuildVoxelObstacles(obstacle_voxels_W), built already (e.g. once for a plan and its
   /// cross-check); the tester then does not build it again. Null: the tester builds it.
   std::shared_ptr<const VoxelObstacles> obstacle_voxels_built;
+  /// Optional: BuildCollisionMesh(object_W), built already (with or without `distances`); null:
+  /// the tester builds it.
+  std::shared_ptr<const CollisionMesh> object_built;
+  /// Optional: BuildCollisionMesh of each of obstacles_W, in order (null for a mesh without
+  /// triangles); empty: the tester builds them. The tester checks each against its mesh's vertex
+  /// and triangle counts.
+  std::vector<std::shared_ptr<const CollisionMesh>> obstacles_built;
   /// When set, every pose of the palm must be reachable by this arm (see planning/reach.h).
   std::shared_ptr<const ReachChecker> arm;
 };

@@ -13,3 +13,5 @@ add_dependencies(cloud_cli_test primgrasp)
 primgrasp_test(fit_eval_test SOURCES fit_eval_test.cc LIBS primgrasp_app_commands)
 primgrasp_test(eval_cli_test SOURCES eval_cli_test.cc LIBS nlohmann_json::nlohmann_json primgrasp_model)
 add_dependencies(eval_cli_test primgrasp)
+# plan CLOUD's helpers (collision trees shared between targets).
+primgrasp_test(plan_cloud_test SOURCES plan_cloud_test.cc LIBS primgrasp_app_commands)

@@ -435,6 +435,59 @@ TEST(GraspTesterTest, PrebuiltObstacleVoxelsBlockTheSameAndMustMatch) {
             Outcome::kEvaluated);
 }
 
+TEST(GraspTesterTest, PrebuiltCollisionMeshesGiveTheSameResultsAndMustMatch) {
+  // The wall of ObstacleBetweenFingersAndObjectBlocksTheGrasp and the object, built once and
+  // handed to the tester: blocked the same way, and a free grasp closes exactly as before.
+  GraspScene s = CylinderScene(0.035, 0.15);
+  model::TriangleMesh wall = model::Tessellate(model::Box(0.01, 0.6, 0.6));
+  for (auto& v : wall.vertices) v.x() += 0.06;
+  s.obstacles_W.push_back(wall);
+  s.obstacles_W.push_back(model::TriangleMesh{});  // no triangles: nothing to build
+  s.object_built = BuildCollisionMesh(s.object_W);
+  s.obstacles_built = {BuildCollisionMesh(s.obstacles_W[0]), BuildCollisionMesh(s.obstacles_W[1])};
+  ASSERT_NE(s.object_built, nullptr);
+  EXPECT_EQ(s.obstacles_built[1], nullptr);
+  ExpectBlockedThroughThreeBackoffs(s);
+
+  GraspScene free = CylinderScene(0.035, 0.15);
+  const GraspResult built_here =
+      GraspTester(Barrett(), free, TesterOptions{}).Test(SideCandidate(0.035, 0.09));
+  free.object_built = BuildCollisionMesh(free.object_W);
+  const GraspResult shared =
+      GraspTester(Barrett(), free, TesterOptions{}).Test(SideCandidate(0.035, 0.09));
+  ASSERT_EQ(shared.outcome, Outcome::kEvaluated);
+  EXPECT_EQ(shared.quality.epsilon, built_here.quality.epsilon);
+  EXPECT_EQ(shared.closed.q, built_here.closed.q);
+
+  // The tester collides with what it is handed, not with a tree of its own: the same wall built
+  // a metre away (same counts) does not block.
+  model::TriangleMesh far_wall = wall;
+  for (auto& v : far_wall.vertices) v.x() += 1.0;
+  GraspScene handed = s;
+  handed.obstacles_built[0] = BuildCollisionMesh(far_wall);
+  EXPECT_EQ(
+      GraspTester(Barrett(), handed, TesterOptions{}).Test(SideCandidate(0.035, 0.12)).outcome,
+      Outcome::kEvaluated);
+
+  // Built meshes that are not the scene's are refused.
+  GraspScene wrong_count = s;
+  wrong_count.obstacles_built.pop_back();
+  EXPECT_THROW_MESSAGE(GraspTester(Barrett(), wrong_count, TesterOptions{}),
+                       "obstacles_built has 1 entries for 2 obstacles_W");
+  GraspScene swapped = s;
+  std::swap(swapped.obstacles_built[0], swapped.obstacles_built[1]);
+  EXPECT_THROW_MESSAGE(GraspTester(Barrett(), swapped, TesterOptions{}),
+                       "obstacles_built\\[0\\] was not built from its mesh");
+  GraspScene other_object = s;
+  other_object.object_built = BuildCollisionMesh(wall);
+  EXPECT_THROW_MESSAGE(GraspTester(Barrett(), other_object, TesterOptions{}),
+                       "object_built was not built from its mesh");
+  // A mesh whose triangle names no vertex is refused when built.
+  model::TriangleMesh bad = wall;
+  bad.triangles[0][1] = static_cast<int>(bad.vertices.size());
+  EXPECT_THROW(BuildCollisionMesh(bad), std::invalid_argument);
+}
+
 TEST(GraspTesterTest, VoxelPrefilterNeverMissesAnOverlapAndRejectsFarBoxes) {
   // An L of 5 mm voxels; random boxes: MayOverlap is true whenever a voxel's cube overlaps the
   // box (brute force), and false for most boxes more than a cell away from every voxel.
