@@ -175,8 +175,24 @@ void WritePly(std::ostream& out, const TriangleMesh& mesh) {
 namespace internal {
 namespace {
 
+// A PLY scalar type, resolved from its name once per header.
+enum class PlyType { kNone, kInt8, kUint8, kInt16, kUint16, kInt32, kUint32, kFloat32, kFloat64 };
+
+PlyType TypeOf(const std::string& t) {
+  if (t == "char" || t == "int8") return PlyType::kInt8;
+  if (t == "uchar" || t == "uint8") return PlyType::kUint8;
+  if (t == "short" || t == "int16") return PlyType::kInt16;
+  if (t == "ushort" || t == "uint16") return PlyType::kUint16;
+  if (t == "int" || t == "int32") return PlyType::kInt32;
+  if (t == "uint" || t == "uint32") return PlyType::kUint32;
+  if (t == "float" || t == "float32") return PlyType::kFloat32;
+  if (t == "double" || t == "float64") return PlyType::kFloat64;
+  return PlyType::kNone;
+}
+
 struct PlyProperty {
   std::string name, type, count_type;  // count_type non-empty for lists
+  PlyType value = PlyType::kNone, count = PlyType::kNone;
 };
 struct PlyElement {
   std::string name;
@@ -184,31 +200,26 @@ struct PlyElement {
   std::vector<PlyProperty> props;
 };
 
-int TypeSize(const std::string& t) {
-  if (t == "char" || t == "uchar" || t == "int8" || t == "uint8") return 1;
-  if (t == "short" || t == "ushort" || t == "int16" || t == "uint16") return 2;
-  if (t == "int" || t == "uint" || t == "float" || t == "int32" || t == "uint32" ||
-      t == "float32")
-    return 4;
-  if (t == "double" || t == "float64") return 8;
-  return 0;
+template <class T>
+double ReadAs(std::istream& in) {
+  T v;
+  in.read(reinterpret_cast<char*>(&v), sizeof v);
+  return in ? static_cast<double>(v) : std::nan("");
 }
 
-double ReadBinary(std::istream& in, const std::string& t) {
-  unsigned char b[8];
-  const int n = TypeSize(t);
-  in.read(reinterpret_cast<char*>(b), n);
-  if (!in) return std::nan("");
-  if (t == "char" || t == "int8") return static_cast<std::int8_t>(b[0]);
-  if (t == "uchar" || t == "uint8") return b[0];
-  if (t == "short" || t == "int16") { std::int16_t v; std::memcpy(&v, b, 2); return v; }
-  if (t == "ushort" || t == "uint16") { std::uint16_t v; std::memcpy(&v, b, 2); return v; }
-  if (t == "int" || t == "int32") { std::int32_t v; std::memcpy(&v, b, 4); return v; }
-  if (t == "uint" || t == "uint32") { std::uint32_t v; std::memcpy(&v, b, 4); return v; }
-  if (t == "float" || t == "float32") { float v; std::memcpy(&v, b, 4); return v; }
-  double v;
-  std::memcpy(&v, b, 8);
-  return v;
+double ReadBinary(std::istream& in, PlyType t) {
+  switch (t) {
+    case PlyType::kInt8: return ReadAs<std::int8_t>(in);
+    case PlyType::kUint8: return ReadAs<std::uint8_t>(in);
+    case PlyType::kInt16: return ReadAs<std::int16_t>(in);
+    case PlyType::kUint16: return ReadAs<std::uint16_t>(in);
+    case PlyType::kInt32: return ReadAs<std::int32_t>(in);
+    case PlyType::kUint32: return ReadAs<std::uint32_t>(in);
+    case PlyType::kFloat32: return ReadAs<float>(in);
+    case PlyType::kFloat64: return ReadAs<double>(in);
+    case PlyType::kNone: break;
+  }
+  return std::nan("");
 }
 
 }  // namespace
@@ -243,7 +254,9 @@ TriangleMesh ReadPly(const std::string& path) {
         ls >> p.count_type >> p.type;
       }
       ls >> p.name;
-      if (TypeSize(p.type) == 0 || (!p.count_type.empty() && TypeSize(p.count_type) == 0)) {
+      p.value = TypeOf(p.type);
+      if (!p.count_type.empty()) p.count = TypeOf(p.count_type);
+      if (p.value == PlyType::kNone || (!p.count_type.empty() && p.count == PlyType::kNone)) {
         throw std::runtime_error(path + ": unknown property type in '" + line + "'");
       }
       elements.back().props.push_back(p);
@@ -268,21 +281,26 @@ TriangleMesh ReadPly(const std::string& path) {
     if (e.name == "vertex" && (ix < 0 || iy < 0 || iz < 0)) {
       throw std::runtime_error(path + ": vertex element lacks x, y or z");
     }
+    // One line stream and one record for every element (a stream costs more to make than a
+    // binary vertex to read).
+    std::istringstream ls;
+    std::vector<double> scalars(e.props.size(), 0.0);
+    std::vector<int> face;
     for (long i = 0; i < e.count; ++i) {
-      std::vector<double> scalars(e.props.size(), 0.0);
-      std::vector<int> face;
-      std::istringstream ls;
+      std::fill(scalars.begin(), scalars.end(), 0.0);
+      face.clear();
       if (ascii) {
         if (!std::getline(in, line)) {
           throw std::runtime_error(path + ": truncated: " + e.name + " " + std::to_string(i) +
                                    " of " + std::to_string(e.count) + " missing");
         }
+        ls.clear();
         ls.str(line);
       }
       std::istream& src = ascii ? static_cast<std::istream&>(ls) : in;
       for (size_t k = 0; k < e.props.size(); ++k) {
         const auto& p = e.props[k];
-        auto read = [&](const std::string& t) {
+        auto read = [&](PlyType t) {
           if (ascii) {
             double v;
             src >> v;
@@ -291,14 +309,14 @@ TriangleMesh ReadPly(const std::string& path) {
           return ReadBinary(src, t);
         };
         if (!p.count_type.empty()) {
-          const double n = read(p.count_type);
+          const double n = read(p.count);
           if (!(n >= 0 && n < 1e6)) {
             throw std::runtime_error(path + ": truncated or bad list in " + e.name + " " +
                                      std::to_string(i));
           }
-          for (int j = 0; j < static_cast<int>(n); ++j) face.push_back(static_cast<int>(read(p.type)));
+          for (int j = 0; j < static_cast<int>(n); ++j) face.push_back(static_cast<int>(read(p.value)));
         } else {
-          scalars[k] = read(p.type);
+          scalars[k] = read(p.value);
         }
         if (!src) {
           throw std::runtime_error(path + ": truncated or unreadable " + e.name + " " +

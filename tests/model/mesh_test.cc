@@ -46,6 +46,26 @@ TEST(PlyTest, WriteThenReadRoundTrips) {
   EXPECT_EQ(r.triangles[5], m.triangles[5]);
 }
 
+TEST(PlyTest, AsciiFilesWithQuadsAndExtraPropertiesAreRead) {
+  // Every line is parsed on its own (a stream reused for the next line must start afresh); a
+  // quad becomes two triangles; properties other than x, y, z are skipped whatever their type.
+  const std::string path = ::testing::TempDir() + "/quad.ply";
+  {
+    std::ofstream f(path);
+    f << "ply\nformat ascii 1.0\nelement vertex 4\nproperty double x\nproperty float y\n"
+         "property float z\nproperty uchar red\nelement face 1\n"
+         "property list uchar int vertex_indices\nend_header\n"
+         "0 0 0 7\n0.5 0 0 7\n0.5 0.25 0 7\n0 0.25 -1.5 7\n4 0 1 2 3\n";
+  }
+  const TriangleMesh r = ReadPly(path);
+  ASSERT_EQ(r.vertices.size(), 4u);
+  EXPECT_EQ(r.vertices[2], Eigen::Vector3d(0.5, 0.25, 0));
+  EXPECT_EQ(r.vertices[3], Eigen::Vector3d(0, 0.25, -1.5));
+  ASSERT_EQ(r.triangles.size(), 2u);
+  EXPECT_EQ(r.triangles[0], Eigen::Vector3i(0, 1, 2));
+  EXPECT_EQ(r.triangles[1], Eigen::Vector3i(0, 2, 3));
+}
+
 TEST(PlyTest, TruncatedAndGarbledFilesNameTheFile) {
   const std::string path = ::testing::TempDir() + "/bad.ply";
   {
