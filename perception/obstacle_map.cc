@@ -12,6 +12,7 @@
 #include <unordered_map>
 
 #include "model/atomic_file.h"
+#include "model/octree_fill.h"
 #include "model/parallel_for.h"
 
 namespace perception {
@@ -355,15 +356,19 @@ SceneObstacleMap::SceneObstacleMap(const PointCloud& scene_C, std::vector<int> o
   internal::KeyMarks free_keys = std::move(chunk_free[0]);
   for (int c = 1; c < chunks; ++c) free_keys.Merge(chunk_free[c]);
   chunk_free.clear();
-  // Free first, then occupied; end voxels are never free (objects' stay unknown).
+  // Free voxels and the obstacles' and support's end voxels, one update each (what
+  // tree.updateNode(key, occupied, lazy) gives, in one depth-first pass); end voxels are never
+  // free (objects' stay unknown).
+  std::vector<std::pair<octomap::OcTreeKey, float>> leaves;
   for (const auto& k : free_keys.Sorted()) {
-    if (!end_keys.Contains(k)) tree.updateNode(k, false, /*lazy_eval=*/true);
+    if (!end_keys.Contains(k)) leaves.emplace_back(k, tree.getProbMissLog());
   }
   for (const auto& key : targets) {
     auto it = m.ends.find(key);
     if (it != m.ends.end() && (it->second.obstacle || it->second.support))
-      tree.updateNode(key, true, /*lazy_eval=*/true);
+      leaves.emplace_back(key, tree.getProbHitLog());
   }
+  model::FillEmptyTree(&tree, std::move(leaves));
   free_keys.Merge(end_keys);
   m.known = std::make_unique<internal::KeyMarks>(std::move(free_keys));
   tree.updateInnerOccupancy();

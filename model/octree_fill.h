@@ -1,0 +1,82 @@
+#pragma once
+/// @file
+/// Filling an empty OctoMap tree with many new leaves at once. Header-only, for the .cc files of
+/// perception/ (the scene's octree) and planning/ (the obstacle voxels FCL collides with) that
+/// build OctoMap trees; model itself does not use OctoMap.
+///
+/// octomap::OcTree::updateNode searches the tree from the root for its key, then descends from the
+/// root again to create or update the leaf: two 16-level descents per key. Leaves given in depth-
+/// first (Morton) order share their path from the root with the previous leaf, so each needs only
+/// the levels below where its path leaves the previous one.
+
+#include <octomap/OcTree.h>
+
+#include <algorithm>
+#include <cstdint>
+#include <stdexcept>
+#include <utility>
+#include <vector>
+
+namespace model {
+
+/// The key's position in a depth-first walk of a tree of depth 16: the child index of every level
+/// from the root (octomap::computeChildIdx), 3 bits each, the root's highest.
+inline uint64_t MortonCode(const octomap::OcTreeKey& key) {
+  uint64_t code = 0;
+  for (int depth = 15; depth >= 0; --depth)
+    code = (code << 3) | octomap::computeChildIdx(key, depth);
+  return code;
+}
+
+/// Sets each of `leaves` (key, log-odds update) as tree->updateNode(key, update, lazy_eval=true)
+/// sets a leaf it creates: the leaf's log-odds become the update, clamped. The tree must be empty
+/// and the keys distinct (throws std::invalid_argument otherwise); the result is the same tree as
+/// those updateNode calls give in any order, inner nodes not updated (call updateInnerOccupancy).
+inline void FillEmptyTree(octomap::OcTree* tree,
+                          std::vector<std::pair<octomap::OcTreeKey, float>> leaves) {
+  if (leaves.empty()) return;
+  if (tree->getRoot() != nullptr)
+    throw std::invalid_argument("FillEmptyTree: the tree is not empty");
+  if (tree->getTreeDepth() != 16)
+    throw std::invalid_argument("FillEmptyTree: tree depth is not 16");
+  std::vector<std::pair<uint64_t, float>> coded(leaves.size());
+  for (size_t i = 0; i < leaves.size(); ++i)
+    coded[i] = {MortonCode(leaves[i].first), leaves[i].second};
+  leaves.clear();
+  leaves.shrink_to_fit();
+  std::sort(coded.begin(), coded.end(),
+            [](const auto& a, const auto& b) { return a.first < b.first; });
+  auto key_of = [](uint64_t code) {
+    octomap::OcTreeKey k(0, 0, 0);
+    for (int depth = 0; depth < 16; ++depth, code >>= 3) {
+      for (int a = 0; a < 3; ++a) {
+        if (code & (uint64_t{1} << a)) k[a] |= static_cast<octomap::key_type>(1u << depth);
+      }
+    }
+    return k;
+  };
+  // The first leaf through updateNode (it makes the root); the others below the shared path.
+  tree->updateNode(key_of(coded[0].first), coded[0].second, /*lazy_eval=*/true);
+  octomap::OcTreeNode* path[17];  // path[d]: the node at depth d on the previous leaf's path
+  path[0] = tree->getRoot();
+  for (int d = 0; d < 16; ++d) {
+    path[d + 1] =
+        tree->getNodeChild(path[d], static_cast<unsigned>((coded[0].first >> (3 * (15 - d))) & 7));
+  }
+  for (size_t i = 1; i < coded.size(); ++i) {
+    const uint64_t code = coded[i].first, diff = code ^ coded[i - 1].first;
+    if (diff == 0) throw std::invalid_argument("FillEmptyTree: a key is given twice");
+    // The first level (from the root) whose child index differs from the previous leaf's.
+    const int highest = 63 - __builtin_clzll(diff);
+    int d = 15 - highest / 3;
+    for (; d < 16; ++d) {
+      const unsigned child = static_cast<unsigned>((code >> (3 * (15 - d))) & 7);
+      octomap::OcTreeNode* node = path[d];
+      path[d + 1] = tree->nodeChildExists(node, child) ? tree->getNodeChild(node, child)
+                                                       : tree->createNodeChild(node, child);
+    }
+    tree->updateNodeLogOdds(path[16], coded[i].second);
+  }
+}
+
+}  // namespace model

@@ -1,0 +1,71 @@
+// model::FillEmptyTree against OctoMap's own updateNode: the same tree, node for node.
+
+#include "model/octree_fill.h"
+
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <random>
+#include <sstream>
+#include <stdexcept>
+#include <vector>
+
+namespace {
+
+// The whole tree as OctoMap writes it with every node's log-odds (.ot), not just occupancy bits.
+std::string Full(const octomap::OcTree& tree) {
+  std::ostringstream os;
+  tree.write(os);
+  return os.str();
+}
+
+TEST(FillEmptyTreeTest, GivesTheTreeUpdateNodeGivesInAnyOrder) {
+  // Free and occupied leaves in clusters (shared paths) and scattered (separate branches).
+  std::mt19937 rng(11);
+  std::uniform_int_distribution<int> near(32700, 32830), far(0, 65535), coin(0, 3);
+  std::vector<std::pair<octomap::OcTreeKey, float>> leaves;
+  octomap::OcTree reference(0.005);
+  std::vector<octomap::OcTreeKey> seen;
+  for (int i = 0; i < 20000; ++i) {
+    auto pick = [&] { return static_cast<octomap::key_type>(i % 10 == 0 ? far(rng) : near(rng)); };
+    const octomap::OcTreeKey k(pick(), pick(), pick());
+    seen.push_back(k);
+  }
+  std::sort(seen.begin(), seen.end(), [](const auto& a, const auto& b) {
+    return std::lexicographical_compare(&a[0], &a[0] + 3, &b[0], &b[0] + 3);
+  });
+  seen.erase(std::unique(seen.begin(), seen.end()), seen.end());
+  std::shuffle(seen.begin(), seen.end(), rng);
+  for (const auto& k : seen) {
+    const bool occupied = coin(rng) == 0;
+    leaves.emplace_back(k, occupied ? reference.getProbHitLog() : reference.getProbMissLog());
+    reference.updateNode(k, occupied, /*lazy_eval=*/true);
+  }
+  ASSERT_GT(leaves.size(), 15000u);
+  octomap::OcTree filled(0.005);
+  model::FillEmptyTree(&filled, leaves);
+  EXPECT_EQ(filled.size(), reference.size());
+  EXPECT_EQ(Full(filled), Full(reference));
+  // And after the usual finishing steps.
+  for (octomap::OcTree* t : {&reference, &filled}) {
+    t->updateInnerOccupancy();
+    t->toMaxLikelihood();
+    t->prune();
+  }
+  EXPECT_EQ(Full(filled), Full(reference));
+}
+
+TEST(FillEmptyTreeTest, RefusesATreeWithNodesAndARepeatedKey) {
+  octomap::OcTree tree(0.01);
+  const octomap::OcTreeKey a(100, 200, 300), b(100, 200, 301);
+  EXPECT_THROW(model::FillEmptyTree(&tree, {{a, 0.8f}, {b, 0.8f}, {a, -0.4f}}),
+               std::invalid_argument);
+  octomap::OcTree used(0.01);
+  used.updateNode(a, true);
+  EXPECT_THROW(model::FillEmptyTree(&used, {{b, 0.8f}}), std::invalid_argument);
+  octomap::OcTree empty(0.01);
+  model::FillEmptyTree(&empty, {});
+  EXPECT_EQ(empty.size(), 0u);
+}
+
+}  // namespace
