@@ -30,10 +30,13 @@ inline uint64_t MortonCode(const octomap::OcTreeKey& key) {
 
 /// Sets each of `leaves` (key, log-odds update) as tree->updateNode(key, update, lazy_eval=true)
 /// sets a leaf it creates: the leaf's log-odds become the update, clamped. The tree must be empty
-/// and the keys distinct (throws std::invalid_argument otherwise); the result is the same tree as
-/// those updateNode calls give in any order, inner nodes not updated (call updateInnerOccupancy).
+/// and the keys distinct, or with `once_each` given once for every distinct key (its first update
+/// kept; use it when repeats carry the same update); throws std::invalid_argument otherwise. The
+/// result is the same tree as those updateNode calls give in any order, inner nodes not updated
+/// (call updateInnerOccupancy).
 inline void FillEmptyTree(octomap::OcTree* tree,
-                          std::vector<std::pair<octomap::OcTreeKey, float>> leaves) {
+                          std::vector<std::pair<octomap::OcTreeKey, float>> leaves,
+                          bool once_each = false) {
   if (leaves.empty()) return;
   if (tree->getRoot() != nullptr)
     throw std::invalid_argument("FillEmptyTree: the tree is not empty");
@@ -44,8 +47,13 @@ inline void FillEmptyTree(octomap::OcTree* tree,
     coded[i] = {MortonCode(leaves[i].first), leaves[i].second};
   leaves.clear();
   leaves.shrink_to_fit();
-  std::sort(coded.begin(), coded.end(),
-            [](const auto& a, const auto& b) { return a.first < b.first; });
+  std::stable_sort(coded.begin(), coded.end(),
+                   [](const auto& a, const auto& b) { return a.first < b.first; });
+  if (once_each) {
+    coded.erase(std::unique(coded.begin(), coded.end(),
+                            [](const auto& a, const auto& b) { return a.first == b.first; }),
+                coded.end());
+  }
   auto key_of = [](uint64_t code) {
     octomap::OcTreeKey k(0, 0, 0);
     for (int depth = 0; depth < 16; ++depth, code >>= 3) {

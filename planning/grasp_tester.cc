@@ -164,8 +164,8 @@ std::shared_ptr<const VoxelObstacles> BuildVoxelObstacles(const model::OccupiedV
   auto tree = std::make_shared<octomap::OcTree>(res);
   // One occupied leaf per voxel (a centre off the tree's range is dropped, as updateNode drops
   // it; a repeated one counts once), in one depth-first pass; the inner nodes once at the end.
-  std::vector<octomap::OcTreeKey> keys;
-  keys.reserve(voxels_W.centers_W.size());
+  std::vector<std::pair<octomap::OcTreeKey, float>> leaves;
+  leaves.reserve(voxels_W.centers_W.size());
   for (const auto& c : voxels_W.centers_W) {
     if (!c.allFinite()) throw std::invalid_argument("GraspTester: a non-finite obstacle voxel");
     octomap::OcTreeKey key;
@@ -173,18 +173,10 @@ std::shared_ptr<const VoxelObstacles> BuildVoxelObstacles(const model::OccupiedV
             octomap::point3d(static_cast<float>(c.x()), static_cast<float>(c.y()),
                              static_cast<float>(c.z())),
             key)) {
-      keys.push_back(key);
+      leaves.emplace_back(key, tree->getProbHitLog());
     }
   }
-  const auto key_less = [](const octomap::OcTreeKey& a, const octomap::OcTreeKey& b) {
-    return std::lexicographical_compare(&a[0], &a[0] + 3, &b[0], &b[0] + 3);
-  };
-  std::sort(keys.begin(), keys.end(), key_less);
-  keys.erase(std::unique(keys.begin(), keys.end()), keys.end());
-  std::vector<std::pair<octomap::OcTreeKey, float>> leaves;
-  leaves.reserve(keys.size());
-  for (const auto& k : keys) leaves.emplace_back(k, tree->getProbHitLog());
-  model::FillEmptyTree(tree.get(), std::move(leaves));
+  model::FillEmptyTree(tree.get(), std::move(leaves), /*once_each=*/true);
   tree->updateInnerOccupancy();
   out->tree = std::make_shared<fcl::OcTreed>(std::shared_ptr<const octomap::OcTree>(tree));
   out->BuildTable(voxels_W.centers_W);

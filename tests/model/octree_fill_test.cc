@@ -60,6 +60,12 @@ TEST(FillEmptyTreeTest, RefusesATreeWithNodesAndARepeatedKey) {
   const octomap::OcTreeKey a(100, 200, 300), b(100, 200, 301);
   EXPECT_THROW(model::FillEmptyTree(&tree, {{a, 0.8f}, {b, 0.8f}, {a, -0.4f}}),
                std::invalid_argument);
+  // Repeats allowed: the first update of each key counts.
+  octomap::OcTree once(0.01), reference(0.01);
+  model::FillEmptyTree(&once, {{a, 0.8f}, {b, -0.4f}, {a, -0.4f}}, /*once_each=*/true);
+  reference.updateNode(a, 0.8f, true);
+  reference.updateNode(b, -0.4f, true);
+  EXPECT_EQ(Full(once), Full(reference));
   octomap::OcTree used(0.01);
   used.updateNode(a, true);
   EXPECT_THROW(model::FillEmptyTree(&used, {{b, 0.8f}}), std::invalid_argument);
