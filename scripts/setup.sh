@@ -10,7 +10,7 @@ packages=(
   cmake make g++ pkg-config
   libeigen3-dev libyaml-cpp-dev nlohmann-json3-dev libcli11-dev liburdfdom-dev
   libfcl-dev liboctomap-dev libqhull-dev
-  libpcl-dev libopencv-dev
+  libpcl-dev libopencv-dev libpng-dev
   libgtest-dev libgmock-dev libbenchmark-dev
 )
 missing=()

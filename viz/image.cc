@@ -1,9 +1,8 @@
 #include "viz/image.h"
 
+#include <png.h>
+
 #include <algorithm>
-#include <opencv2/core.hpp>
-#include <opencv2/imgcodecs.hpp>
-#include <opencv2/imgproc.hpp>
 #include <ostream>
 #include <stdexcept>
 
@@ -95,24 +94,33 @@ Image Tile(const std::vector<Image>& panels, int columns, Color background, int 
 
 void WritePng(const std::string& path, const Image& image) {
   internal::CheckValid("WritePng: " + path, image);
-  // cv::Mat does not write through a const pointer; the wrapper is read only here.
-  const cv::Mat rgb(image.height, image.width, CV_8UC3,
-                    const_cast<std::uint8_t*>(image.rgb.data()));
-  cv::Mat bgr;
-  cv::cvtColor(rgb, bgr, cv::COLOR_RGB2BGR);
-  std::vector<std::uint8_t> png;
-  bool ok = false;
-  try {
-    ok = cv::imencode(".png", bgr, png);
-  } catch (const cv::Exception& e) {
-    throw std::runtime_error(path + ": PNG encoding failed: " + e.what());
+  // libpng's simplified API, straight from the RGB rows (no OpenCV image codecs: they load some
+  // 120 more shared libraries, GDAL's among them, and took ~0.3 s of every start of primgrasp).
+  png_image png{};
+  png.version = PNG_IMAGE_VERSION;
+  png.width = static_cast<png_uint_32>(image.width);
+  png.height = static_cast<png_uint_32>(image.height);
+  png.format = PNG_FORMAT_RGB;
+  png.flags = PNG_IMAGE_FLAG_FAST;  // larger files, written several times faster
+  png_alloc_size_t size = 0;
+  std::vector<std::uint8_t> bytes;
+  if (png_image_write_to_memory(&png, nullptr, &size, 0, image.rgb.data(), 0, nullptr)) {
+    bytes.resize(size);
+    if (!png_image_write_to_memory(&png, bytes.data(), &size, 0, image.rgb.data(), 0, nullptr)) {
+      bytes.clear();
+    }
   }
-  if (!ok) throw std::runtime_error(path + ": PNG encoding failed");
+  if (bytes.empty()) {
+    const std::string why = png.message;
+    png_image_free(&png);
+    throw std::runtime_error(path + ": PNG encoding failed: " + why);
+  }
+  bytes.resize(size);
   model::WriteFileAtomically(
       path,
-      [&png](std::ostream& out) {
-        out.write(reinterpret_cast<const char*>(png.data()),
-                  static_cast<std::streamsize>(png.size()));
+      [&bytes](std::ostream& out) {
+        out.write(reinterpret_cast<const char*>(bytes.data()),
+                  static_cast<std::streamsize>(bytes.size()));
       },
       /*binary=*/true);
 }
