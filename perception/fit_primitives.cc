@@ -377,6 +377,9 @@ Model Refine(Model m, bool finite, const Points& pts, const std::vector<int>& id
 struct Seed {
   Model model;
   std::string source;
+  // A finite primitive determined by the support and the points already (lying_end_cone): it is
+  // scored as it is, not refined.
+  bool fixed = false;
 };
 
 Vector3d Mean(const std::vector<Vector3d>& v, const std::vector<int>& idx) {
@@ -602,17 +605,21 @@ std::optional<Model> BestConeOfGrid(const Make& make, const std::vector<double>&
   return best;
 }
 
-// A cone seen from its base: the flat end (the points whose normals are within 15 degrees of the
-// most common one, facing the sensor) is its base; its centre and radius come from those points'
-// centroid and second moment (a full disc: mean rho^2 = R^2 / 2); the apex lies behind it at a
-// distance BestConeOfGrid finds from the side's points. The normals of a flat end say nothing
-// about the cone behind it, so the other generators miss it.
-std::optional<Model> ConeBehindEnd(const Points& pts, const std::vector<int>& idx,
-                                   const FitOptions& o) {
-  // The end's normal (mean of the normals within 15 degrees of the most common one).
+// The flat end of an object seen from it: the points whose normals are within 15 degrees of the
+// most common one (`end`; `normal`, their mean, faces the sensor), a disc whose centre and radius
+// come from their centroid and second moment (a full disc: mean rho^2 = R^2 / 2); `side`: the
+// points whose normals are more than 30 degrees from it.
+struct FlatEnd {
+  std::vector<int> end, side;
+  Vector3d normal = Vector3d::UnitZ(), centre = Vector3d::Zero();
+  double radius = 0;
+};
+
+FlatEnd FindFlatEnd(const Points& pts, const std::vector<int>& idx) {
   const double cos15 = std::cos(15.0 * M_PI / 180.0);
   const size_t stride = std::max<size_t>(1, idx.size() / 60);
   int most = -1;
+  FlatEnd f;
   Vector3d n = Vector3d::UnitZ();
   for (size_t s = 0; s < idx.size(); s += stride) {
     int count = 0;
@@ -622,25 +629,34 @@ std::optional<Model> ConeBehindEnd(const Points& pts, const std::vector<int>& id
       n = pts.n[idx[s]];
     }
   }
-  std::vector<int> end, side;
   Vector3d sum = Vector3d::Zero();
   for (int i : idx) {
     if (pts.n[i].dot(n) >= cos15) {
-      end.push_back(i);
+      f.end.push_back(i);
       sum += pts.n[i];
     } else if (pts.n[i].dot(n) < std::cos(30.0 * M_PI / 180.0)) {
-      side.push_back(i);
+      f.side.push_back(i);
     }
   }
-  if (end.size() < 20 || side.size() < 20) return std::nullopt;
-  n = sum.normalized();  // outward: the cloud's normals face the sensor
-  const Vector3d centre = Mean(pts.p, end);
+  if (f.end.empty()) return f;
+  f.normal = sum.normalized();  // outward: the cloud's normals face the sensor
+  f.centre = Mean(pts.p, f.end);
   double rho2 = 0;
-  for (int i : end) {
-    const Vector3d v = pts.p[i] - centre;
-    rho2 += (v - v.dot(n) * n).squaredNorm();
+  for (int i : f.end) {
+    const Vector3d v = pts.p[i] - f.centre;
+    rho2 += (v - v.dot(f.normal) * f.normal).squaredNorm();
   }
-  const double radius = std::sqrt(2 * rho2 / static_cast<double>(end.size()));
+  f.radius = std::sqrt(2 * rho2 / static_cast<double>(f.end.size()));
+  return f;
+}
+
+// A cone seen from its base: the flat end is its base; the apex lies behind it at a distance
+// BestConeOfGrid finds from the side's points. The normals of a flat end say nothing about the
+// cone behind it, so the other generators miss it.
+std::optional<Model> ConeBehindEnd(const Points& pts, const std::vector<int>& idx,
+                                   const FitOptions& o) {
+  const FlatEnd f = FindFlatEnd(pts, idx);
+  if (f.end.size() < 20 || f.side.size() < 20) return std::nullopt;
   // The base is known, so the half-angle is searched alone (every 2 degrees up to 40), with no
   // least squares: on the few side points it drifted to a cylinder.
   std::vector<double> degrees;
@@ -649,11 +665,48 @@ std::optional<Model> ConeBehindEnd(const Points& pts, const std::vector<int>& id
     Model m;
     m.type = Type::kCone;
     m.theta = theta;
-    m.a = n;
-    m.c = centre - (radius / std::tan(theta)) * n;
+    m.a = f.normal;
+    m.c = f.centre - (f.radius / std::tan(theta)) * f.normal;
     return m;
   };
-  return BestConeOfGrid(make, degrees, 0, pts, side, o);
+  return BestConeOfGrid(make, degrees, 0, pts, f.side, o);
+}
+
+// A cone lying on the support seen from its base. Seen less than its half-angle off its axis, its
+// side is hidden and the cloud is the base alone, a flat disc, which a thin box explains as well
+// (better, with a box thinner than the noise: the points behind its front face count on its back
+// face). But a cone lying on its side touches the table along a generator, so its axis is tilted
+// by its half-angle from the table: the base's outward normal n is theta above the horizontal,
+// and its rim touches the table at its lowest point. A flat end tilted so, whose rim reaches the
+// table, is that cone's base, and the support gives what the points do not: theta = asin(n . up),
+// the base's centre R cos(theta) above the table (the table band cuts the rim's lowest part, so
+// the end's centroid sits high), the apex behind the base at R / tan(theta). R from the points'
+// second moment along the base's level direction (a full disc: mean x^2 = R^2 / 4), which the cut
+// at the bottom barely changes. The cone is finite and complete; least squares would only widen
+// its rim to the silhouette's noise.
+std::optional<Model> ConeLyingBehindEnd(const Points& pts, const std::vector<int>& idx,
+                                        const Eigen::Vector4d& plane, const FitOptions& o) {
+  const FlatEnd f = FindFlatEnd(pts, idx);
+  if (f.end.size() < 20) return std::nullopt;
+  const Vector3d up = plane.head<3>();
+  const double theta = std::asin(std::clamp(f.normal.dot(up), -1.0, 1.0));
+  if (!InRange(theta, o.min_cone_half_angle, o.max_cone_half_angle)) return std::nullopt;
+  const double ct = std::cos(theta);
+  const Vector3d level = up.cross(f.normal) / ct;  // in the base, horizontal
+  double x2 = 0;
+  for (int i : f.end) x2 += std::pow(level.dot(pts.p[i] - f.centre), 2);
+  const double radius = 2 * std::sqrt(x2 / static_cast<double>(f.end.size()));
+  const double rim_height = Height(plane, f.centre) - radius * ct;
+  if (std::abs(rim_height) > o.support_snap_distance) return std::nullopt;
+  const Vector3d down = (std::sin(theta) * f.normal - up) / ct;  // in the base, steepest descent
+  const Vector3d base = f.centre + (rim_height / ct) * down;
+  Model m;
+  m.type = Type::kCone;
+  m.theta = theta;
+  m.a = f.normal;
+  m.t1 = radius / std::tan(theta);
+  m.c = base - m.t1 * f.normal;
+  return m;
 }
 
 // Cones from a refined cylinder: its points within 3 thresholds (a cone's side departs from the
@@ -1108,6 +1161,9 @@ struct Scored {
   Model model;
   std::string source;
   std::string invalid;  // empty when valid
+  // Why a box of an object resting on the support stands on no face of it (empty otherwise):
+  // it then wins only by the points it explains (Best).
+  std::string unsupported;
   double score = kInf;
   double rms = 0;
   std::vector<int> inliers;  // into the points scored
@@ -1146,10 +1202,24 @@ void Score(Scored* s, const Points& pts, const std::vector<int>& idx, const FitO
   s->score = n * std::log(sum / n) + o.parameter_penalty * Dof(s->model.type) * std::log(n);
 }
 
+// Why a box does not stand on a face on the support (none of its axes within support_snap_angle
+// of the plane's normal), or empty when it does.
+std::string NotStanding(const Model& m, const Eigen::Vector4d& plane, const FitOptions& o) {
+  if (m.type != Type::kBox) return "";
+  const double c = (m.R.transpose() * plane.head<3>()).cwiseAbs().maxCoeff();
+  if (c >= std::cos(o.support_snap_angle)) return "";
+  std::ostringstream why;
+  why << "no face on the support (the nearest axis " << std::acos(std::min(c, 1.0)) * 180 / M_PI
+      << " deg from its normal)";
+  return why.str();
+}
+
 // Every hypothesis for the points `idx` (indices into pts), refined, given extent and scored.
+// `resting`: the points are a whole object resting on the support (not a part of one), so a box
+// that does not stand on a face is unsupported (Scored::unsupported).
 std::vector<Scored> Hypotheses(const Points& pts, const std::vector<int>& idx,
-                               const std::optional<Eigen::Vector4d>& plane, const FitOptions& o,
-                               std::mt19937* rng) {
+                               const std::optional<Eigen::Vector4d>& plane, bool resting,
+                               const FitOptions& o, std::mt19937* rng) {
   // The sample: an even stride over the points.
   std::vector<int> sample;
   const size_t stride = (idx.size() + static_cast<size_t>(o.max_sample_points) - 1) /
@@ -1210,21 +1280,28 @@ std::vector<Scored> Hypotheses(const Points& pts, const std::vector<int>& idx,
   }
 
   add(ConeBehindEnd(pts, sample, o), "end_cone");
+  if (plane) {
+    if (auto m = ConeLyingBehindEnd(pts, sample, *plane, o))
+      seeds.push_back({*m, "lying_end_cone", true});
+  }
 
   std::vector<Scored> out;
   auto refine_and_score = [&](const Seed& seed) {
     Scored s;
     s.source = seed.source;
-    s.model = Refine(seed.model, false, pts, sample, o);
-    Extent(&s.model, pts, idx, plane, o);
-    if (s.model.type == Type::kCylinder || s.model.type == Type::kCone) {
-      if (Invalid(s.model, centroid, span, o).empty())
-        s.model = Refine(s.model, true, pts, sample, o);
+    s.model = seed.model;
+    if (!seed.fixed) {
+      s.model = Refine(seed.model, false, pts, sample, o);
+      Extent(&s.model, pts, idx, plane, o);
+      if (s.model.type == Type::kCylinder || s.model.type == Type::kCone) {
+        if (Invalid(s.model, centroid, span, o).empty())
+          s.model = Refine(s.model, true, pts, sample, o);
+      }
+      if (s.model.type == Type::kBox) ClampBox(&s.model, pts, idx, o);
+      if (s.model.type == Type::kCylinder || s.model.type == Type::kCone)
+        ClampAxial(&s.model, pts, idx, o);
+      Snap(&s.model, plane, o);
     }
-    if (s.model.type == Type::kBox) ClampBox(&s.model, pts, idx, o);
-    if (s.model.type == Type::kCylinder || s.model.type == Type::kCone)
-      ClampAxial(&s.model, pts, idx, o);
-    Snap(&s.model, plane, o);
     s.invalid = Invalid(s.model, centroid, span, o);
     if (s.invalid.empty()) Score(&s, pts, idx, o);
     if (s.invalid.empty()) {
@@ -1237,6 +1314,7 @@ std::vector<Scored> Hypotheses(const Points& pts, const std::vector<int>& idx,
       }
     }
     if (!s.invalid.empty()) s.score = kInf;
+    if (s.invalid.empty() && plane && resting) s.unsupported = NotStanding(s.model, *plane, o);
     out.push_back(std::move(s));
   };
   for (const Seed& seed : seeds) refine_and_score(seed);
@@ -1257,16 +1335,35 @@ std::vector<Scored> Hypotheses(const Points& pts, const std::vector<int>& idx,
   return out;
 }
 
-// The winner: lowest score; ties by fewer parameters, then order tried.
-int Best(const std::vector<Scored>& h) {
+// The lowest score among the valid hypotheses that pass `keep`; ties by fewer parameters, then
+// order tried. -1 when none.
+template <class Keep>
+int LowestScore(const std::vector<Scored>& h, Keep keep) {
   int best = -1;
   for (size_t k = 0; k < h.size(); ++k) {
-    if (!h[k].invalid.empty()) continue;
+    if (!h[k].invalid.empty() || !keep(h[k])) continue;
     if (best < 0 || h[k].score < h[best].score ||
         (h[k].score == h[best].score && Dof(h[k].model.type) < Dof(h[best].model.type))) {
       best = static_cast<int>(k);
     }
   }
+  return best;
+}
+
+// The winner: the lowest score, except that an unsupported box (a box of a resting object not
+// standing on a face) loses to the best supported hypothesis unless it explains at least 5% more
+// points. Its better residual alone is no evidence: a box thinner than the noise counts the
+// points behind its front face on its back face, so a thin slab explains a flat disc (a cone's
+// base) better than the disc itself; a box leaning on something explains its points, and the
+// shapes that would replace it explain fewer.
+int Best(const std::vector<Scored>& h) {
+  constexpr double kUnsupportedMargin = 1.05;
+  const int best = LowestScore(h, [](const Scored&) { return true; });
+  if (best < 0 || h[best].unsupported.empty()) return best;
+  const int supported = LowestScore(h, [](const Scored& s) { return s.unsupported.empty(); });
+  if (supported >= 0 && static_cast<double>(h[best].inliers.size()) <
+                            kUnsupportedMargin * static_cast<double>(h[supported].inliers.size()))
+    return supported;
   return best;
 }
 
@@ -1449,8 +1546,9 @@ FitResult FitPrimitives(const PointCloud& object,
       for (int i : work) floor = std::min(floor, Height(*support_plane, pts.p[i]));
       if (floor > object_floor + options.distance_threshold) o.support_snap_distance = 0;
     }
-    std::vector<Scored> h = Hypotheses(pts, work, support_plane, o, &rng);
+    std::vector<Scored> h = Hypotheses(pts, work, support_plane, k == 0, o, &rng);
     const int best = Best(h);
+    const int lowest = LowestScore(h, [](const Scored&) { return true; });
     if (k == 0) {
       for (size_t j = 0; j < h.size(); ++j) {
         FitHypothesis fh;
@@ -1465,8 +1563,15 @@ FitResult FitPrimitives(const PointCloud& object,
         why.precision(5);
         if (!fh.valid)
           why << "invalid: " << h[j].invalid;
+        else if (static_cast<int>(j) == best && !h[j].unsupported.empty())
+          why << "best score, though " << h[j].unsupported
+              << ": it explains at least 5% more points than the best of the rest, if any";
         else if (static_cast<int>(j) == best)
-          why << "best score";
+          why << (lowest == best ? "best score" : "best score but for a box on no face");
+        else if (!h[j].unsupported.empty() && h[j].score <= h[best].score)
+          why << "score " << h[j].score << " <= best " << h[best].score << ", but "
+              << h[j].unsupported << " (a resting box stands on a face) and it explains less "
+              << "than 5% more points than " << Describe(h[best]);
         else
           why << "score " << h[j].score << " > best " << h[best].score << " (" << Describe(h[best])
               << ")";

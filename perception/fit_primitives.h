@@ -91,8 +91,10 @@ struct FitHypothesis {
   std::string type;
   /// Where the starting guess came from: "pcl" (PCL's sample-consensus model), "ransac" (the
   /// closed-form generator from normals in RANSAC), "closed_form" (from all points at once),
-  /// "normals_box" (box axes from the normals and the support plane) or "cylinder_cone" (a cone
-  /// from the points near the best cylinder, tried after the others).
+  /// "normals_box" (box axes from the normals and the support plane), "support_axis" (a
+  /// cylinder along the support normal), "end_cone" (a cone behind a flat end),
+  /// "lying_end_cone" (a cone lying on the support behind its tilted base, not refined) or
+  /// "cylinder_cone" (a cone from the points near the best cylinder, tried after the others).
   std::string source;
   /// False when the refined primitive is degenerate or out of bounds (see `why`).
   bool valid = false;
@@ -136,7 +138,10 @@ struct FitResult {
 /// tangent plane; sphere normals through the centre), each in RANSAC and on all points. Every
 /// guess is refined by Levenberg-Marquardt on the true point-to-surface distance over re-selected
 /// inliers, given finite extent from its inliers (and the support), and scored on all points;
-/// the lowest score wins. Then the largest leftover part is fitted the same way, and so on.
+/// the lowest score wins, except that, with a support, a box of the object (not of a part) that
+/// stands on no face of it wins only by explaining at least 5% more points than the best other
+/// hypothesis (a resting box stands on a face). Then the largest leftover part is fitted the same
+/// way, and so on.
 ///
 /// Deterministic: identical input and options give identical output. Too few points, or no
 /// valid hypothesis, is not an error: no primitives, and `message` says why. Throws

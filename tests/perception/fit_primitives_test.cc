@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <iterator>
 #include <string>
 #include <vector>
 
@@ -196,13 +197,13 @@ double HalfAngleDeg(const model::Primitive& p) {
 TEST(FitPrimitivesTest, ThinLyingConesAreConesWithTheirHalfAngle) {
   struct Case {
     double r, h, yaw;
-    int wrong_allowed;
   };
   // Seen from its base (the first view of the first case), a cone's side is foreshortened and
-  // the flat base dominates: end_cone. The third case's second view, from its base too, is a
-  // box: the table band cuts the base's lowest part, so its centre and radius come out short.
-  for (const Case& c : {Case{0.022, 0.135, 0.3, 0}, Case{0.034, 0.174, -0.5, 0},
-                        Case{0.03, 0.09, 1.2, 1}}) {
+  // the flat base dominates: end_cone. The third case's second view, from its base too, was a
+  // box (the table band cuts the base's lowest part, so end_cone's centre and radius came out
+  // short); lying_end_cone, the base tilted by the half-angle with its rim on the table, is a cone.
+  for (const Case& c :
+       {Case{0.022, 0.135, 0.3}, Case{0.034, 0.174, -0.5}, Case{0.03, 0.09, 1.2}}) {
     const model::Primitive truth = LyingCone(c.r, c.h, c.yaw);
     const double true_deg = std::atan2(c.r, c.h) / kDeg;
     Summary s;
@@ -222,10 +223,95 @@ TEST(FitPrimitivesTest, ThinLyingConesAreConesWithTheirHalfAngle) {
     }
     char what[64];
     std::snprintf(what, sizeof what, "lying cone %.0f deg", true_deg);
-    s.Expect(what, true, c.wrong_allowed);
+    s.Expect(what);
     std::printf("  half-angle %.1f deg, median error %.2f deg\n", true_deg, Median(angle_error));
     EXPECT_LE(Median(angle_error), 1.0) << what;
   }
+}
+
+// A wide cone lying on its side, seen from its base less than its half-angle off its axis: its
+// side faces away from the camera, and the cloud is the base alone, a flat disc tilted by the
+// half-angle from the vertical (which a thin box explained better: the points behind its front
+// face counted on its back face). A box resting on the table stands on a face; the cone lying on
+// its side has its base tilted so and its rim on the table, which gives the half-angle and the
+// apex.
+TEST(FitPrimitivesTest, WideLyingConeSeenFromItsBaseIsACone) {
+  struct Case {
+    double r, h, yaw;
+  };
+  struct Offset {
+    double distance, elevation_deg, azimuth_deg;  // elevation above the axis's, azimuth from it
+  };
+  const Offset offsets[] = {{0.7, 6, 0}, {0.85, 12, 8}, {1.0, 18, -6}, {0.9, 10, -12}};
+  for (const Case& c : {Case{0.036, 0.060, 0.4}, Case{0.045, 0.060, -1.0},
+                        Case{0.035, 0.070, 2.2}}) {
+    const model::Primitive truth = LyingCone(c.r, c.h, c.yaw);
+    const double theta = std::atan2(c.r, c.h);
+    const Vector3d axis_W = -truth.X_WP.linear().col(2);  // apex to base: the base's normal
+    Summary s;
+    std::vector<double> angle_error;
+    for (size_t k = 0; k < std::size(offsets); ++k) {
+      ViewSpec v;
+      v.distance = offsets[k].distance;
+      v.elevation = theta + offsets[k].elevation_deg * kDeg;
+      v.azimuth = c.yaw + offsets[k].azimuth_deg * kDeg;
+      v.target_W = truth.X_WP.translation();
+      v.seed = static_cast<uint32_t>(200 + k);
+      const Vector3d to_camera(std::cos(v.elevation) * std::cos(v.azimuth),
+                               std::cos(v.elevation) * std::sin(v.azimuth), std::sin(v.elevation));
+      // The side is hidden: the view is less than the half-angle off the axis.
+      ASSERT_LT(std::acos(to_camera.dot(axis_W)), theta - 3 * kDeg);
+      const SingleView view = RenderSingleView({truth}, v);
+      const FitResult r = FitPrimitives(view.cloud, view.plane_C);
+      ASSERT_FALSE(r.primitives.empty()) << r.message;
+      const Errors e = Compare(r.primitives[0], view.truth_C[0]);
+      if (!e.type_ok) {
+        ADD_FAILURE() << "cone r " << c.r << " h " << c.h << ", view " << k << ": " << r.message;
+        PrintHypotheses(r);
+      }
+      if (e.type_ok) angle_error.push_back(std::abs(HalfAngleDeg(r.primitives[0]) - theta / kDeg));
+      s.Add(e);
+    }
+    char what[64];
+    std::snprintf(what, sizeof what, "base-on cone %.0f deg", theta / kDeg);
+    s.Expect(what);
+    std::printf("  half-angle %.1f deg, median error %.2f deg\n", theta / kDeg,
+                Median(angle_error));
+    EXPECT_LE(Median(angle_error), 1.0) << what;
+  }
+}
+
+// A box leaning 20 degrees about a horizontal axis, one edge on the table (against something
+// out of sight): no face on the support, but it explains clearly more points than any other
+// shape, so it stays a box.
+TEST(FitPrimitivesTest, LeaningBoxThatExplainsMoreIsStillABox) {
+  const Matrix3d R = Yaw(0.5) * Eigen::AngleAxisd(20 * kDeg, Vector3d::UnitY()).toRotationMatrix();
+  const Vector3d half(0.06, 0.04, 0.025);
+  double bottom = 0;  // the lowest corner's height below the centre
+  for (double sx : {-1.0, 1.0})
+    for (double sz : {-1.0, 1.0})
+      bottom = std::max(bottom, -(R * Vector3d(sx * half.x(), 0, sz * half.z())).z());
+  const model::Primitive truth = Place(model::Box(0.12, 0.08, 0.05), {0, 0, bottom}, R);
+  Summary s;
+  for (const ViewSpec& v : Views(bottom)) {
+    const SingleView view = RenderSingleView({truth}, v);
+    const FitResult r = FitPrimitives(view.cloud, view.plane_C);
+    ASSERT_FALSE(r.primitives.empty()) << r.message;
+    const Errors e = Compare(r.primitives[0], view.truth_C[0]);
+    s.Add(e);
+    if (!e.type_ok) {
+      ADD_FAILURE() << "view at " << v.distance << " m: " << r.message;
+      PrintHypotheses(r);
+      continue;
+    }
+    // It won as a box off the support, by the points it explains.
+    bool reason = false;
+    for (const auto& h : r.hypotheses)
+      reason |= h.why.find("no face on the support") != std::string::npos &&
+                h.why.find("best score") == 0;
+    EXPECT_TRUE(reason) << r.message;
+  }
+  s.Expect("leaning box", false);
 }
 
 TEST(FitPrimitivesTest, ThinUprightConeIsACone) {
