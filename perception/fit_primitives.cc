@@ -15,6 +15,7 @@
 #include <algorithm>
 #include <cmath>
 #include <complex>
+#include <functional>
 #include <limits>
 #include <random>
 #include <sstream>
@@ -1056,6 +1057,41 @@ void ReachBody(Model* m, const Model& body, const Points& pts, const std::vector
   }
 }
 
+// A cylinder part's ends are moved out along its axis over the object's points that lie on its
+// side (within the threshold, normals agreeing) and outside the body by more than half a
+// threshold beyond their distance to the part, as far as they run on without a gap wider than
+// leftover_cluster_tolerance. The part was fitted to the points no primitive explained, but the
+// body explains everything within 1.5 thresholds of it: a flask's neck (r 18 mm) rises out of a
+// cone whose apex lies inside it, so the neck's lower part was the body's and the neck came out
+// 10-45% short. Where the neck meets the body, the points lie on the body (inside it or near it
+// under noise, which the half-threshold margin leaves out) and the run stops.
+void ExtendOverBody(Model* m, const Model& body, const Points& pts, const std::vector<int>& idx,
+                    const FitOptions& o) {
+  if (m->type != Type::kCylinder) return;
+  const double sign = NormalSign(*m, false, pts, idx, o.distance_threshold);
+  const double cos_max = std::cos(o.max_normal_angle);
+  std::vector<double> below, above;  // axial coordinates beyond each end
+  Vector3d nm, nb;
+  for (int i : idx) {
+    const double d = Distance(*m, false, pts.p[i], &nm);
+    if (std::abs(d) >= o.distance_threshold || sign * pts.n[i].dot(nm) < cos_max) continue;
+    if (Distance(body, true, pts.p[i], &nb) <= std::abs(d) + 0.5 * o.distance_threshold) continue;
+    const double t = (pts.p[i] - m->c).dot(m->a);
+    if (t < m->t0) below.push_back(t);
+    if (t > m->t1) above.push_back(t);
+  }
+  std::sort(below.begin(), below.end(), std::greater<double>());
+  std::sort(above.begin(), above.end());
+  for (double t : below) {
+    if (m->t0 - t > o.leftover_cluster_tolerance) break;
+    m->t0 = t;
+  }
+  for (double t : above) {
+    if (t - m->t1 > o.leftover_cluster_tolerance) break;
+    m->t1 = t;
+  }
+}
+
 // The same along a cylinder's or cone's axis: its ends may not lie beyond the points near its
 // side by more than the threshold (a hidden end is unconstrained in least squares).
 void ClampAxial(Model* m, const Points& pts, const std::vector<int>& idx, const FitOptions& o) {
@@ -1592,6 +1628,7 @@ FitResult FitPrimitives(const PointCloud& object,
     if (h[best].model.type == Type::kBox)
       BoundHiddenFaces(&h[best].model, pts, work, support_plane, o);
     if (k > 0) ReachBody(&h[best].model, body, pts, work, o);
+    if (k > 0) ExtendOverBody(&h[best].model, body, pts, Iota(n), o);
     if (h[best].model.type == Type::kBox || k > 0) Score(&h[best], pts, work, o);
     if (k == 0) body = h[best].model;
     const Scored& s = h[best];

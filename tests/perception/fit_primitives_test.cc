@@ -395,9 +395,10 @@ TEST(FitPrimitivesTest, FlaskIsAConeAndANeck) {
     neck.Add(Compare(r.primitives[1], view.truth_C[1]));
   }
   body.Expect("flask body");
-  // The neck's lower part is within the threshold of the cone, so the neck is fitted to its upper
-  // part (height not checked).
-  neck.Expect("flask neck", false, 0, 0.010);
+  // The neck's lower part is within 1.5 thresholds of the cone (whose apex lies inside it), so
+  // the body explains it and the neck is fitted to its upper part; its end is then moved down
+  // over the points outside the cone that lie on it (16% short, centre 4.9 mm off before).
+  neck.Expect("flask neck");
 }
 
 TEST(FitPrimitivesTest, SameInputSameOutput) {
