@@ -254,13 +254,20 @@ int PlanCloud(const std::string& path, const PlanSettings& s, const CloudPlanSet
   if (s.pictures) {
     const CloudView view = ViewOf(fit);
     const std::string fit_png = (fs::path(s.out_dir) / "fit.png").string();
-    WriteFitPicture(view, fit.scene, fit_png);
-    std::cout << "wrote " << fit_png << "\n";
-    for (size_t i = 0; i < plans.size(); ++i) {
-      const auto& object = fit.scene.objects[targets[i]];
-      const std::string best =
-          WriteCloudGraspPictures(view, object, grasp_scenes[i], plans[i], hand, s.top, s.out_dir);
-      if (!best.empty()) std::cout << "wrote " << best << "\n";
+    // The fit's picture and each object's, side by side on the threads (each its own file).
+    std::vector<std::string> written(plans.size() + 1);
+    model::ParallelFor(static_cast<int>(written.size()), options.threads, [&](int i) {
+      if (i == 0) {
+        WriteFitPicture(view, fit.scene, fit_png);
+        written[0] = fit_png;
+        return;
+      }
+      written[i] =
+          WriteCloudGraspPictures(view, fit.scene.objects[targets[i - 1]], grasp_scenes[i - 1],
+                                  plans[i - 1], hand, s.top, s.out_dir);
+    });
+    for (const auto& w : written) {
+      if (!w.empty()) std::cout << "wrote " << w << "\n";
     }
   }
   return 0;
