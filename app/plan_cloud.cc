@@ -1,5 +1,6 @@
 #include "app/plan_cloud.h"
 
+#include <algorithm>
 #include <filesystem>
 #include <iomanip>
 #include <iostream>
@@ -102,14 +103,30 @@ std::vector<perception::ObstacleMapResult> TargetObstacleMaps(
   return maps;
 }
 
+int DropTableCells(const planning::SupportPlane& table, double height,
+                   model::OccupiedVoxels* voxels) {
+  auto& c = voxels->centers_W;
+  const auto kept = std::remove_if(c.begin(), c.end(), [&](const Eigen::Vector3d& p) {
+    return (p - table.p_W).dot(table.nhat_W) < height;
+  });
+  const int dropped = static_cast<int>(c.end() - kept);
+  c.erase(kept, c.end());
+  return dropped;
+}
+
 void AttachObstacleVoxels(std::vector<perception::ObstacleMapResult>* maps,
-                          std::vector<planning::GraspScene>* scenes, int threads) {
+                          std::vector<planning::GraspScene>* scenes,
+                          const std::optional<planning::SupportPlane>& table, int threads) {
   if (maps->size() != scenes->size()) {
     throw std::invalid_argument("AttachObstacleVoxels: one grasp scene per map; got " +
                                 std::to_string(scenes->size()) + " for " +
                                 std::to_string(maps->size()));
   }
   model::ParallelFor(static_cast<int>(maps->size()), threads, [&](int i) {
+    if (table) {
+      const int dropped = DropTableCells(*table, kTableCellsHeight, &(*maps)[i].voxels_C);
+      (*maps)[i].message += "; " + std::to_string(dropped) + " of the table's cells dropped";
+    }
     (*scenes)[i].obstacle_voxels_W = std::move((*maps)[i].voxels_C);
     (*scenes)[i].obstacle_voxels_built =
         planning::BuildVoxelObstacles((*scenes)[i].obstacle_voxels_W);
@@ -194,7 +211,7 @@ int PlanCloud(const std::string& path, const PlanSettings& s, const CloudPlanSet
   const perception::SceneObstacleMap scene_map(fit.cloud, fit.labels, map_options);
   std::vector<perception::ObstacleMapResult> maps =
       TargetObstacleMaps(scene_map, targets, grasp_scenes, cs.roi_margin, options.threads);
-  AttachObstacleVoxels(&maps, &grasp_scenes, options.threads);
+  AttachObstacleVoxels(&maps, &grasp_scenes, SupportOf(fit.scene), options.threads);
   const double seconds_maps =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   for (size_t i = 0; i < targets.size(); ++i) {

@@ -2,6 +2,7 @@
 // `primgrasp plan CLOUD`: fit the cloud, then plan every object against its reconstructed mesh,
 // the table and the octree of everything else (docs/planner.md, "Planning from a cloud").
 
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -43,11 +44,24 @@ std::vector<perception::ObstacleMapResult> TargetObstacleMaps(
     const perception::SceneObstacleMap& scene_map, const std::vector<int>& targets,
     const std::vector<planning::GraspScene>& scenes, double margin, int threads);
 
-/// Moves each map's voxels into its grasp scene and builds them for collision tests there
+/// m above the table's plane: the octree's cells whose centre is lower are the table's own (its
+/// points' cells stand up to a cell above the fitted plane, and the support fit takes the bottom
+/// centimetre of what stands on it), which the table box already stands for.
+constexpr double kTableCellsHeight = 0.01;
+
+/// Removes from `voxels` the cells whose centre is less than `height` above `table` (or below it);
+/// returns how many.
+int DropTableCells(const planning::SupportPlane& table, double height,
+                   model::OccupiedVoxels* voxels);
+
+/// Moves each map's voxels into its grasp scene, without the table's cells (DropTableCells with
+/// kTableCellsHeight) when `table` is set, and builds them for collision tests there
 /// (planning::BuildVoxelObstacles, once per target for its plan and its cross-check), on
-/// `threads` threads. Throws std::invalid_argument unless there is one scene per map.
+/// `threads` threads; adds the count dropped to each map's message. Throws
+/// std::invalid_argument unless there is one scene per map.
 void AttachObstacleVoxels(std::vector<perception::ObstacleMapResult>* maps,
-                          std::vector<planning::GraspScene>* scenes, int threads);
+                          std::vector<planning::GraspScene>* scenes,
+                          const std::optional<planning::SupportPlane>& table, int threads);
 
 /// Object `t` of a fitted scene planned as plan CLOUD plans it: in `scene` (its grasp scene, with
 /// its obstacles) from fitted.objects[t]'s primitives; with cs.ranking "robust", every

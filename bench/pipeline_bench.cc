@@ -104,7 +104,7 @@ void BM_WholeJob(benchmark::State& state) {
     }
     std::vector<perception::ObstacleMapResult> maps =
         app::TargetObstacleMaps(scene_map, targets, scenes, app::kDefaultRoiMargin, threads);
-    app::AttachObstacleVoxels(&maps, &scenes, threads);
+    app::AttachObstacleVoxels(&maps, &scenes, app::SupportOf(fit.scene), threads);
     maps_s = Since(t0);
     maps_cpu = CpuSince(c0);
     t0 = std::chrono::steady_clock::now();
