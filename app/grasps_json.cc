@@ -113,6 +113,11 @@ nlohmann::ordered_json GraspsJson(const GraspsFileInfo& info,
           j["check"] = {{"outcome", planning::OutcomeName(c.outcome)},
                         {"force_closure", c.quality.force_closure},
                         {"epsilon", Clean(c.quality.epsilon, 1e-12)}};
+          j["check"]["holding_friction"] =
+              std::isfinite(c.check_friction)
+                  ? nlohmann::ordered_json(Clean(c.check_friction, 1e-12))
+                  : nlohmann::ordered_json(nullptr);
+          j["check"]["critical_contacts"] = c.critical_contacts;
         } else {
           j["check"] = nullptr;
         }

@@ -102,14 +102,31 @@ ObjectPlan PlanObject(const std::string& name, const std::vector<model::Primitiv
 
 namespace {
 
-// Force closure of `contacts` with every friction set to `mu` (a property that depends on neither
-// the torque reference point nor the torque scale).
-bool HoldsAt(std::vector<Contact> contacts, double mu) {
+// Force closure of `contacts` as they are (a property that depends on neither the torque reference
+// point nor the torque scale).
+bool Holds(const std::vector<Contact>& contacts) {
   if (contacts.size() < 2) return false;
-  for (auto& c : contacts) c.friction = mu;
   QualityOptions q;
   q.compute_volume = false;
   return EvaluateQuality(contacts, q).force_closure;
+}
+
+// Force closure of `contacts` with every friction set to `mu`.
+bool HoldsAt(std::vector<Contact> contacts, double mu) {
+  for (auto& c : contacts) c.friction = mu;
+  return Holds(contacts);
+}
+
+// CriticalContacts of contacts known to hold.
+int CriticalOfHolding(const std::vector<Contact>& contacts) {
+  int critical = 0;
+  std::vector<Contact> others(contacts.begin() + 1, contacts.end());
+  for (size_t k = 0; k < contacts.size(); ++k) {
+    // `others` is `contacts` without contact k.
+    if (k > 0) others[k - 1] = contacts[k - 1];
+    if (!Holds(others)) ++critical;
+  }
+  return critical;
 }
 
 std::vector<Contact> ContactsOf(const GraspResult& g) {
@@ -134,6 +151,10 @@ double HoldingFriction(const std::vector<Contact>& contacts, double mu_max, doub
   return hi;
 }
 
+int CriticalContacts(const std::vector<Contact>& contacts) {
+  return Holds(contacts) ? CriticalOfHolding(contacts) : 0;
+}
+
 void CrossCheckAndRank(const hand::HandModel& hand, GraspScene other, const std::string& checked_on,
                        const PlannerOptions& options, ObjectPlan* plan) {
   std::string error;
@@ -154,25 +175,48 @@ void CrossCheckAndRank(const hand::HandModel& hand, GraspScene other, const std:
       mu_cap = std::max(mu_cap, FrictionCoefficient(link.material, m));
     }
   }
-  model::ParallelFor(n, options.threads, [&](int i) {
+  const auto check = [&](int i) {
     const GraspResult& g = plan->ranked[i];
-    checks[i].holding_friction = HoldingFriction(ContactsOf(g), mu_cap);
-    if (!g.quality.force_closure) return;
-    const GraspResult r = tester.Test(g.candidate);
     CrossCheck& c = checks[i];
+    const GraspResult r = tester.Test(g.candidate);
     c.tested = true;
     c.outcome = r.outcome;
-    if (r.outcome == Outcome::kEvaluated) c.quality = r.quality;
+    c.robust_epsilon = 0;
+    if (r.outcome != Outcome::kEvaluated) return;
+    c.quality = r.quality;
     c.robust_epsilon = std::min(g.quality.epsilon, c.quality.epsilon);
+    const std::vector<Contact> contacts = ContactsOf(r);
+    if (r.quality.force_closure) c.critical_contacts = CriticalOfHolding(contacts);
+    // The friction decides only among grasps whose worse epsilons tie, in practice at 0.
+    if (c.robust_epsilon == 0) c.check_friction = HoldingFriction(contacts, mu_cap);
+  };
+  // The force-closure grasps first; the others only when none of those holds on both models.
+  std::vector<int> closed, rest;
+  for (int i = 0; i < n; ++i) (plan->ranked[i].quality.force_closure ? closed : rest).push_back(i);
+  model::ParallelFor(static_cast<int>(closed.size()), options.threads, [&](int k) {
+    checks[closed[k]].holding_friction =
+        HoldingFriction(ContactsOf(plan->ranked[closed[k]]), mu_cap);
+    check(closed[k]);
+  });
+  const bool agree = std::any_of(closed.begin(), closed.end(),
+                                 [&](int i) { return checks[i].robust_epsilon > 0; });
+  model::ParallelFor(static_cast<int>(rest.size()), options.threads, [&](int k) {
+    checks[rest[k]].holding_friction = HoldingFriction(ContactsOf(plan->ranked[rest[k]]), mu_cap);
+    if (!agree) check(rest[k]);
   });
   std::vector<int> order(n);
   std::iota(order.begin(), order.end(), 0);
   std::sort(order.begin(), order.end(), [&](int a, int b) {
-    if (checks[a].robust_epsilon != checks[b].robust_epsilon) {
-      return checks[a].robust_epsilon > checks[b].robust_epsilon;
+    const CrossCheck& ca = checks[a];
+    const CrossCheck& cb = checks[b];
+    if (ca.quality.force_closure != cb.quality.force_closure) return ca.quality.force_closure;
+    if (ca.critical_contacts != cb.critical_contacts) {
+      return ca.critical_contacts < cb.critical_contacts;
     }
-    if (checks[a].holding_friction != checks[b].holding_friction) {
-      return checks[a].holding_friction < checks[b].holding_friction;
+    if (ca.robust_epsilon != cb.robust_epsilon) return ca.robust_epsilon > cb.robust_epsilon;
+    if (ca.check_friction != cb.check_friction) return ca.check_friction < cb.check_friction;
+    if (ca.holding_friction != cb.holding_friction) {
+      return ca.holding_friction < cb.holding_friction;
     }
     return a < b;  // the former rank: the plan's epsilon, then volume, then generation order
   });

@@ -37,7 +37,9 @@ struct PlanStats {
 
 /// A grasp's second opinion: its start executed again on another model of the object.
 struct CrossCheck {
-  bool tested = false;  ///< Only force-closure grasps are re-executed.
+  /// Force-closure grasps are re-executed; the others too when none of those holds on both
+  /// models (CrossCheckAndRank).
+  bool tested = false;
   Outcome outcome = Outcome::kNoContact;
   QualityResult quality;  ///< Zero unless `outcome` is kEvaluated.
   /// The worse of the two epsilons (0 when not tested or not evaluated): what the ranking uses.
@@ -48,6 +50,13 @@ struct CrossCheck {
   /// the ranking's second key, so that when the check rejects every grasp (or the plan has no
   /// force closure) the grasp nearest to holding comes first.
   double holding_friction = std::numeric_limits<double>::infinity();
+  /// HoldingFriction of the contacts the check found (on the other model), for a grasp that does
+  /// not hold on both (robust_epsilon 0: where it decides); infinity when it holds on both, was not
+  /// re-executed or not evaluated there, or no friction up to that most holds.
+  double check_friction = std::numeric_limits<double>::infinity();
+  /// CriticalContacts of the check's contacts: how many of them the check's force closure cannot
+  /// lose (0 without it).
+  int critical_contacts = 0;
 };
 
 struct ObjectPlan {
@@ -68,12 +77,18 @@ ObjectPlan PlanObject(const std::string& name, const std::vector<model::Primitiv
 
 /// Robust ranking, for a plan made on an uncertain model of the object (a mesh reconstructed from
 /// one view): re-executes every force-closure grasp of `plan` in `other` (another model of the same
-/// object, e.g. its fitted primitives, with the same obstacles), records the checks under the name
-/// `checked_on`, and re-ranks by the worse of the two epsilons, then (among grasps whose worse
-/// epsilon ties, e.g. every grasp failing the check) by the friction each needs to hold on the
-/// plan's model (CrossCheck::holding_friction, ascending), then by the former rank (the plan's
-/// epsilon, volume, generation order). So a grasp that holds on both models comes before one that holds on
-/// one only, and when the check rejects every grasp, the one nearest to holding comes first.
+/// object, e.g. its fitted primitives, with the same obstacles), and when none of them holds
+/// there too (the two models disagree about the object) every other evaluated grasp as well;
+/// records the checks under the name `checked_on`, and re-ranks by
+/// 1. force closure on the check (true first),
+/// 2. the check's critical contacts (CriticalContacts, ascending: a closure that survives the loss
+///    of any one contact first),
+/// 3. the worse of the two epsilons (descending),
+/// 4. the friction the check's contacts need (CrossCheck::check_friction, ascending),
+/// 5. the friction the plan's contacts need (CrossCheck::holding_friction, ascending),
+/// 6. the former rank (the plan's epsilon, volume, generation order).
+/// So a grasp that holds on both models comes before one that holds on one only, and when the
+/// check rejects every grasp, the one nearest to holding comes first.
 /// Deterministic for any `options.threads`.
 void CrossCheckAndRank(const hand::HandModel& hand, GraspScene other, const std::string& checked_on,
                        const PlannerOptions& options, ObjectPlan* plan);
@@ -83,6 +98,10 @@ void CrossCheckAndRank(const hand::HandModel& hand, GraspScene other, const std:
 /// infinity when even mu_max gives none.
 double HoldingFriction(const std::vector<Contact>& contacts, double mu_max,
                        double tolerance = 0.005);
+
+/// How many of `contacts` a force closure depends on: the contacts whose removal (each alone, the
+/// others kept) leaves no force closure. 0 when `contacts` have none; at most contacts.size().
+int CriticalContacts(const std::vector<Contact>& contacts);
 
 /// Epsilon, then volume, descending; ties by generation order (the `index` of each result).
 bool RanksBefore(const GraspResult& a, int index_a, const GraspResult& b, int index_b);

@@ -3,6 +3,7 @@
 
 #include <filesystem>
 #include <string>
+#include <tuple>
 
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
@@ -55,7 +56,9 @@ double DeepestBelowTable(const nlohmann::json& grasps, const model::Scene& scene
 }
 
 // Robust ranking (the default): each force-closure grasp of a plan from a cloud is checked on the
-// primitives and ranked by the worse epsilon; the fields are added, the contract's are all there.
+// primitives (every grasp when none of those holds there too) and ranked by the check's force
+// closure, its critical contacts (fewer first), then the worse epsilon; the fields are added, the
+// contract's are all there.
 // With a table: no start pose comes from below it, and the support rules are there.
 void ExpectRobustRankingAndStartsFromAbove(const nlohmann::json& grasps,
                                            const model::Scene& fitted) {
@@ -67,7 +70,9 @@ void ExpectRobustRankingAndStartsFromAbove(const nlohmann::json& grasps,
   const bool table = up.norm() > 0.5;
   for (const auto& o : grasps["objects"]) {
     EXPECT_EQ(o["checked_on"], "primitives");
-    double previous = 1e9;
+    bool agree = false;  // some grasp holds on both models
+    for (const auto& g : o["grasps"]) agree |= g["robust_epsilon"].get<double>() > 0;
+    std::tuple<bool, int, double> previous{true, 0, 1e9};  // (holds, -critical, robust)
     for (const auto& g : o["grasps"]) {
       for (const char* field : {"rank", "epsilon", "volume", "force_closure", "primitive", "rule",
                                 "preshape", "start_pose", "pose", "dofs", "joints", "contacts",
@@ -75,14 +80,21 @@ void ExpectRobustRankingAndStartsFromAbove(const nlohmann::json& grasps,
         EXPECT_TRUE(g.contains(field)) << field;
       }
       const double robust = g["robust_epsilon"].get<double>();
-      EXPECT_LE(robust, previous);
-      previous = robust;
       EXPECT_LE(robust, g["epsilon"].get<double>());
-      if (g["force_closure"].get<bool>()) {
+      if (g["force_closure"].get<bool>() || !agree) {
         ASSERT_TRUE(g["check"].is_object());
         EXPECT_LE(robust, g["check"]["epsilon"].get<double>());
+        const std::tuple<bool, int, double> key{g["check"]["force_closure"].get<bool>(),
+                                                -g["check"]["critical_contacts"].get<int>(),
+                                                robust};
+        EXPECT_LE(key, previous);
+        previous = key;
       } else {
         EXPECT_TRUE(g["check"].is_null());
+        EXPECT_EQ(robust, 0);
+        const std::tuple<bool, int, double> key{false, 0, 0};
+        EXPECT_LE(key, previous);
+        previous = key;
       }
       support_rules += g["rule"].get<std::string>().rfind("support_", 0) == 0;
       const auto& q = g["start_pose"]["orientation"];

@@ -219,10 +219,19 @@ TEST(PlannerTest, RobustRankingPutsGraspsThatFailTheCheckBelowThoseThatHoldOnBot
   for (size_t i = 0; i < robust.ranked.size(); ++i) {
     const GraspResult& g = robust.ranked[i];
     const CrossCheck& c = robust.checks[i];
+    // Some grasp holds on both: only the force-closure grasps are re-executed.
     EXPECT_EQ(c.tested, g.quality.force_closure);
     EXPECT_EQ(c.robust_epsilon, std::min(g.quality.epsilon, c.quality.epsilon));
     if (i > 0) {
-      EXPECT_GE(robust.checks[i - 1].robust_epsilon, c.robust_epsilon);
+      const CrossCheck& p = robust.checks[i - 1];
+      // Holding on the check first; then fewer critical contacts; then the worse epsilon.
+      EXPECT_GE(p.quality.force_closure, c.quality.force_closure);
+      if (p.quality.force_closure == c.quality.force_closure) {
+        EXPECT_LE(p.critical_contacts, c.critical_contacts);
+        if (p.critical_contacts == c.critical_contacts) {
+          EXPECT_GE(p.robust_epsilon, c.robust_epsilon);
+        }
+      }
     }
     const bool both = g.quality.force_closure && c.quality.force_closure;
     if (both) {
@@ -362,6 +371,60 @@ TEST(PlannerTest, HoldingFrictionIsTheSmallestFrictionWithForceClosure) {
   EXPECT_THROW(HoldingFriction(three, -1), std::invalid_argument);
 }
 
+TEST(PlannerTest, CriticalContactsAreTheContactsAClosureCannotLose) {
+  // Three contacts at +x, +y, +z of the unit sphere, normals to the centre, mu 1: force closure
+  // (docs/quality.md), and with two of them none: every one is critical.
+  std::vector<Contact> three;
+  for (int k = 0; k < 3; ++k) {
+    three.push_back(Contact{Eigen::Vector3d::Unit(k), -Eigen::Vector3d::Unit(k), 1.0});
+  }
+  EXPECT_EQ(CriticalContacts(three), 3);
+  // The same at mu 0.5 has no force closure at all: nothing to lose.
+  std::vector<Contact> slippery = three;
+  for (auto& c : slippery) c.friction = 0.5;
+  EXPECT_EQ(CriticalContacts(slippery), 0);
+  // Add the contact opposite +x: without any one of the four, the other three still hold (those
+  // without +y or +z are two opposite contacts and a third; those without +x or -x the three of
+  // before, or their mirror image), so none is critical.
+  std::vector<Contact> four = three;
+  four.push_back(Contact{-Eigen::Vector3d::UnitX(), Eigen::Vector3d::UnitX(), 1.0});
+  EXPECT_EQ(CriticalContacts(four), 0);
+  // Fewer than two contacts never hold.
+  EXPECT_EQ(CriticalContacts({three[0]}), 0);
+  EXPECT_EQ(CriticalContacts({}), 0);
+}
+
+TEST(PlannerTest, WhenNoGraspHoldsOnBothModelsThoseHoldingOnTheCheckComeFirst) {
+  // Planned on a frictionless can, no grasp has force closure; the check, on the same can of
+  // plastic, is run for every grasp, and those that hold there come first.
+  const model::Primitive body{"body", model::Cylinder(0.035, 0.15), Eigen::Isometry3d::Identity(),
+                              std::nullopt, std::nullopt};
+  PlannerOptions options;
+  options.tester.compute_volume = false;
+  GraspScene slippery = CylinderScene(0.035, 0.15);
+  slippery.object_material = "frictionless";
+  const ObjectPlan plan = PlanObject("can", {body}, Barrett(), slippery, options);
+  ASSERT_EQ(plan.stats.force_closure, 0);
+  ASSERT_GT(plan.ranked.size(), 3u);
+  ObjectPlan robust = plan;
+  CrossCheckAndRank(Barrett(), CylinderScene(0.035, 0.15), "plastic", options, &robust);
+  int held = 0;
+  bool seen_failure = false;
+  for (size_t i = 0; i < robust.ranked.size(); ++i) {
+    const CrossCheck& c = robust.checks[i];
+    EXPECT_TRUE(c.tested) << "rank " << i + 1;
+    if (c.quality.force_closure) {
+      ++held;
+      EXPECT_FALSE(seen_failure) << "rank " << i + 1 << " holds on the check after a failure";
+      EXPECT_LE(c.check_friction, 0.3 + 1e-12);
+    } else {
+      seen_failure = true;
+    }
+  }
+  EXPECT_GT(held, 0);
+  EXPECT_LT(held, static_cast<int>(robust.ranked.size()));
+}
+
 TEST(PlannerTest, WhenTheCheckRejectsEveryGraspTheLeastFrictionNeededComesFirst) {
   const model::Primitive body{"body", model::Cylinder(0.035, 0.15), Eigen::Isometry3d::Identity(),
                               std::nullopt, std::nullopt};
@@ -374,13 +437,19 @@ TEST(PlannerTest, WhenTheCheckRejectsEveryGraspTheLeastFrictionNeededComesFirst)
   slippery.object_material = "frictionless";
   ObjectPlan robust = plan;
   CrossCheckAndRank(Barrett(), slippery, "frictionless", options, &robust);
-  double previous = 0;
+  // No grasp holds on both, so every grasp is re-executed; the friction the check's contacts need
+  // decides, then the friction the plan's need.
+  std::pair<double, double> previous{0, 0};
   int finite = 0;
   for (size_t i = 0; i < robust.ranked.size(); ++i) {
     const CrossCheck& c = robust.checks[i];
+    EXPECT_TRUE(c.tested);
     EXPECT_EQ(c.robust_epsilon, 0);
-    EXPECT_GE(c.holding_friction, previous) << "rank " << i + 1;
-    previous = c.holding_friction;
+    EXPECT_FALSE(c.quality.force_closure);
+    EXPECT_EQ(c.critical_contacts, 0);
+    const std::pair<double, double> key{c.check_friction, c.holding_friction};
+    EXPECT_GE(key, previous) << "rank " << i + 1;
+    previous = key;
     // The plan's contacts all had plastic's 0.3: its force-closure grasps hold at 0.3 or less, the
     // others need more (up to rubber's 1.0) or cannot hold.
     if (robust.ranked[i].quality.force_closure) {
