@@ -186,7 +186,9 @@ void CrossCheckAndRank(const hand::HandModel& hand, GraspScene other, const std:
     c.quality = r.quality;
     c.robust_epsilon = std::min(g.quality.epsilon, c.quality.epsilon);
     const std::vector<Contact> contacts = ContactsOf(r);
-    if (r.quality.force_closure) c.critical_contacts = CriticalOfHolding(contacts);
+    if (r.quality.force_closure && static_cast<int>(contacts.size()) <= kMaxCriticalContacts) {
+      c.critical_contacts = CriticalOfHolding(contacts);
+    }
     // The friction decides only among grasps whose worse epsilons tie, in practice at 0.
     if (c.robust_epsilon == 0) c.check_friction = HoldingFriction(contacts, mu_cap);
   };

@@ -1,7 +1,7 @@
 #pragma once
 /// @file
-/// The primitive grasp planner: generate candidates from an object's primitives (the paper's rules),
-/// test each against the object's mesh and the obstacles, rank by epsilon, then volume.
+/// The primitive grasp planner: generate candidates from an object's primitives (the paper's
+/// rules), test each against the object's mesh and the obstacles, rank by epsilon, then volume.
 /// Results are identical whatever the number of threads: each candidate is tested independently,
 /// results are stored by candidate index, and ties are broken by that index.
 
@@ -18,7 +18,8 @@
 namespace planning {
 
 struct PlannerOptions {
-  GenerationOptions generation;  ///< `standoff` is replaced by the hand's reach + `standoff_margin`.
+  GenerationOptions
+      generation;  ///< `standoff` is replaced by the hand's reach + `standoff_margin`.
   TesterOptions tester;
   double standoff_margin = 0.025;  ///< m beyond the open hand's reach: the start is clear of it.
   int threads = 1;                 ///< >= 1.
@@ -55,9 +56,17 @@ struct CrossCheck {
   /// re-executed or not evaluated there, or no friction up to that most holds.
   double check_friction = std::numeric_limits<double>::infinity();
   /// CriticalContacts of the check's contacts: how many of them the check's force closure cannot
-  /// lose (0 without it).
+  /// lose (0 without it, and for a closure of more than kMaxCriticalContacts contacts).
   int critical_contacts = 0;
 };
+
+/// CrossCheckAndRank counts critical contacts only for checks of at most this many contacts; a
+/// closure of more is taken to survive the loss of any one. (Each count costs one quality
+/// evaluation per contact, and those of a box's flat faces fall back to the full hull: counting
+/// them for the 56 closed grasps of the YCB sugar box, ~17 contacts each, took 40 s against 3 s
+/// for the rest of its plan. In the sim-to-truth plans, no grasp of more than 12 contacts among
+/// each object's best ten had a critical one.)
+constexpr int kMaxCriticalContacts = 12;
 
 struct ObjectPlan {
   std::string object;
@@ -82,7 +91,7 @@ ObjectPlan PlanObject(const std::string& name, const std::vector<model::Primitiv
 /// records the checks under the name `checked_on`, and re-ranks by
 /// 1. force closure on the check (true first),
 /// 2. the check's critical contacts (CriticalContacts, ascending: a closure that survives the loss
-///    of any one contact first),
+///    of any one contact first; counted for checks of up to kMaxCriticalContacts contacts),
 /// 3. the worse of the two epsilons (descending),
 /// 4. the friction the check's contacts need (CrossCheck::check_friction, ascending),
 /// 5. the friction the plan's contacts need (CrossCheck::holding_friction, ascending),
