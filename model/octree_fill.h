@@ -42,13 +42,20 @@ inline void FillEmptyTree(octomap::OcTree* tree,
     throw std::invalid_argument("FillEmptyTree: the tree is not empty");
   if (tree->getTreeDepth() != 16)
     throw std::invalid_argument("FillEmptyTree: tree depth is not 16");
-  std::vector<std::pair<uint64_t, float>> coded(leaves.size());
-  for (size_t i = 0; i < leaves.size(); ++i)
-    coded[i] = {MortonCode(leaves[i].first), leaves[i].second};
+  struct Coded {
+    uint64_t first;  // the key's Morton code
+    float second;    // its update
+    size_t index;    // in `leaves`: the first of repeated keys is kept
+  };
+  std::vector<Coded> coded(leaves.size());
+  for (size_t i = 0; i < leaves.size(); ++i) {
+    coded[i] = {MortonCode(leaves[i].first), leaves[i].second, i};
+  }
   leaves.clear();
   leaves.shrink_to_fit();
-  std::stable_sort(coded.begin(), coded.end(),
-                   [](const auto& a, const auto& b) { return a.first < b.first; });
+  std::sort(coded.begin(), coded.end(), [](const Coded& a, const Coded& b) {
+    return a.first != b.first ? a.first < b.first : a.index < b.index;
+  });
   if (once_each) {
     coded.erase(std::unique(coded.begin(), coded.end(),
                             [](const auto& a, const auto& b) { return a.first == b.first; }),
