@@ -83,16 +83,11 @@ class KeyMarks {
   }
   bool Contains(const octomap::OcTreeKey& k) const {
     if (!dense_) return set_.count(k) > 0;
-    if (!Covers(k)) return false;
-    const int64_t v = Index(k);
-    return (bits_[v >> 6] >> (v & 63)) & 1;
-  }
-  // Whether k lies in the box (only keys in it may be inserted).
-  bool Covers(const octomap::OcTreeKey& k) const {
     for (int i = 0; i < 3; ++i) {
       if (k[i] < lo_[i] || static_cast<int64_t>(k[i]) - lo_[i] >= dims_[i]) return false;
     }
-    return true;
+    const int64_t v = Index(k);
+    return (bits_[v >> 6] >> (v & 63)) & 1;
   }
   // Adds every key of `other`, a set over the same box.
   void Merge(const KeyMarks& other) {
@@ -252,7 +247,6 @@ struct SceneObstacleMap::Impl {
   // For the shadows: the voxels some ray crossed or ended in (known, or an object's), and the
   // support's end voxels; finest keys, so no tree search per step.
   std::unique_ptr<internal::KeyMarks> known, support_ends;
-  octomap::OcTreeKey lo, hi;  // the box of every end voxel's key (and the origin's)
   // The centres of base's occupied voxels (finest resolution), for every target's export.
   std::vector<Eigen::Vector3d> occupied_C;
   int rays = 0, support_points = 0, beyond_range = 0;
@@ -336,8 +330,6 @@ SceneObstacleMap::SceneObstacleMap(const PointCloud& scene_C, std::vector<int> o
   }
   std::sort(targets.begin(), targets.end(), internal::KeyLess);
   m.rays = static_cast<int>(targets.size());
-  m.lo = lo;
-  m.hi = hi;
   internal::KeyMarks end_keys(lo, hi);
   m.support_ends = std::make_unique<internal::KeyMarks>(lo, hi);
   for (const auto& [key, e] : m.ends) {
@@ -438,34 +430,12 @@ ObstacleMapResult SceneObstacleMap::For(int target, const std::optional<Eigen::A
 
   // Shadows: unknown voxels behind obstacle points (obstacles, and other objects for a target).
   if (options.unknown_occupied && options.shadow_depth > 0) {
-    // Bitmaps over the keys a shadow can reach: the ROI's, or the scene's grown by the shadow's
-    // depth (a key off the box goes to a hash set, should one ever fall there).
-    octomap::OcTreeKey box_lo, box_hi;
-    const int pad = static_cast<int>(std::ceil(options.shadow_depth / options.resolution)) + 2;
-    for (int a = 0; a < 3; ++a) {
-      box_lo[a] = static_cast<octomap::key_type>(std::max(0, static_cast<int>(m.lo[a]) - pad));
-      box_hi[a] = static_cast<octomap::key_type>(std::min(65535, static_cast<int>(m.hi[a]) + pad));
-    }
-    octomap::OcTreeKey roi_lo, roi_hi;
-    if (roi_C && tree.coordToKeyChecked(internal::ToOcto(roi_C->min()), roi_lo) &&
-        tree.coordToKeyChecked(internal::ToOcto(roi_C->max()), roi_hi)) {
-      box_lo = roi_lo;
-      box_hi = roi_hi;
-    }
-    internal::KeyMarks target_keys(box_lo, box_hi);  // the target's end voxels (every object's
-                                                     // for none)
-    octomap::KeySet target_off_box;
+    octomap::KeySet target_keys;  // the end voxels of the target (of every object for none)
     for (const auto& [key, e] : m.ends) {
-      if (target < 0 ? e.objects.empty() : !e.Holds(target)) continue;
-      if (target_keys.Covers(key)) {
-        target_keys.Insert(key);
-      } else {
-        target_off_box.insert(key);
-      }
+      if (target < 0 ? !e.objects.empty() : e.Holds(target)) target_keys.insert(key);
     }
     const double reach2 = options.shadow_depth * options.shadow_depth;
-    internal::KeyMarks shadow(box_lo, box_hi);
-    octomap::KeySet shadow_off_box;
+    octomap::KeySet shadow;
     octomap::KeyRay ray;
     for (size_t i = 0; i < m.points_C.size(); ++i) {
       const int owner = m.owners[i];
@@ -492,21 +462,12 @@ ObstacleMapResult SceneObstacleMap::For(int target, const std::optional<Eigen::A
         // The target or the support ends a shadow (their own shadows are not counted); other
         // obstacles' voxels (other objects' too, occupied in this map) and voxels some ray has
         // seen free are passed over.
-        if (m.support_ends->Contains(k) || target_keys.Contains(k) || target_off_box.count(k) > 0)
-          break;
-        if (!m.known->Contains(k)) {
-          if (shadow.Covers(k)) {
-            shadow.Insert(k);
-          } else {
-            shadow_off_box.insert(k);
-          }
-        }
+        if (m.support_ends->Contains(k) || target_keys.count(k) > 0) break;
+        if (!m.known->Contains(k)) shadow.insert(k);
       }
     }
-    const std::vector<octomap::OcTreeKey> shadow_keys = shadow.Sorted();
-    for (const auto& k : shadow_keys) centres.push_back(internal::FromOcto(tree.keyToCoord(k)));
-    for (const auto& k : shadow_off_box) centres.push_back(internal::FromOcto(tree.keyToCoord(k)));
-    r.shadow_voxels = static_cast<int>(shadow_keys.size() + shadow_off_box.size());
+    for (const auto& k : shadow) centres.push_back(internal::FromOcto(tree.keyToCoord(k)));
+    r.shadow_voxels = static_cast<int>(shadow.size());
   }
   internal::SortCentres(&centres);
   r.voxels_C.resolution = tree.getResolution();
