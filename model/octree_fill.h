@@ -43,13 +43,14 @@ inline void FillEmptyTree(octomap::OcTree* tree,
   if (tree->getTreeDepth() != 16)
     throw std::invalid_argument("FillEmptyTree: tree depth is not 16");
   struct Coded {
-    uint64_t first;  // the key's Morton code
-    float second;    // its update
-    size_t index;    // in `leaves`: the first of repeated keys is kept
+    uint64_t first;          // the key's Morton code
+    float second;            // its update
+    size_t index;            // in `leaves`: the first of repeated keys is kept
+    octomap::OcTreeKey key;  // the key itself
   };
   std::vector<Coded> coded(leaves.size());
   for (size_t i = 0; i < leaves.size(); ++i) {
-    coded[i] = {MortonCode(leaves[i].first), leaves[i].second, i};
+    coded[i] = {MortonCode(leaves[i].first), leaves[i].second, i, leaves[i].first};
   }
   leaves.clear();
   leaves.shrink_to_fit();
@@ -61,17 +62,8 @@ inline void FillEmptyTree(octomap::OcTree* tree,
                             [](const auto& a, const auto& b) { return a.first == b.first; }),
                 coded.end());
   }
-  auto key_of = [](uint64_t code) {
-    octomap::OcTreeKey k(0, 0, 0);
-    for (int depth = 0; depth < 16; ++depth, code >>= 3) {
-      for (int a = 0; a < 3; ++a) {
-        if (code & (uint64_t{1} << a)) k[a] |= static_cast<octomap::key_type>(1u << depth);
-      }
-    }
-    return k;
-  };
   // The first leaf through updateNode (it makes the root); the others below the shared path.
-  tree->updateNode(key_of(coded[0].first), coded[0].second, /*lazy_eval=*/true);
+  tree->updateNode(coded[0].key, coded[0].second, /*lazy_eval=*/true);
   octomap::OcTreeNode* path[17];  // path[d]: the node at depth d on the previous leaf's path
   path[0] = tree->getRoot();
   for (int d = 0; d < 16; ++d) {
