@@ -1,6 +1,7 @@
 #include "app/plan_cloud.h"
 
 #include <algorithm>
+#include <chrono>
 #include <filesystem>
 #include <iomanip>
 #include <iostream>
@@ -166,6 +167,39 @@ void AttachObstacleVoxels(std::vector<perception::ObstacleMapResult>* maps,
   });
 }
 
+SceneObstacles BuildSceneObstacles(const perception::PointCloud& cloud,
+                                   const std::vector<int>& labels, const model::Scene& tested,
+                                   const std::vector<int>& targets,
+                                   perception::ObstacleMapOptions map_options, double roi_margin,
+                                   const std::optional<planning::SupportPlane>& table,
+                                   std::vector<planning::GraspScene>* scenes,
+                                   const MeshCache* cache, int threads) {
+  if (scenes->size() != targets.size()) {
+    throw std::invalid_argument("BuildSceneObstacles: one grasp scene per target; got " +
+                                std::to_string(scenes->size()) + " for " +
+                                std::to_string(targets.size()));
+  }
+  SceneObstacles out;
+  map_options.threads = threads;
+  // The jobs write different members of each scene (obstacle_voxels_* and *_built). Two threads
+  // each: the octrees' job is mostly serial (the tree's fill), the trees' one task per mesh.
+  model::ParallelFor(2, std::min(threads, 2), [&](int job) {
+    const auto t0 = std::chrono::steady_clock::now();
+    if (job == 0) {
+      out.scene_map.emplace(cloud, labels, map_options);
+      out.maps = TargetObstacleMaps(*out.scene_map, targets, *scenes, roi_margin, threads);
+      AttachObstacleVoxels(&out.maps, scenes, table, threads);
+      out.seconds_octrees =
+          std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    } else {
+      AttachCollisionMeshes(tested, targets, scenes, cache, threads);
+      out.seconds_meshes =
+          std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    }
+  });
+  return out;
+}
+
 void AddCloudPlanSettings(CLI::App* sub, CloudPlanSettings* s) {
   AddCloudSettings(sub, &s->cloud);
   sub->add_option("--octree-resolution", s->octree_resolution,
@@ -237,17 +271,16 @@ int PlanCloud(const std::string& path, const PlanSettings& s, const CloudPlanSet
   if (cs.object_mesh == "primitives") {
     for (auto& o : tested.objects) o.mesh_path.clear();
   }
-  // One cast of the scene's rays serves every target's obstacle map; the targets' maps on
-  // `threads` threads (each depends only on its target).
+  // One cast of the scene's rays serves every target's obstacle map, built beside the meshes'
+  // collision trees.
   for (int t : targets) grasp_scenes.push_back(MakeGraspScene(tested, tested.objects[t], &meshes));
   const auto t0 = std::chrono::steady_clock::now();
-  const perception::SceneObstacleMap scene_map(fit.cloud, fit.labels, map_options);
-  std::vector<perception::ObstacleMapResult> maps =
-      TargetObstacleMaps(scene_map, targets, grasp_scenes, cs.roi_margin, options.threads);
-  AttachObstacleVoxels(&maps, &grasp_scenes, SupportOf(fit.scene), options.threads);
-  const double seconds_maps =
+  SceneObstacles obstacles =
+      BuildSceneObstacles(fit.cloud, fit.labels, tested, targets, map_options, cs.roi_margin,
+                          SupportOf(fit.scene), &grasp_scenes, &meshes, options.threads);
+  const double seconds_obstacles =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-  AttachCollisionMeshes(tested, targets, &grasp_scenes, &meshes, options.threads);
+  std::vector<perception::ObstacleMapResult>& maps = obstacles.maps;
   for (size_t i = 0; i < targets.size(); ++i) {
     const int t = targets[i];
     std::cout << fit.scene.objects[t].name << " obstacles: " << maps[i].message << "\n";
@@ -257,12 +290,14 @@ int PlanCloud(const std::string& path, const PlanSettings& s, const CloudPlanSet
   }
   if (targets.size() > 1) {
     // One file for all: the map of everything that is not an object.
-    scene_map.MapFor(-1).WriteBt((fs::path(s.out_dir) / "obstacles.bt").string());
+    obstacles.scene_map->MapFor(-1).WriteBt((fs::path(s.out_dir) / "obstacles.bt").string());
   }
   std::cout << std::fixed << std::setprecision(3) << "\nfit "
             << fit.seconds_load + fit.seconds_clean + fit.seconds_support + fit.seconds_cluster +
                    fit.seconds_fit
-            << " s, meshes " << fit.seconds_mesh << " s, octrees " << seconds_maps << " s\n\n"
+            << " s, meshes " << fit.seconds_mesh << " s, obstacles " << seconds_obstacles
+            << " s (octrees " << obstacles.seconds_octrees << " s beside collision trees "
+            << obstacles.seconds_meshes << " s)\n\n"
             << std::defaultfloat;
   PrintPlans(plans, s.top);
   std::cout << "\nwrote " << WriteGraspsFile(fit.scene, path, s, plans, hand) << "\n";

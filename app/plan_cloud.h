@@ -72,6 +72,30 @@ void AttachCollisionMeshes(const model::Scene& tested, const std::vector<int>& t
                            std::vector<planning::GraspScene>* scenes, const MeshCache* cache,
                            int threads);
 
+/// What the targets' grasp scenes collide with, as BuildSceneObstacles built it.
+struct SceneObstacles {
+  /// The scene's octree (one cast of fit's cloud with its labels), for obstacles.bt.
+  std::optional<perception::SceneObstacleMap> scene_map;
+  std::vector<perception::ObstacleMapResult> maps;  ///< One per target, voxels moved out.
+  /// Wall time (s) of each of the two jobs; they run side by side.
+  double seconds_octrees = 0, seconds_meshes = 0;
+};
+
+/// Builds the obstacles of the grasp scenes of `targets` (scenes[i] is targets[i]'s, made by
+/// MakeGraspScene(tested, ...)) in two jobs side by side, since neither depends on the other:
+/// the octrees (the scene map of `cloud` and `labels`, TargetObstacleMaps in each target's
+/// RegionOfInterest grown by `roi_margin`, and AttachObstacleVoxels without the cells of `table`)
+/// and the meshes' collision trees (AttachCollisionMeshes). Each job runs on `threads` threads
+/// (`map_options.threads` is replaced); with one thread they run one after the other. The result
+/// does not depend on `threads`.
+SceneObstacles BuildSceneObstacles(const perception::PointCloud& cloud,
+                                   const std::vector<int>& labels, const model::Scene& tested,
+                                   const std::vector<int>& targets,
+                                   perception::ObstacleMapOptions map_options, double roi_margin,
+                                   const std::optional<planning::SupportPlane>& table,
+                                   std::vector<planning::GraspScene>* scenes,
+                                   const MeshCache* cache, int threads);
+
 /// Object `t` of a fitted scene planned as plan CLOUD plans it: in `scene` (its grasp scene, with
 /// its obstacles) from fitted.objects[t]'s primitives; with cs.ranking "robust", every
 /// force-closure grasp checked on the object's other model of `tested` (the scene the grasps are

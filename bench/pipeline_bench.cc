@@ -3,8 +3,9 @@
 //
 // BM_FitMugFrame: FitSceneFile on the PCL mug scene (../shared/data/clouds), meshes included.
 // BM_WholeJob/N/T: a generated frame with N objects (sim::GenerateScene, fixed seed) on T threads,
-// as `primgrasp plan CLOUD --threads T` does it: FitCloud, the scene's octree cast once and each
-// object's obstacle map from it, then each object's plan.
+// as `primgrasp plan CLOUD --threads T` does it: FitCloud; the obstacles (the scene's octree cast
+// once and each object's obstacle map from it, beside the meshes' collision trees); then each
+// object's plan.
 
 #include <benchmark/benchmark.h>
 
@@ -77,7 +78,8 @@ void BM_WholeJob(benchmark::State& state) {
   const app::CloudPlanSettings settings;  // plan CLOUD's defaults (robust ranking)
   perception::SceneFitOptions fit_options;
   fit_options.threads = threads;
-  double fit_s = 0, maps_s = 0, cast_s = 0, plan_s = 0, fit_cpu = 0, maps_cpu = 0, plan_cpu = 0;
+  double fit_s = 0, maps_s = 0, octrees_s = 0, trees_s = 0, plan_s = 0, fit_cpu = 0, maps_cpu = 0,
+         plan_cpu = 0;
   int force_closure = 0, objects = 0;
   for (auto _ : state) {
     auto t0 = std::chrono::steady_clock::now();
@@ -90,10 +92,6 @@ void BM_WholeJob(benchmark::State& state) {
     objects = static_cast<int>(fit.objects.size());
     t0 = std::chrono::steady_clock::now();
     c0 = std::clock();
-    perception::ObstacleMapOptions map_options;  // plan CLOUD's: the cast on its threads
-    map_options.threads = threads;
-    const perception::SceneObstacleMap scene_map(fit.cloud, fit.labels, map_options);
-    cast_s = Since(t0);
     // The reconstructed meshes as plan CLOUD has them (it writes each and reads it back; here
     // they stay in memory): each target's object, and every other target's obstacle.
     app::MeshCache meshes;
@@ -107,14 +105,16 @@ void BM_WholeJob(benchmark::State& state) {
     for (int t : targets) {
       scenes.push_back(app::MakeGraspScene(fit.scene, fit.scene.objects[t], &meshes));
     }
-    std::vector<perception::ObstacleMapResult> maps =
-        app::TargetObstacleMaps(scene_map, targets, scenes, app::kDefaultRoiMargin, threads);
-    app::AttachObstacleVoxels(&maps, &scenes, app::SupportOf(fit.scene), threads);
+    // plan CLOUD's obstacles: the octrees beside the meshes' collision trees.
+    const app::SceneObstacles obstacles = app::BuildSceneObstacles(
+        fit.cloud, fit.labels, fit.scene, targets, perception::ObstacleMapOptions{},
+        app::kDefaultRoiMargin, app::SupportOf(fit.scene), &scenes, &meshes, threads);
     maps_s = Since(t0);
     maps_cpu = CpuSince(c0);
+    octrees_s = obstacles.seconds_octrees;
+    trees_s = obstacles.seconds_meshes;
     t0 = std::chrono::steady_clock::now();
     c0 = std::clock();
-    app::AttachCollisionMeshes(fit.scene, targets, &scenes, &meshes, threads);
     for (int t = 0; t < objects; ++t) {
       const planning::ObjectPlan plan = app::PlanFittedObject(fit.scene, fit.scene, t, scenes[t],
                                                               hand, options, settings, &meshes);
@@ -125,12 +125,13 @@ void BM_WholeJob(benchmark::State& state) {
     StageCounters(fit, &state);
   }
   state.counters["fit_s"] = fit_s;
-  state.counters["octrees_s"] = maps_s;
-  state.counters["octree_cast_s"] = cast_s;
+  state.counters["obstacles_s"] = maps_s;
+  state.counters["octrees_s"] = octrees_s;
+  state.counters["trees_s"] = trees_s;
   state.counters["planning_s"] = plan_s;
   state.counters["all_s"] = fit_s + maps_s + plan_s;
   state.counters["fit_cpu_s"] = fit_cpu;
-  state.counters["octrees_cpu_s"] = maps_cpu;
+  state.counters["obstacles_cpu_s"] = maps_cpu;
   state.counters["planning_cpu_s"] = plan_cpu;
   state.counters["all_cpu_s"] = fit_cpu + maps_cpu + plan_cpu;
   state.counters["force_closure"] = force_closure;

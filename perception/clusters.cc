@@ -1,16 +1,14 @@
 #include "perception/clusters.h"
 
-#include <pcl/PointIndices.h>
-#include <pcl/point_types.h>
-#include <pcl/search/kdtree.h>
-#include <pcl/segmentation/extract_clusters.h>
-
 #include <Eigen/Eigenvalues>
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <limits>
+#include <numeric>
 #include <stdexcept>
 #include <string>
+#include <unordered_map>
 
 namespace perception {
 namespace internal {
@@ -63,6 +61,40 @@ bool OnBorder(const PointCloud& cloud, const std::vector<int>& indices, const Ei
   return false;
 }
 
+// A cell of EuclideanClusters' grid.
+struct CellKey {
+  int64_t x, y, z;
+  bool operator==(const CellKey& o) const { return x == o.x && y == o.y && z == o.z; }
+  bool operator<(const CellKey& o) const {
+    return x != o.x ? x < o.x : (y != o.y ? y < o.y : z < o.z);
+  }
+};
+struct CellKeyHash {
+  size_t operator()(const CellKey& k) const {
+    return static_cast<size_t>(static_cast<uint64_t>(k.x) * 73856093u ^
+                               static_cast<uint64_t>(k.y) * 19349663u ^
+                               static_cast<uint64_t>(k.z) * 83492791u);
+  }
+};
+
+// The squared distance summed as FLANN's L2_Simple<float> sums it (PCL's kd-tree), so that
+// points at the tolerance are neighbours exactly when PCL finds them.
+float SquaredDistance(const Eigen::Vector3f& a, const Eigen::Vector3f& b) {
+  float d = a[0] - b[0];
+  float s = d * d;
+  d = a[1] - b[1];
+  s += d * d;
+  d = a[2] - b[2];
+  s += d * d;
+  return s;
+}
+
+int Root(std::vector<int>* parent, int i) {
+  auto& p = *parent;
+  while (p[i] != i) i = p[i] = p[p[i]];  // path halving
+  return i;
+}
+
 PointCloud Subset(const PointCloud& cloud, const std::vector<int>& indices) {
   PointCloud out;
   out.points.reserve(indices.size());
@@ -76,6 +108,75 @@ PointCloud Subset(const PointCloud& cloud, const std::vector<int>& indices) {
 
 }  // namespace
 }  // namespace internal
+
+std::vector<std::vector<int>> EuclideanClusters(const std::vector<Eigen::Vector3f>& points,
+                                                double tolerance) {
+  if (!std::isfinite(tolerance) || tolerance <= 0) {
+    throw std::invalid_argument("EuclideanClusters: tolerance must be finite and > 0; got " +
+                                std::to_string(tolerance));
+  }
+  using internal::CellKey;
+  const int n = static_cast<int>(points.size());
+  // PCL's limit: the tolerance as a float (extractEuclideanClusters takes one), squared in double
+  // (KdTreeFLANN::radiusSearch), then a float; neighbours are strictly closer.
+  const float tol = static_cast<float>(tolerance);
+  const float r2 = static_cast<float>(static_cast<double>(tol) * tol);
+  // Cells a little wider than the largest offset along an axis that a neighbour can have, float
+  // rounding included, so that a point's neighbours are in its cell or the 26 around it.
+  const double cell = std::sqrt(static_cast<double>(r2)) * (1 + 1e-5);
+  std::vector<std::pair<CellKey, int>> keyed;
+  keyed.reserve(points.size());
+  for (int i = 0; i < n; ++i) {
+    const Eigen::Array3d c = (points[i].cast<double>() / cell).array().floor();
+    // Not finite, or too far out for the grid's integers: a cluster of its own.
+    if (!c.allFinite() || c.abs().maxCoeff() > 1e15) continue;
+    keyed.push_back({CellKey{static_cast<int64_t>(c[0]), static_cast<int64_t>(c[1]),
+                             static_cast<int64_t>(c[2])},
+                     i});
+  }
+  std::sort(keyed.begin(), keyed.end(), [](const auto& a, const auto& b) {
+    return a.first == b.first ? a.second < b.second : a.first < b.first;
+  });
+  // Each cell's range in `keyed`.
+  std::unordered_map<CellKey, std::pair<size_t, size_t>, internal::CellKeyHash> cells;
+  for (size_t b = 0, e = 0; b < keyed.size(); b = e) {
+    for (e = b + 1; e < keyed.size() && keyed[e].first == keyed[b].first;) ++e;
+    cells.emplace(keyed[b].first, std::make_pair(b, e));
+  }
+  std::vector<int> parent(points.size());
+  std::iota(parent.begin(), parent.end(), 0);
+  auto join = [&](int i, int j) {
+    if (internal::SquaredDistance(points[i], points[j]) >= r2) return;
+    const int a = internal::Root(&parent, i), b = internal::Root(&parent, j);
+    if (a != b) parent[std::max(a, b)] = std::min(a, b);
+  };
+  for (const auto& [key, range] : cells) {
+    const auto [b, e] = range;
+    for (size_t u = b; u < e; ++u)
+      for (size_t v = u + 1; v < e; ++v) join(keyed[u].second, keyed[v].second);
+    // The 13 neighbours after this cell (the other 13 see it as theirs).
+    for (int dx = 0; dx <= 1; ++dx)
+      for (int dy = dx == 0 ? 0 : -1; dy <= 1; ++dy)
+        for (int dz = dx == 0 && dy == 0 ? 1 : -1; dz <= 1; ++dz) {
+          const auto other = cells.find(CellKey{key.x + dx, key.y + dy, key.z + dz});
+          if (other == cells.end()) continue;
+          const auto [ob, oe] = other->second;
+          for (size_t u = b; u < e; ++u)
+            for (size_t v = ob; v < oe; ++v) join(keyed[u].second, keyed[v].second);
+        }
+  }
+  std::vector<std::vector<int>> out;
+  std::vector<int> component(points.size(), -1);
+  for (int i = 0; i < n; ++i) {
+    int& c = component[internal::Root(&parent, i)];
+    if (c < 0) {
+      c = static_cast<int>(out.size());
+      out.emplace_back();
+    }
+    out[c].push_back(i);
+  }
+  return out;
+}
 
 bool ClusterOptions::IsValid(std::string* error) const {
   using internal::Bad;
@@ -121,36 +222,20 @@ ClusterResult ClusterObjects(const PointCloud& above, const ClusterOptions& opti
                                 std::to_string(above.size()) + " points");
   }
   ClusterResult r;
-  std::vector<pcl::PointIndices> found;
-  if (!above.empty()) {
-    auto points = std::make_shared<pcl::PointCloud<pcl::PointXYZ>>();
-    points->resize(above.size());
-    for (size_t i = 0; i < above.size(); ++i) (*points)[i].getVector3fMap() = above.points[i];
-    // Unsorted neighbours: the clusters do not depend on their order (PCL sorts each cluster's
-    // indices), and sorting them is costly.
-    auto tree = std::make_shared<pcl::search::KdTree<pcl::PointXYZ>>(/*sorted=*/false);
-    tree->setInputCloud(points);
-    pcl::EuclideanClusterExtraction<pcl::PointXYZ> ec;
-    ec.setClusterTolerance(options.tolerance);
-    ec.setMinClusterSize(1);  // small ones are counted as noise below, large ones kept as obstacles
-    ec.setMaxClusterSize(std::numeric_limits<int>::max());
-    ec.setSearchMethod(tree);
-    ec.setInputCloud(points);
-    ec.extract(found);
-  }
+  // Small clusters are counted as noise below, large ones kept as obstacles.
+  const std::vector<std::vector<int>> found = EuclideanClusters(above.points, options.tolerance);
 
   std::vector<internal::Cluster> objects, obstacles;
   std::vector<std::string> reasons_unsorted;
   size_t noise_points = 0, noise_clusters = 0;
   for (const auto& f : found) {
-    if (f.indices.size() < static_cast<size_t>(options.min_size)) {
-      noise_points += f.indices.size();
+    if (f.size() < static_cast<size_t>(options.min_size)) {
+      noise_points += f.size();
       ++noise_clusters;
       continue;
     }
     internal::Cluster c;
-    c.indices.assign(f.indices.begin(), f.indices.end());
-    std::sort(c.indices.begin(), c.indices.end());
+    c.indices = f;  // ascending
     for (int i : c.indices) c.centroid_x += above.points[i].x();
     c.centroid_x /= static_cast<double>(c.indices.size());
     c.extent = internal::Extent(above, c.indices);

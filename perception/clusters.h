@@ -15,7 +15,7 @@ namespace perception {
 
 /// Settings of ClusterObjects. Lengths in metres, in the cloud's frame.
 struct ClusterOptions {
-  /// Points closer than this are in one cluster (pcl::EuclideanClusterExtraction). 15 mm keeps
+  /// Points closer than this are in one cluster (EuclideanClusters). 15 mm keeps
   /// a mug handle with its body under sensor noise (10 mm split it in generated views).
   double tolerance = 0.015;
   /// Clusters with fewer points are noise and dropped (counted in the message).
@@ -40,6 +40,17 @@ struct ClusterOptions {
 /// (min x/z, min y/z, max x/z, max y/z) over the points of `cloud` in front of the sensor
 /// (z > 0): the image's extent in the cloud's frame C. nullopt for no such point.
 std::optional<Eigen::Vector4d> ViewBounds(const PointCloud& cloud);
+
+/// The connected components of `points` under "closer than `tolerance`" (m), the clusters
+/// pcl::EuclideanClusterExtraction finds: two points are neighbours when their squared distance,
+/// summed in single precision as its kd-tree sums it, is below the tolerance's square. Each
+/// component's indices ascend; components are ordered by their first index. A point that is not
+/// finite is a component of its own. A grid of cells a tolerance wide holds the points, so only
+/// the pairs in one cell or in touching cells are compared (PCL searches a kd-tree for every
+/// point's neighbours, ~80 of them at 15 mm in a 3 mm voxel cloud, where connecting two points
+/// needs one). Throws std::invalid_argument unless the tolerance is finite and > 0.
+std::vector<std::vector<int>> EuclideanClusters(const std::vector<Eigen::Vector3f>& points,
+                                                double tolerance);
 
 /// The clusters, split by size.
 struct ClusterResult {

@@ -6,7 +6,6 @@
 #include <pcl/sample_consensus/method_types.h>
 #include <pcl/sample_consensus/model_types.h>
 #include <pcl/search/kdtree.h>
-#include <pcl/segmentation/extract_clusters.h>
 #include <pcl/segmentation/sac_segmentation.h>
 
 #include <Eigen/Cholesky>
@@ -23,6 +22,8 @@
 #include <sstream>
 #include <stdexcept>
 #include <string>
+
+#include "perception/clusters.h"
 
 namespace perception {
 namespace internal {
@@ -1681,31 +1682,18 @@ FitResult FitPrimitives(const PointCloud& object,
     for (size_t i = 0; i < n; ++i)
       if (!explained[i]) rest.push_back(static_cast<int>(i));
     if (rest.size() < min_part || k + 1 >= options.max_primitives) break;
-    auto cloud = std::make_shared<pcl::PointCloud<pcl::PointXYZ>>();
-    cloud->resize(rest.size());
-    for (size_t j = 0; j < rest.size(); ++j) (*cloud)[j].getVector3fMap() = object.points[rest[j]];
-    auto tree = std::make_shared<pcl::search::KdTree<pcl::PointXYZ>>();
-    tree->setInputCloud(cloud);
-    pcl::EuclideanClusterExtraction<pcl::PointXYZ> ec;
-    ec.setClusterTolerance(options.leftover_cluster_tolerance);
-    ec.setMinClusterSize(1);
-    ec.setMaxClusterSize(static_cast<int>(rest.size()));
-    ec.setSearchMethod(tree);
-    ec.setInputCloud(cloud);
-    std::vector<pcl::PointIndices> parts;
-    ec.extract(parts);
-    const pcl::PointIndices* largest = nullptr;
+    std::vector<Eigen::Vector3f> rest_points(rest.size());
+    for (size_t j = 0; j < rest.size(); ++j) rest_points[j] = object.points[rest[j]];
+    const std::vector<std::vector<int>> parts =
+        EuclideanClusters(rest_points, options.leftover_cluster_tolerance);
+    // The largest; at ties the one with the lowest index (parts are ordered by it).
+    const std::vector<int>* largest = nullptr;
     for (const auto& part : parts) {
-      if (largest == nullptr || part.indices.size() > largest->indices.size() ||
-          (part.indices.size() == largest->indices.size() &&
-           *std::min_element(part.indices.begin(), part.indices.end()) <
-               *std::min_element(largest->indices.begin(), largest->indices.end()))) {
-        largest = &part;
-      }
+      if (largest == nullptr || part.size() > largest->size()) largest = &part;
     }
-    if (largest == nullptr || largest->indices.size() < min_part) break;
+    if (largest == nullptr || largest->size() < min_part) break;
     work.clear();
-    for (int j : largest->indices) work.push_back(rest[j]);
+    for (int j : *largest) work.push_back(rest[j]);
     std::sort(work.begin(), work.end());
   }
   for (size_t i = 0; i < n; ++i)

@@ -2,7 +2,9 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <filesystem>
+#include <limits>
 #include <random>
 #include <string>
 
@@ -23,6 +25,75 @@ void AddBlock(const Eigen::Vector3f& corner, int nx, int ny, int nz, float step,
       for (int k = 0; k < nz; ++k)
         c->points.push_back(corner + step * Eigen::Vector3f(i, j, k) +
                             Eigen::Vector3f(noise(*rng), noise(*rng), noise(*rng)));
+}
+
+// The components by brute force: every pair compared, with the float sum PCL's kd-tree uses.
+std::vector<std::vector<int>> BruteForceClusters(const std::vector<Eigen::Vector3f>& p,
+                                                 double tolerance) {
+  const float tol = static_cast<float>(tolerance);
+  const float r2 = static_cast<float>(static_cast<double>(tol) * tol);
+  const int n = static_cast<int>(p.size());
+  std::vector<int> label(n, -1);
+  std::vector<std::vector<int>> out;
+  for (int s = 0; s < n; ++s) {
+    if (label[s] >= 0) continue;
+    label[s] = static_cast<int>(out.size());
+    std::vector<int> members{s}, todo{s};
+    while (!todo.empty()) {
+      const int i = todo.back();
+      todo.pop_back();
+      for (int j = 0; j < n; ++j) {
+        if (label[j] >= 0) continue;
+        float d = p[i][0] - p[j][0], d2 = d * d;
+        d = p[i][1] - p[j][1];
+        d2 += d * d;
+        d = p[i][2] - p[j][2];
+        d2 += d * d;
+        if (d2 < r2) label[j] = label[s], members.push_back(j), todo.push_back(j);
+      }
+    }
+    std::sort(members.begin(), members.end());
+    out.push_back(members);
+  }
+  return out;
+}
+
+TEST(EuclideanClustersTest, AreTheConnectedComponentsOfPointsCloserThanTheTolerance) {
+  std::mt19937 rng(31);
+  for (int trial = 0; trial < 12; ++trial) {
+    // Sparse to dense, around the origin (negative cells too), some points on a lattice of the
+    // tolerance's edge (on cell borders) and some repeated.
+    const double tol = 0.005 + 0.002 * (trial % 4);
+    std::uniform_real_distribution<float> u(-0.05f, 0.05f);
+    std::vector<Eigen::Vector3f> p;
+    const int n = 200 + 150 * (trial % 3);
+    for (int i = 0; i < n; ++i) p.emplace_back(u(rng), u(rng), u(rng));
+    for (int i = 0; i < 40; ++i) {
+      const float step = static_cast<float>(tol);
+      p.emplace_back(step * (i % 4), step * ((i / 4) % 3), -step * (i / 12));
+    }
+    for (int i = 0; i < 10; ++i) p.push_back(p[static_cast<size_t>(7 * i)]);
+    const auto expected = BruteForceClusters(p, tol);
+    const auto got = EuclideanClusters(p, tol);
+    ASSERT_GT(expected.size(), 5u) << "trial " << trial;
+    ASSERT_LT(expected.size(), p.size()) << "trial " << trial;
+    EXPECT_EQ(got, expected) << "trial " << trial << ", tolerance " << tol;
+  }
+}
+
+TEST(EuclideanClustersTest, NeighboursAreStrictlyCloserAndBadPointsStandAlone) {
+  const float nan = std::numeric_limits<float>::quiet_NaN();
+  const std::vector<Eigen::Vector3f> p = {{0.f, 0.f, 1.f},     {0.0149f, 0.f, 1.f},
+                                          {0.0300f, 0.f, 1.f}, {nan, 0.f, 1.f},
+                                          {1e30f, 0.f, 1.f},   {0.f, 0.0149f, 1.f}};
+  // 0 - 1 and 0 - 5 are 14.9 mm apart; 1 - 2 is 15.1 mm.
+  const std::vector<std::vector<int>> expected = {{0, 1, 5}, {2}, {3}, {4}};
+  EXPECT_EQ(EuclideanClusters(p, 0.015), expected);
+  EXPECT_EQ(EuclideanClusters(p, 0.0152).size(), 3u);  // 2 joins
+  EXPECT_TRUE(EuclideanClusters({}, 0.015).empty());
+  EXPECT_THROW(EuclideanClusters(p, 0.0), std::invalid_argument);
+  EXPECT_THROW(EuclideanClusters(p, std::numeric_limits<double>::infinity()),
+               std::invalid_argument);
 }
 
 TEST(ClusterObjectsTest, TwoSeparatedObjectsGiveTwoClustersLargestFirst) {
