@@ -23,6 +23,7 @@
 #include <stdexcept>
 #include <string>
 
+#include "model/parallel_for.h"
 #include "perception/clusters.h"
 
 namespace perception {
@@ -1349,7 +1350,6 @@ std::vector<Scored> Hypotheses(const Points& pts, const std::vector<int>& idx,
       seeds.push_back({*m, "lying_end_cone", true});
   }
 
-  std::vector<Scored> out;
   auto refine_and_score = [&](const Seed& seed) {
     Scored s;
     s.source = seed.source;
@@ -1379,9 +1379,16 @@ std::vector<Scored> Hypotheses(const Points& pts, const std::vector<int>& idx,
     }
     if (!s.invalid.empty()) s.score = kInf;
     if (s.invalid.empty() && plane && resting) s.unsupported = NotStanding(s.model, *plane, o);
-    out.push_back(std::move(s));
+    return s;
   };
-  for (const Seed& seed : seeds) refine_and_score(seed);
+  // Each seed on its own (no random numbers), in the seeds' order.
+  auto refined = [&](const std::vector<Seed>& list) {
+    std::vector<Scored> s(list.size());
+    model::ParallelFor(static_cast<int>(list.size()), o.threads,
+                       [&](int k) { s[k] = refine_and_score(list[k]); });
+    return s;
+  };
+  std::vector<Scored> out = refined(seeds);
   // A cone with a small half-angle is explained almost as well by a cylinder, and the cone
   // generators above, driven by the small variation of its normals, often miss it: the best
   // cylinder's points seed cones too.
@@ -1393,8 +1400,10 @@ std::vector<Scored> Hypotheses(const Points& pts, const std::vector<int>& idx,
   }
   if (best_cylinder >= 0) {
     const Model cylinder = out[static_cast<size_t>(best_cylinder)].model;
+    std::vector<Seed> cones;
     for (const Model& m : ConesFromCylinder(cylinder, pts, sample, o))
-      refine_and_score({m, "cylinder_cone"});
+      cones.push_back({m, "cylinder_cone"});
+    for (Scored& s : refined(cones)) out.push_back(std::move(s));
   }
   return out;
 }
@@ -1533,6 +1542,8 @@ bool FitOptions::IsValid(std::string* error) const {
     e = Bad("support_snap_angle", support_snap_angle, "in [0, pi/2] rad");
   else if (!(std::isfinite(support_snap_distance) && support_snap_distance >= 0))
     e = Bad("support_snap_distance", support_snap_distance, "finite and >= 0");
+  else if (threads < 1)
+    e = Bad("threads", threads, ">= 1");
   if (e.empty()) return true;
   if (error != nullptr) *error = e;
   return false;

@@ -76,12 +76,15 @@ struct FitOptions {
   double support_snap_distance = 0.03;
   /// Seed of the closed-form generators' RANSAC (std::mt19937). PCL's models use their fixed seed.
   uint32_t seed = 1;
+  /// Threads that refine and score the hypotheses (each on its own; the result does not depend
+  /// on the count).
+  int threads = 1;
 
   /// False (with the field and the bad value in `error`, if not null) unless every length and
   /// angle is finite and > 0 (pcl_normal_distance_weight in [0, 1]; normal_radius >= 0 and
   /// normal_k >= 0), min_radius < max_radius,
   /// min_cone_half_angle < max_cone_half_angle < pi/2, counts >= 1 (pcl_iterations >= 0),
-  /// fractions in (0, 1] and parameter_penalty >= 0.
+  /// fractions in (0, 1], parameter_penalty >= 0 and threads >= 1.
   bool IsValid(std::string* error) const;
 };
 

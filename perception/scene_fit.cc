@@ -323,6 +323,7 @@ SceneFitResult FitCloud(const PointCloud& input, const SceneFitOptions& options)
   FitOptions fit = options.fit;
   fit.normal_radius = options.clean.normal_radius;
   fit.normal_k = options.clean.normal_k;
+  fit.threads = options.threads;  // each cluster's hypotheses too: three clusters on two threads
   t0 = std::chrono::steady_clock::now();
   model::ParallelFor(clusters, options.threads, [&](int i) {
     if (flat_height[i] < 0) fitted[i].fit = FitPrimitives(fitted[i].cloud, plane, fit);

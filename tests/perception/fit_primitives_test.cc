@@ -401,17 +401,34 @@ TEST(FitPrimitivesTest, FlaskIsAConeAndANeck) {
   neck.Expect("flask neck");
 }
 
-TEST(FitPrimitivesTest, SameInputSameOutput) {
+TEST(FitPrimitivesTest, SameInputSameOutputOnAnyThreadCount) {
   ViewSpec v;
-  const SingleView view = RenderSingleView({Place(model::Cylinder(0.035, 0.12), {0, 0, 0.06})}, v);
+  // A flask: two parts, and cones seeded from the best cylinder after the other hypotheses.
+  const SingleView view = RenderSingleView({Place(model::Cone(0.051, 0.175), {0, 0, 0.0875}),
+                                            Place(model::Cylinder(0.018, 0.055), {0, 0, 0.1525})},
+                                           v);
   const FitResult a = FitPrimitives(view.cloud, view.plane_C);
-  const FitResult b = FitPrimitives(view.cloud, view.plane_C);
-  ASSERT_EQ(a.primitives.size(), b.primitives.size());
-  for (size_t k = 0; k < a.primitives.size(); ++k)
-    EXPECT_EQ(model::ToString(a.primitives[k]), model::ToString(b.primitives[k]));
-  EXPECT_EQ(a.primitive_inliers, b.primitive_inliers);
-  EXPECT_EQ(a.leftover, b.leftover);
-  EXPECT_EQ(a.message, b.message);
+  for (int threads : {1, 3}) {
+    FitOptions o;
+    o.threads = threads;
+    const FitResult b = FitPrimitives(view.cloud, view.plane_C, o);
+    ASSERT_EQ(a.primitives.size(), b.primitives.size());
+    for (size_t k = 0; k < a.primitives.size(); ++k)
+      EXPECT_EQ(model::ToString(a.primitives[k]), model::ToString(b.primitives[k]));
+    EXPECT_EQ(a.primitive_inliers, b.primitive_inliers);
+    EXPECT_EQ(a.leftover, b.leftover);
+    EXPECT_EQ(a.message, b.message);
+    ASSERT_EQ(a.hypotheses.size(), b.hypotheses.size());
+    for (size_t k = 0; k < a.hypotheses.size(); ++k) {
+      EXPECT_EQ(a.hypotheses[k].source, b.hypotheses[k].source);
+      EXPECT_EQ(a.hypotheses[k].score, b.hypotheses[k].score) << k;  // bit for bit
+      EXPECT_EQ(a.hypotheses[k].why, b.hypotheses[k].why);
+    }
+  }
+  EXPECT_GE(a.primitives.size(), 2u) << a.message;
+  int from_cylinder = 0;
+  for (const auto& h : a.hypotheses) from_cylinder += h.source == "cylinder_cone";
+  EXPECT_GT(from_cylinder, 0);
 }
 
 TEST(FitPrimitivesTest, EveryHypothesisIsReportedWithAReason) {
@@ -466,6 +483,9 @@ TEST(FitPrimitivesTest, TooFewPointsOrBadInputAreHandled) {
   EXPECT_THROW_MESSAGE(FitPrimitives(few, std::nullopt, normals), "normal_k");
   normals.normal_k = 0;  // both 0: the model's normal at the point
   EXPECT_TRUE(normals.IsValid(nullptr));
+  FitOptions threads;
+  threads.threads = 0;
+  EXPECT_THROW_MESSAGE(FitPrimitives(few, std::nullopt, threads), "threads");
   EXPECT_TRUE(FitOptions{}.IsValid(nullptr));
 }
 
