@@ -28,15 +28,56 @@ inline uint64_t MortonCode(const octomap::OcTreeKey& key) {
   return code;
 }
 
+/// What FillEmptyTree leaves the inner nodes as.
+enum class FillFinish {
+  kLeavesOnly,  ///< Inner nodes not updated (call updateInnerOccupancy and the rest).
+  /// As tree->updateInnerOccupancy(); tree->toMaxLikelihood(); tree->prune(); leave them, in the
+  /// same pass: each node is finished when the walk leaves it, where OctoMap's three calls walk
+  /// the whole tree once per level each.
+  kMaxLikelihoodPruned,
+};
+
+namespace internal {
+
+/// Sorts `coded` by its first member, keeping the order of equal ones: an LSD radix sort in
+/// 16-bit digits, skipping the digits every element shares (a scene's keys differ only in their
+/// low levels).
+template <class T>
+void StableSortByCode(std::vector<T>* coded) {
+  if (coded->size() < 4096) {  // not worth the digits' counts
+    std::stable_sort(coded->begin(), coded->end(),
+                     [](const T& a, const T& b) { return a.first < b.first; });
+    return;
+  }
+  std::vector<T> buffer(coded->size());
+  uint64_t all_or = 0, all_and = ~uint64_t{0};
+  for (const T& c : *coded) all_or |= c.first, all_and &= c.first;
+  std::vector<size_t> count(size_t{1} << 16);
+  for (int shift = 0; shift < 64; shift += 16) {
+    if ((((all_or ^ all_and) >> shift) & 0xffff) == 0) continue;  // one digit for all
+    std::fill(count.begin(), count.end(), 0);
+    for (const T& c : *coded) ++count[(c.first >> shift) & 0xffff];
+    size_t at = 0;
+    for (size_t& n : count) {
+      const size_t here = n;
+      n = at;
+      at += here;
+    }
+    for (const T& c : *coded) buffer[count[(c.first >> shift) & 0xffff]++] = c;
+    coded->swap(buffer);
+  }
+}
+
+}  // namespace internal
+
 /// Sets each of `leaves` (key, log-odds update) as tree->updateNode(key, update, lazy_eval=true)
 /// sets a leaf it creates: the leaf's log-odds become the update, clamped. The tree must be empty
 /// and the keys distinct, or with `once_each` given once for every distinct key (its first update
 /// kept; use it when repeats carry the same update); throws std::invalid_argument otherwise. The
-/// result is the same tree as those updateNode calls give in any order, inner nodes not updated
-/// (call updateInnerOccupancy).
+/// result is the same tree as those updateNode calls give in any order, then `finish`ed.
 inline void FillEmptyTree(octomap::OcTree* tree,
                           std::vector<std::pair<octomap::OcTreeKey, float>> leaves,
-                          bool once_each = false) {
+                          bool once_each = false, FillFinish finish = FillFinish::kLeavesOnly) {
   if (leaves.empty()) return;
   if (tree->getRoot() != nullptr)
     throw std::invalid_argument("FillEmptyTree: the tree is not empty");
@@ -45,23 +86,40 @@ inline void FillEmptyTree(octomap::OcTree* tree,
   struct Coded {
     uint64_t first;          // the key's Morton code
     float second;            // its update
-    size_t index;            // in `leaves`: the first of repeated keys is kept
     octomap::OcTreeKey key;  // the key itself
   };
+  // In the order given, so that the stable sort keeps the first of repeated keys first.
   std::vector<Coded> coded(leaves.size());
   for (size_t i = 0; i < leaves.size(); ++i) {
-    coded[i] = {MortonCode(leaves[i].first), leaves[i].second, i, leaves[i].first};
+    coded[i] = {MortonCode(leaves[i].first), leaves[i].second, leaves[i].first};
   }
   leaves.clear();
   leaves.shrink_to_fit();
-  std::sort(coded.begin(), coded.end(), [](const Coded& a, const Coded& b) {
-    return a.first != b.first ? a.first < b.first : a.index < b.index;
-  });
+  internal::StableSortByCode(&coded);
   if (once_each) {
     coded.erase(std::unique(coded.begin(), coded.end(),
                             [](const auto& a, const auto& b) { return a.first == b.first; }),
                 coded.end());
   }
+  const bool pruned = finish == FillFinish::kMaxLikelihoodPruned;
+  // A node the walk has left for good: its children are finished, so it takes their largest
+  // log-odds (updateInnerOccupancy), which is already a maximum-likelihood value
+  // (toMaxLikelihood: the largest of values mapped by a non-decreasing step), and is pruned when
+  // its eight children are equal leaves (prune, which leaves the root alone).
+  auto done = [&](octomap::OcTreeNode* node, int depth) {
+    if (!pruned) return;
+    if (depth == 16) {
+      tree->nodeToMaxLikelihood(node);
+      return;
+    }
+    float most = -1e6f;  // as OcTreeNode::getMaxChildLogOdds starts
+    for (unsigned c = 0; c < 8; ++c) {
+      if (tree->nodeChildExists(node, c))
+        most = std::max(most, tree->getNodeChild(node, c)->getLogOdds());
+    }
+    node->setLogOdds(most);
+    if (depth > 0) tree->pruneNode(node);
+  };
   // The first leaf through updateNode (it makes the root); the others below the shared path.
   tree->updateNode(coded[0].key, coded[0].second, /*lazy_eval=*/true);
   octomap::OcTreeNode* path[17];  // path[d]: the node at depth d on the previous leaf's path
@@ -76,6 +134,7 @@ inline void FillEmptyTree(octomap::OcTree* tree,
     // The first level (from the root) whose child index differs from the previous leaf's.
     const int highest = 63 - __builtin_clzll(diff);
     int d = 15 - highest / 3;
+    for (int k = 16; k > d; --k) done(path[k], k);  // the previous leaf's nodes below path[d]
     for (; d < 16; ++d) {
       const unsigned child = static_cast<unsigned>((code >> (3 * (15 - d))) & 7);
       octomap::OcTreeNode* node = path[d];
@@ -84,6 +143,7 @@ inline void FillEmptyTree(octomap::OcTree* tree,
     }
     tree->updateNodeLogOdds(path[16], coded[i].second);
   }
+  for (int k = 16; k >= 0; --k) done(path[k], k);
 }
 
 }  // namespace model

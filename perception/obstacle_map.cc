@@ -368,12 +368,11 @@ SceneObstacleMap::SceneObstacleMap(const PointCloud& scene_C, std::vector<int> o
     if (it != m.ends.end() && (it->second.obstacle || it->second.support))
       leaves.emplace_back(key, tree.getProbHitLog());
   }
-  model::FillEmptyTree(&tree, std::move(leaves));
+  // Then inner occupancy, maximum likelihood and pruning, in the same pass.
+  model::FillEmptyTree(&tree, std::move(leaves), /*once_each=*/false,
+                       model::FillFinish::kMaxLikelihoodPruned);
   free_keys.Merge(end_keys);
   m.known = std::make_unique<internal::KeyMarks>(std::move(free_keys));
-  tree.updateInnerOccupancy();
-  tree.toMaxLikelihood();
-  tree.prune();
   internal::OccupiedCentres(tree, std::nullopt, &m.occupied_C);
 }
 

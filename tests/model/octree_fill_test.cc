@@ -41,18 +41,38 @@ TEST(FillEmptyTreeTest, GivesTheTreeUpdateNodeGivesInAnyOrder) {
     leaves.emplace_back(k, occupied ? reference.getProbHitLog() : reference.getProbMissLog());
     reference.updateNode(k, occupied, /*lazy_eval=*/true);
   }
+  // Solid blocks that prune: a free 16^3 (to one node at depth 12), an occupied 8^3, and a free
+  // 8^3 with one occupied leaf (prunes around that leaf only).
+  auto block = [&](int x0, int y0, int z0, int n, bool occupied, int odd) {
+    for (int i = 0; i < n * n * n; ++i) {
+      const octomap::OcTreeKey k(static_cast<octomap::key_type>(x0 + i % n),
+                                 static_cast<octomap::key_type>(y0 + (i / n) % n),
+                                 static_cast<octomap::key_type>(z0 + i / (n * n)));
+      const bool occ = occupied != (i == odd);
+      leaves.emplace_back(k, occ ? reference.getProbHitLog() : reference.getProbMissLog());
+      reference.updateNode(k, occ, /*lazy_eval=*/true);
+    }
+  };
+  block(40000, 40000, 40000, 16, false, -1);
+  block(40016, 40000, 40000, 8, true, -1);
+  block(40000, 40016, 40000, 8, false, 100);
   ASSERT_GT(leaves.size(), 15000u);
-  octomap::OcTree filled(0.005);
+  octomap::OcTree filled(0.005), finished(0.005);
   model::FillEmptyTree(&filled, leaves);
+  model::FillEmptyTree(&finished, leaves, false, model::FillFinish::kMaxLikelihoodPruned);
   EXPECT_EQ(filled.size(), reference.size());
   EXPECT_EQ(Full(filled), Full(reference));
-  // And after the usual finishing steps.
+  // And after the usual finishing steps, done by OctoMap or in the fill's pass.
+  const size_t unpruned = reference.size();
   for (octomap::OcTree* t : {&reference, &filled}) {
     t->updateInnerOccupancy();
     t->toMaxLikelihood();
     t->prune();
   }
+  EXPECT_LT(reference.size(), unpruned - 4000);  // the blocks pruned
   EXPECT_EQ(Full(filled), Full(reference));
+  EXPECT_EQ(finished.size(), reference.size());
+  EXPECT_EQ(Full(finished), Full(reference));
 }
 
 TEST(FillEmptyTreeTest, RefusesATreeWithNodesAndARepeatedKey) {
