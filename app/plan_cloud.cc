@@ -92,25 +92,32 @@ planning::ObjectPlan PlanFittedObject(const model::Scene& fitted, const model::S
   return plan;
 }
 
-void AttachCollisionMeshes(const model::Scene& tested, const std::vector<int>& targets,
-                           std::vector<planning::GraspScene>* scenes, const MeshCache* cache,
-                           int threads) {
-  if (scenes->size() != targets.size()) {
-    throw std::invalid_argument("AttachCollisionMeshes: one grasp scene per target; got " +
-                                std::to_string(scenes->size()) + " for " +
-                                std::to_string(targets.size()));
-  }
-  // Objects, then obstacles: MakeGraspScene's order. The targets' trees also for distances.
+namespace {
+
+// Object and obstacle i of `tested` (objects first, then obstacles: MakeGraspScene's order).
+const model::SceneObject& SceneMesh(const model::Scene& tested, int i) {
   const int objects = static_cast<int>(tested.objects.size());
-  std::vector<bool> target(objects, false);
+  return i < objects ? tested.objects[i] : tested.obstacles[static_cast<size_t>(i - objects)];
+}
+
+// The collision tree of mesh i (SceneMesh); the targets' also for distances.
+std::shared_ptr<const planning::CollisionMesh> BuildSceneMesh(const model::Scene& tested,
+                                                              const std::vector<bool>& target,
+                                                              int i, const MeshCache* cache) {
+  const bool distances = i < static_cast<int>(target.size()) && target[i];
+  return planning::BuildCollisionMesh(ObjectMesh(SceneMesh(tested, i), cache), distances);
+}
+
+std::vector<bool> TargetFlags(const model::Scene& tested, const std::vector<int>& targets) {
+  std::vector<bool> target(tested.objects.size(), false);
   for (int t : targets) target.at(t) = true;
-  std::vector<std::shared_ptr<const planning::CollisionMesh>> built(objects +
-                                                                    tested.obstacles.size());
-  model::ParallelFor(static_cast<int>(built.size()), threads, [&](int i) {
-    const model::SceneObject& o =
-        i < objects ? tested.objects[i] : tested.obstacles[static_cast<size_t>(i - objects)];
-    built[i] = planning::BuildCollisionMesh(ObjectMesh(o, cache), i < objects && target[i]);
-  });
+  return target;
+}
+
+// Each target's scene gets every tree but its own object's as obstacles.
+void ShareCollisionMeshes(const std::vector<std::shared_ptr<const planning::CollisionMesh>>& built,
+                          const std::vector<int>& targets,
+                          std::vector<planning::GraspScene>* scenes) {
   for (size_t i = 0; i < targets.size(); ++i) {
     planning::GraspScene& s = (*scenes)[i];
     s.object_built = built.at(targets[i]);
@@ -119,6 +126,27 @@ void AttachCollisionMeshes(const model::Scene& tested, const std::vector<int>& t
       if (j != targets[i]) s.obstacles_built.push_back(built[j]);
     }
   }
+}
+
+void CheckScenes(const char* who, size_t scenes, size_t targets) {
+  if (scenes != targets) {
+    throw std::invalid_argument(std::string(who) + ": one grasp scene per target; got " +
+                                std::to_string(scenes) + " for " + std::to_string(targets));
+  }
+}
+
+}  // namespace
+
+void AttachCollisionMeshes(const model::Scene& tested, const std::vector<int>& targets,
+                           std::vector<planning::GraspScene>* scenes, const MeshCache* cache,
+                           int threads) {
+  CheckScenes("AttachCollisionMeshes", scenes->size(), targets.size());
+  const std::vector<bool> target = TargetFlags(tested, targets);
+  std::vector<std::shared_ptr<const planning::CollisionMesh>> built(tested.objects.size() +
+                                                                    tested.obstacles.size());
+  model::ParallelFor(static_cast<int>(built.size()), threads,
+                     [&](int i) { built[i] = BuildSceneMesh(tested, target, i, cache); });
+  ShareCollisionMeshes(built, targets, scenes);
 }
 
 std::vector<perception::ObstacleMapResult> TargetObstacleMaps(
@@ -174,29 +202,33 @@ SceneObstacles BuildSceneObstacles(const perception::PointCloud& cloud,
                                    const std::optional<planning::SupportPlane>& table,
                                    std::vector<planning::GraspScene>* scenes,
                                    const MeshCache* cache, int threads) {
-  if (scenes->size() != targets.size()) {
-    throw std::invalid_argument("BuildSceneObstacles: one grasp scene per target; got " +
-                                std::to_string(scenes->size()) + " for " +
-                                std::to_string(targets.size()));
-  }
+  CheckScenes("BuildSceneObstacles", scenes->size(), targets.size());
   SceneObstacles out;
   map_options.threads = threads;
-  // The jobs write different members of each scene (obstacle_voxels_* and *_built). Two threads
-  // each: the octrees' job is mostly serial (the tree's fill), the trees' one task per mesh.
-  model::ParallelFor(2, std::min(threads, 2), [&](int job) {
+  const std::vector<bool> target = TargetFlags(tested, targets);
+  std::vector<std::shared_ptr<const planning::CollisionMesh>> built(tested.objects.size() +
+                                                                    tested.obstacles.size());
+  std::vector<double> seconds(built.size() + 1, 0.0);
+  auto since = [](std::chrono::steady_clock::time_point t0) {
+    return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  };
+  // First the scene's octree and every mesh's collision tree, one task each (the octree first,
+  // the longest task); then each target's map from the octree.
+  model::ParallelFor(static_cast<int>(built.size()) + 1, threads, [&](int i) {
     const auto t0 = std::chrono::steady_clock::now();
-    if (job == 0) {
+    if (i == 0) {
       out.scene_map.emplace(cloud, labels, map_options);
-      out.maps = TargetObstacleMaps(*out.scene_map, targets, *scenes, roi_margin, threads);
-      AttachObstacleVoxels(&out.maps, scenes, table, threads);
-      out.seconds_octrees =
-          std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     } else {
-      AttachCollisionMeshes(tested, targets, scenes, cache, threads);
-      out.seconds_meshes =
-          std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+      built[i - 1] = BuildSceneMesh(tested, target, i - 1, cache);
     }
+    seconds[i] = since(t0);
   });
+  const auto t0 = std::chrono::steady_clock::now();
+  out.maps = TargetObstacleMaps(*out.scene_map, targets, *scenes, roi_margin, threads);
+  AttachObstacleVoxels(&out.maps, scenes, table, threads);
+  ShareCollisionMeshes(built, targets, scenes);
+  out.seconds_octrees = seconds[0] + since(t0);
+  for (size_t i = 1; i < seconds.size(); ++i) out.seconds_meshes += seconds[i];
   return out;
 }
 
@@ -296,8 +328,8 @@ int PlanCloud(const std::string& path, const PlanSettings& s, const CloudPlanSet
             << fit.seconds_load + fit.seconds_clean + fit.seconds_support + fit.seconds_cluster +
                    fit.seconds_fit
             << " s, meshes " << fit.seconds_mesh << " s, obstacles " << seconds_obstacles
-            << " s (octrees " << obstacles.seconds_octrees << " s beside collision trees "
-            << obstacles.seconds_meshes << " s)\n\n"
+            << " s (octrees " << obstacles.seconds_octrees << " s; collision trees "
+            << obstacles.seconds_meshes << " s of work beside them)\n\n"
             << std::defaultfloat;
   PrintPlans(plans, s.top);
   std::cout << "\nwrote " << WriteGraspsFile(fit.scene, path, s, plans, hand) << "\n";

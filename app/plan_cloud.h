@@ -74,20 +74,21 @@ void AttachCollisionMeshes(const model::Scene& tested, const std::vector<int>& t
 
 /// What the targets' grasp scenes collide with, as BuildSceneObstacles built it.
 struct SceneObstacles {
-  /// The scene's octree (one cast of fit's cloud with its labels), for obstacles.bt.
+  /// The scene's octree (one cast of the cloud with its labels), for obstacles.bt.
   std::optional<perception::SceneObstacleMap> scene_map;
   std::vector<perception::ObstacleMapResult> maps;  ///< One per target, voxels moved out.
-  /// Wall time (s) of each of the two jobs; they run side by side.
+  /// Wall time (s) of the octrees (the scene's, then the targets' maps) and the sum of the
+  /// meshes' collision trees' (built beside the scene's octree).
   double seconds_octrees = 0, seconds_meshes = 0;
 };
 
 /// Builds the obstacles of the grasp scenes of `targets` (scenes[i] is targets[i]'s, made by
-/// MakeGraspScene(tested, ...)) in two jobs side by side, since neither depends on the other:
-/// the octrees (the scene map of `cloud` and `labels`, TargetObstacleMaps in each target's
-/// RegionOfInterest grown by `roi_margin`, and AttachObstacleVoxels without the cells of `table`)
-/// and the meshes' collision trees (AttachCollisionMeshes). Each job runs on `threads` threads
-/// (`map_options.threads` is replaced); with one thread they run one after the other. The result
-/// does not depend on `threads`.
+/// MakeGraspScene(tested, ...)) on `threads` threads: the scene's octree (a SceneObstacleMap of
+/// `cloud` and `labels`; `map_options.threads` is replaced) beside each mesh's collision tree
+/// (as AttachCollisionMeshes builds and shares them), one task each, since none depends on
+/// another; then each target's map (TargetObstacleMaps in its RegionOfInterest grown by
+/// `roi_margin`) and voxels (AttachObstacleVoxels without the cells of `table`). The result does
+/// not depend on `threads`. Throws std::invalid_argument unless there is one scene per target.
 SceneObstacles BuildSceneObstacles(const perception::PointCloud& cloud,
                                    const std::vector<int>& labels, const model::Scene& tested,
                                    const std::vector<int>& targets,
