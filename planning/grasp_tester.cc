@@ -143,8 +143,13 @@ std::shared_ptr<const CollisionMesh> BuildCollisionMesh(const model::TriangleMes
   if (mesh_W.triangles.empty()) return nullptr;
   mesh_W.Validate("BuildCollisionMesh mesh");
   auto out = std::make_shared<CollisionMesh>();
-  out->tree = MeshBvh<fcl::OBBd>(mesh_W);
-  if (distances) out->distance_tree = MeshBvh<fcl::OBBRSSd>(mesh_W);
+  if (distances) {
+    MeshBvhs both = MeshBvhPair(mesh_W);
+    out->tree = std::move(both.obb);
+    out->distance_tree = std::move(both.obbrss);
+  } else {
+    out->tree = MeshBvh<fcl::OBBd>(mesh_W);
+  }
   out->vertices = mesh_W.vertices.size();
   out->triangles = mesh_W.triangles.size();
   return out;

@@ -64,6 +64,40 @@ bool Penetrates(const hand::HandModel& hand, const GraspResult& r,
   return false;
 }
 
+TEST(MeshBvhPairTest, GivesTheTreesFclBuildsNodeForNode) {
+  std::mt19937 rng(5);
+  std::normal_distribution<double> jitter(0, 0.002);
+  model::TriangleMesh bumpy = model::Tessellate(model::Sphere(0.05), 48);
+  for (auto& v : bumpy.vertices) v += Eigen::Vector3d(jitter(rng), jitter(rng), jitter(rng));
+  for (const model::TriangleMesh& mesh :
+       {model::Tessellate(model::Cylinder(0.03, 0.1), 64),
+        model::Tessellate(model::Box(0.1, 0.05, 0.02), 16), bumpy}) {
+    const MeshBvhs pair = MeshBvhPair(mesh);
+    const auto obb = MeshBvh<fcl::OBBd>(mesh);
+    const auto obbrss = MeshBvh<fcl::OBBRSSd>(mesh);
+    ASSERT_GT(obb->getNumBVs(), 20);
+    ASSERT_EQ(pair.obb->getNumBVs(), obb->getNumBVs());
+    ASSERT_EQ(pair.obbrss->getNumBVs(), obbrss->getNumBVs());
+    for (int i = 0; i < obb->getNumBVs(); ++i) {
+      const auto& a = pair.obb->getBV(i);
+      const auto& b = obb->getBV(i);
+      ASSERT_EQ(a.first_child, b.first_child) << i;
+      ASSERT_EQ(a.first_primitive, b.first_primitive) << i;
+      ASSERT_EQ(a.num_primitives, b.num_primitives) << i;
+      ASSERT_EQ(a.bv.To, b.bv.To) << i;  // bit for bit
+      ASSERT_EQ(a.bv.axis, b.bv.axis) << i;
+      ASSERT_EQ(a.bv.extent, b.bv.extent) << i;
+      const auto& c = pair.obbrss->getBV(i);
+      const auto& d = obbrss->getBV(i);
+      ASSERT_EQ(c.first_child, d.first_child) << i;
+      ASSERT_EQ(c.bv.obb.To, d.bv.obb.To) << i;
+      ASSERT_EQ(c.bv.rss.To, d.bv.rss.To) << i;
+      ASSERT_EQ(c.bv.rss.r, d.bv.rss.r) << i;
+    }
+  }
+  EXPECT_EQ(MeshBvhPair(model::TriangleMesh{}).obb, nullptr);
+}
+
 TEST(GraspTesterTest, WrapGraspOfACylinderStopsAtContactAndHasForceClosure) {
   constexpr double kRadius = 0.035, kHeight = 0.15;
   const GraspTester tester(Barrett(), CylinderScene(kRadius, kHeight), TesterOptions{});
