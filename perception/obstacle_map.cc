@@ -130,6 +130,52 @@ class KeyMarks {
   octomap::KeySet set_;
 };
 
+// A key as one integer whose order is KeyLess's (z, y, x) order reversed to (x, y, z): the order
+// of the keys' centres compared by x, then y, then z (a key's coordinate grows with it).
+uint64_t Pack(const octomap::OcTreeKey& k) {
+  return (uint64_t{k[0]} << 32) | (uint64_t{k[1]} << 16) | uint64_t{k[2]};
+}
+octomap::OcTreeKey Unpack(uint64_t v) {
+  return octomap::OcTreeKey(static_cast<octomap::key_type>(v >> 32),
+                            static_cast<octomap::key_type>((v >> 16) & 0xffff),
+                            static_cast<octomap::key_type>(v & 0xffff));
+}
+
+// The keys whose centres (as keyToCoord gives them, in float) lie in a box: per axis an interval,
+// since a key's coordinate does not decrease as the key grows.
+class KeyBox {
+ public:
+  KeyBox(const octomap::OcTree& tree, const std::optional<Eigen::AlignedBox3d>& box) {
+    if (!box) return;
+    for (int a = 0; a < 3; ++a) {
+      auto coord = [&](int k) {
+        return static_cast<double>(
+            static_cast<float>(tree.keyToCoord(static_cast<octomap::key_type>(k))));
+      };
+      // The first key at or above the minimum, and the first above the maximum.
+      int lo = 0, hi = 65536;
+      while (lo < hi) {
+        const int mid = (lo + hi) / 2;
+        coord(mid) >= box->min()[a] ? hi = mid : lo = mid + 1;
+      }
+      lo_[a] = lo;
+      int lo2 = lo, hi2 = 65536;
+      while (lo2 < hi2) {
+        const int mid = (lo2 + hi2) / 2;
+        coord(mid) > box->max()[a] ? hi2 = mid : lo2 = mid + 1;
+      }
+      hi_[a] = lo2 - 1;
+    }
+  }
+  bool Contains(const octomap::OcTreeKey& k) const {
+    return k[0] >= lo_[0] && k[0] <= hi_[0] && k[1] >= lo_[1] && k[1] <= hi_[1] && k[2] >= lo_[2] &&
+           k[2] <= hi_[2];
+  }
+
+ private:
+  std::array<int, 3> lo_{0, 0, 0}, hi_{65535, 65535, 65535};
+};
+
 // The occupied leaves of `tree`, each split into cubes of the finest resolution, centres in
 // `out`, filtered by `roi` when set.
 void OccupiedCentres(const octomap::OcTree& tree, const std::optional<Eigen::AlignedBox3d>& roi,
@@ -149,6 +195,23 @@ void OccupiedCentres(const octomap::OcTree& tree, const std::optional<Eigen::Ali
                                        static_cast<octomap::key_type>(k0[2] + k));
           const Eigen::Vector3d c = FromOcto(tree.keyToCoord(key));
           if (!roi || roi->contains(c)) out->push_back(c);
+        }
+  }
+}
+
+// The occupied leaves of `tree` as finest keys (Pack), in no order.
+void OccupiedKeys(const octomap::OcTree& tree, std::vector<uint64_t>* out) {
+  const unsigned max_depth = tree.getTreeDepth();
+  for (auto it = tree.begin_leafs(), end = tree.end_leafs(); it != end; ++it) {
+    if (!tree.isNodeOccupied(*it)) continue;
+    const octomap::OcTreeKey k0 = it.getIndexKey();
+    const int n = 1 << (max_depth - it.getDepth());
+    for (int i = 0; i < n; ++i)
+      for (int j = 0; j < n; ++j)
+        for (int k = 0; k < n; ++k) {
+          out->push_back(Pack(octomap::OcTreeKey(static_cast<octomap::key_type>(k0[0] + i),
+                                                 static_cast<octomap::key_type>(k0[1] + j),
+                                                 static_cast<octomap::key_type>(k0[2] + k))));
         }
   }
 }
@@ -247,8 +310,8 @@ struct SceneObstacleMap::Impl {
   // For the shadows: the voxels some ray crossed or ended in (known, or an object's), and the
   // support's end voxels; finest keys, so no tree search per step.
   std::unique_ptr<internal::KeyMarks> known, support_ends;
-  // The centres of base's occupied voxels (finest resolution), for every target's export.
-  std::vector<Eigen::Vector3d> occupied_C;
+  // The keys (Pack) of base's occupied voxels (finest resolution), for every target's export.
+  std::vector<uint64_t> occupied;
   int rays = 0, support_points = 0, beyond_range = 0;
 
   // The end voxels that are occupied in the map of `target` but not in base: those of the other
@@ -373,7 +436,7 @@ SceneObstacleMap::SceneObstacleMap(const PointCloud& scene_C, std::vector<int> o
                        model::FillFinish::kMaxLikelihoodPruned);
   free_keys.Merge(end_keys);
   m.known = std::make_unique<internal::KeyMarks>(std::move(free_keys));
-  internal::OccupiedCentres(tree, std::nullopt, &m.occupied_C);
+  internal::OccupiedKeys(tree, &m.occupied);
 }
 
 SceneObstacleMap::~SceneObstacleMap() = default;
@@ -416,25 +479,28 @@ ObstacleMapResult SceneObstacleMap::For(int target, const std::optional<Eigen::A
   for (int owner : m.owners) r.target_points += target >= 0 && owner == target;
 
   // The target map's occupied voxels: the scene's, and the other objects' end voxels (what
-  // MapFor(target) has occupied, without building it).
-  std::vector<Eigen::Vector3d> centres;
-  for (const auto& c : m.occupied_C) {
-    if (!roi_C || roi_C->contains(c)) centres.push_back(c);
+  // MapFor(target) has occupied, without building it). Keys (Pack) until the end: they sort as
+  // their centres do, and faster.
+  const internal::KeyBox in_roi(tree, roi_C);
+  std::vector<uint64_t> keys;
+  for (uint64_t k : m.occupied) {
+    if (in_roi.Contains(internal::Unpack(k))) keys.push_back(k);
   }
   for (const auto& k : m.OtherObjects(target)) {
-    const Eigen::Vector3d c = internal::FromOcto(tree.keyToCoord(k));
-    if (!roi_C || roi_C->contains(c)) centres.push_back(c);
+    if (in_roi.Contains(k)) keys.push_back(internal::Pack(k));
   }
-  r.occupied_voxels = static_cast<int>(centres.size());
+  r.occupied_voxels = static_cast<int>(keys.size());
 
   // Shadows: unknown voxels behind obstacle points (obstacles, and other objects for a target).
   if (options.unknown_occupied && options.shadow_depth > 0) {
-    octomap::KeySet target_keys;  // the end voxels of the target (of every object for none)
+    std::vector<uint64_t> target_keys;  // the end voxels of the target (of every object for none)
     for (const auto& [key, e] : m.ends) {
-      if (target < 0 ? !e.objects.empty() : e.Holds(target)) target_keys.insert(key);
+      if (target < 0 ? !e.objects.empty() : e.Holds(target))
+        target_keys.push_back(internal::Pack(key));
     }
+    std::sort(target_keys.begin(), target_keys.end());
     const double reach2 = options.shadow_depth * options.shadow_depth;
-    octomap::KeySet shadow;
+    std::vector<uint64_t> shadow;
     octomap::KeyRay ray;
     for (size_t i = 0; i < m.points_C.size(); ++i) {
       const int owner = m.owners[i];
@@ -450,25 +516,33 @@ ObstacleMapResult SceneObstacleMap::For(int target, const std::optional<Eigen::A
       }
       const Eigen::Vector3d stop = start + (options.shadow_depth / range) * start;
       if (!tree.computeRayKeys(internal::ToOcto(start), internal::ToOcto(stop), ray)) continue;
+      const bool starts_in_roi = !roi_C || roi_C->contains(start);
       for (const auto& k : ray) {
         if (k == key) continue;
-        const Eigen::Vector3d c = internal::FromOcto(tree.keyToCoord(k));
-        if (roi_C && !roi_C->contains(c)) {
+        if (!in_roi.Contains(k)) {
           // Leaving the ROI ends the shadow; not yet in it, keep going.
-          if (roi_C->contains(start)) break;
+          if (starts_in_roi) break;
           continue;
         }
         // The target or the support ends a shadow (their own shadows are not counted); other
         // obstacles' voxels (other objects' too, occupied in this map) and voxels some ray has
         // seen free are passed over.
-        if (m.support_ends->Contains(k) || target_keys.count(k) > 0) break;
-        if (!m.known->Contains(k)) shadow.insert(k);
+        if (m.support_ends->Contains(k) ||
+            std::binary_search(target_keys.begin(), target_keys.end(), internal::Pack(k)))
+          break;
+        if (!m.known->Contains(k)) shadow.push_back(internal::Pack(k));
       }
     }
-    for (const auto& k : shadow) centres.push_back(internal::FromOcto(tree.keyToCoord(k)));
+    std::sort(shadow.begin(), shadow.end());
+    shadow.erase(std::unique(shadow.begin(), shadow.end()), shadow.end());
+    keys.insert(keys.end(), shadow.begin(), shadow.end());
     r.shadow_voxels = static_cast<int>(shadow.size());
   }
-  internal::SortCentres(&centres);
+  std::sort(keys.begin(), keys.end());
+  std::vector<Eigen::Vector3d> centres;
+  centres.reserve(keys.size());
+  for (uint64_t k : keys)
+    centres.push_back(internal::FromOcto(tree.keyToCoord(internal::Unpack(k))));
   r.voxels_C.resolution = tree.getResolution();
   r.voxels_C.centers_W = std::move(centres);
 
