@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <chrono>
 #include <filesystem>
+#include <future>
 #include <iomanip>
 #include <iostream>
 #include <limits>
@@ -149,22 +150,6 @@ void AttachCollisionMeshes(const model::Scene& tested, const std::vector<int>& t
   ShareCollisionMeshes(built, targets, scenes);
 }
 
-std::vector<perception::ObstacleMapResult> TargetObstacleMaps(
-    const perception::SceneObstacleMap& scene_map, const std::vector<int>& targets,
-    const std::vector<planning::GraspScene>& scenes, double margin, int threads) {
-  if (scenes.size() != targets.size()) {
-    throw std::invalid_argument("TargetObstacleMaps: one grasp scene per target; got " +
-                                std::to_string(scenes.size()) + " for " +
-                                std::to_string(targets.size()));
-  }
-  std::vector<perception::ObstacleMapResult> maps(targets.size());
-  model::ParallelFor(static_cast<int>(targets.size()), threads, [&](int i) {
-    // The target's tree only when it is the one written (a single target).
-    maps[i] = scene_map.For(targets[i], RegionOfInterest(scenes[i], margin), targets.size() == 1);
-  });
-  return maps;
-}
-
 int DropTableCells(const planning::SupportPlane& table, double height,
                    model::OccupiedVoxels* voxels) {
   auto& c = voxels->centers_W;
@@ -176,6 +161,21 @@ int DropTableCells(const planning::SupportPlane& table, double height,
   return dropped;
 }
 
+namespace {
+
+// The voxels of `map` into `scene`, without the table's cells when there is a table.
+void AttachVoxels(const std::optional<planning::SupportPlane>& table,
+                  perception::ObstacleMapResult* map, planning::GraspScene* scene) {
+  if (table) {
+    const int dropped = DropTableCells(*table, kTableCellsHeight, &map->voxels_C);
+    map->message += "; " + std::to_string(dropped) + " of the table's cells dropped";
+  }
+  scene->obstacle_voxels_W = std::move(map->voxels_C);
+  scene->obstacle_voxels_built = planning::BuildVoxelObstacles(scene->obstacle_voxels_W);
+}
+
+}  // namespace
+
 void AttachObstacleVoxels(std::vector<perception::ObstacleMapResult>* maps,
                           std::vector<planning::GraspScene>* scenes,
                           const std::optional<planning::SupportPlane>& table, int threads) {
@@ -184,15 +184,8 @@ void AttachObstacleVoxels(std::vector<perception::ObstacleMapResult>* maps,
                                 std::to_string(scenes->size()) + " for " +
                                 std::to_string(maps->size()));
   }
-  model::ParallelFor(static_cast<int>(maps->size()), threads, [&](int i) {
-    if (table) {
-      const int dropped = DropTableCells(*table, kTableCellsHeight, &(*maps)[i].voxels_C);
-      (*maps)[i].message += "; " + std::to_string(dropped) + " of the table's cells dropped";
-    }
-    (*scenes)[i].obstacle_voxels_W = std::move((*maps)[i].voxels_C);
-    (*scenes)[i].obstacle_voxels_built =
-        planning::BuildVoxelObstacles((*scenes)[i].obstacle_voxels_W);
-  });
+  model::ParallelFor(static_cast<int>(maps->size()), threads,
+                     [&](int i) { AttachVoxels(table, &(*maps)[i], &(*scenes)[i]); });
 }
 
 SceneObstacles BuildSceneObstacles(const perception::PointCloud& cloud,
@@ -206,29 +199,43 @@ SceneObstacles BuildSceneObstacles(const perception::PointCloud& cloud,
   SceneObstacles out;
   map_options.threads = threads;
   const std::vector<bool> target = TargetFlags(tested, targets);
-  std::vector<std::shared_ptr<const planning::CollisionMesh>> built(tested.objects.size() +
-                                                                    tested.obstacles.size());
-  std::vector<double> seconds(built.size() + 1, 0.0);
-  auto since = [](std::chrono::steady_clock::time_point t0) {
-    return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-  };
-  // First the scene's octree and every mesh's collision tree, one task each (the octree first,
-  // the longest task); then each target's map from the octree.
-  model::ParallelFor(static_cast<int>(built.size()) + 1, threads, [&](int i) {
+  const int meshes = static_cast<int>(tested.objects.size() + tested.obstacles.size());
+  const int maps = static_cast<int>(targets.size());
+  std::vector<std::shared_ptr<const planning::CollisionMesh>> built(meshes);
+  out.maps.resize(maps);
+  std::vector<double> seconds(1 + meshes + maps, 0.0);
+  // Tasks: the scene's octree (first: every target's map waits for it), each mesh's collision
+  // tree, then each target's map and voxels. Task 0 is taken first and waits for nothing, so a
+  // target's task waits at most for the cast to end; its error is the one rethrown.
+  std::promise<void> cast;
+  const std::shared_future<void> cast_done = cast.get_future().share();
+  model::ParallelFor(1 + meshes + maps, threads, [&](int i) {
     const auto t0 = std::chrono::steady_clock::now();
     if (i == 0) {
-      out.scene_map.emplace(cloud, labels, map_options);
-    } else {
+      try {
+        out.scene_map.emplace(cloud, labels, map_options);
+        cast.set_value();
+      } catch (...) {
+        cast.set_exception(std::current_exception());
+        throw;
+      }
+    } else if (i <= meshes) {
       built[i - 1] = BuildSceneMesh(tested, target, i - 1, cache);
+    } else {
+      const int j = i - 1 - meshes;
+      cast_done.wait();
+      if (!out.scene_map) return;
+      // The target's tree only when it is the one written (a single target).
+      out.maps[j] =
+          out.scene_map->For(targets[j], RegionOfInterest((*scenes)[j], roi_margin), maps == 1);
+      AttachVoxels(table, &out.maps[j], &(*scenes)[j]);
     }
-    seconds[i] = since(t0);
+    seconds[i] = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   });
-  const auto t0 = std::chrono::steady_clock::now();
-  out.maps = TargetObstacleMaps(*out.scene_map, targets, *scenes, roi_margin, threads);
-  AttachObstacleVoxels(&out.maps, scenes, table, threads);
   ShareCollisionMeshes(built, targets, scenes);
-  out.seconds_octrees = seconds[0] + since(t0);
-  for (size_t i = 1; i < seconds.size(); ++i) out.seconds_meshes += seconds[i];
+  for (int i = 0; i < 1 + meshes + maps; ++i) {
+    (i >= 1 && i <= meshes ? out.seconds_meshes : out.seconds_octrees) += seconds[i];
+  }
   return out;
 }
 
@@ -328,8 +335,8 @@ int PlanCloud(const std::string& path, const PlanSettings& s, const CloudPlanSet
             << fit.seconds_load + fit.seconds_clean + fit.seconds_support + fit.seconds_cluster +
                    fit.seconds_fit
             << " s, meshes " << fit.seconds_mesh << " s, obstacles " << seconds_obstacles
-            << " s (octrees " << obstacles.seconds_octrees << " s; collision trees "
-            << obstacles.seconds_meshes << " s of work beside them)\n\n"
+            << " s (tasks side by side: octrees " << obstacles.seconds_octrees
+            << " s, collision trees " << obstacles.seconds_meshes << " s)\n\n"
             << std::defaultfloat;
   PrintPlans(plans, s.top);
   std::cout << "\nwrote " << WriteGraspsFile(fit.scene, path, s, plans, hand) << "\n";

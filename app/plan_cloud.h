@@ -37,13 +37,6 @@ void AddCloudPlanSettings(CLI::App* sub, CloudPlanSettings* settings);
 /// the hand with the octree's voxels.
 Eigen::AlignedBox3d RegionOfInterest(const planning::GraspScene& scene, double margin);
 
-/// The obstacle map of each of `targets` (object indices; scenes[i] is the grasp scene of
-/// targets[i]) in its RegionOfInterest, on `threads` threads (the result does not depend on it);
-/// the maps' trees only for a single target (the one plan CLOUD writes).
-std::vector<perception::ObstacleMapResult> TargetObstacleMaps(
-    const perception::SceneObstacleMap& scene_map, const std::vector<int>& targets,
-    const std::vector<planning::GraspScene>& scenes, double margin, int threads);
-
 /// m above the table's plane: the octree's cells whose centre is lower are the table's own (its
 /// points' cells stand up to a cell above the fitted plane, and the support fit takes the bottom
 /// centimetre of what stands on it), which the table box already stands for.
@@ -76,19 +69,22 @@ void AttachCollisionMeshes(const model::Scene& tested, const std::vector<int>& t
 struct SceneObstacles {
   /// The scene's octree (one cast of the cloud with its labels), for obstacles.bt.
   std::optional<perception::SceneObstacleMap> scene_map;
-  std::vector<perception::ObstacleMapResult> maps;  ///< One per target, voxels moved out.
-  /// Wall time (s) of the octrees (the scene's, then the targets' maps) and the sum of the
-  /// meshes' collision trees' (built beside the scene's octree).
+  /// One per target (its tree only for a single target, the one plan CLOUD writes), voxels moved
+  /// into its grasp scene.
+  std::vector<perception::ObstacleMapResult> maps;
+  /// The tasks' times (s), summed: the octrees' (the scene's cast and each target's map) and the
+  /// meshes' collision trees'. They run side by side.
   double seconds_octrees = 0, seconds_meshes = 0;
 };
 
 /// Builds the obstacles of the grasp scenes of `targets` (scenes[i] is targets[i]'s, made by
-/// MakeGraspScene(tested, ...)) on `threads` threads: the scene's octree (a SceneObstacleMap of
-/// `cloud` and `labels`; `map_options.threads` is replaced) beside each mesh's collision tree
-/// (as AttachCollisionMeshes builds and shares them), one task each, since none depends on
-/// another; then each target's map (TargetObstacleMaps in its RegionOfInterest grown by
-/// `roi_margin`) and voxels (AttachObstacleVoxels without the cells of `table`). The result does
-/// not depend on `threads`. Throws std::invalid_argument unless there is one scene per target.
+/// MakeGraspScene(tested, ...)) as tasks on `threads` threads: the scene's octree (a
+/// SceneObstacleMap of `cloud` and `labels`; `map_options.threads` is replaced), each mesh's
+/// collision tree (built and shared as AttachCollisionMeshes does), and, once the octree is cast,
+/// each target's obstacle map (SceneObstacleMap::For in its RegionOfInterest grown by
+/// `roi_margin`) with its voxels attached (as AttachObstacleVoxels does, without the cells of
+/// `table`). The result does not depend on `threads`. Throws std::invalid_argument unless there is
+/// one scene per target.
 SceneObstacles BuildSceneObstacles(const perception::PointCloud& cloud,
                                    const std::vector<int>& labels, const model::Scene& tested,
                                    const std::vector<int>& targets,

@@ -75,6 +75,71 @@ TEST(AttachCollisionMeshesTest, SharedTreesPlanExactlyAsTreesBuiltPerTester) {
   }
 }
 
+// The can, the box and the table 80 cm in front of the sensor, and a cloud of their tessellations'
+// vertices labelled as a fit labels them.
+struct SceneWithCloud {
+  model::Scene scene;
+  perception::PointCloud cloud;
+  std::vector<int> labels;
+  SceneWithCloud() {
+    scene.objects.push_back(Object("can", model::Cylinder(0.035, 0.12), 0.0, 0.86));
+    scene.objects.push_back(Object("box", model::Box(0.06, 0.05, 0.1), 0.15, 0.85));
+    scene.obstacles.push_back(Object("table", model::Box(0.8, 0.8, 0.02), 0.0, 0.79));
+    auto add = [&](const model::SceneObject& o, int label) {
+      const model::Primitive& p = o.primitives[0];
+      for (const auto& v : model::Tessellate(p.shape, 48).vertices) {
+        cloud.points.push_back((p.X_WP * v).cast<float>());
+        labels.push_back(label);
+      }
+    };
+    add(scene.objects[0], 0);
+    add(scene.objects[1], 1);
+    add(scene.obstacles[0], perception::kSupportOwner);
+  }
+};
+
+TEST(BuildSceneObstaclesTest, GivesWhatTheStepsGiveOnAnyThreadCount) {
+  const SceneWithCloud f;
+  const std::vector<int> targets = {0, 1};
+  auto scenes = [&] {
+    std::vector<planning::GraspScene> s;
+    for (int t : targets) s.push_back(app::MakeGraspScene(f.scene, f.scene.objects[t]));
+    return s;
+  };
+  // The steps one after the other.
+  std::vector<planning::GraspScene> stepwise = scenes();
+  const perception::SceneObstacleMap map(f.cloud, f.labels, perception::ObstacleMapOptions{});
+  std::vector<perception::ObstacleMapResult> maps;
+  for (size_t i = 0; i < targets.size(); ++i) {
+    maps.push_back(
+        map.For(targets[i], app::RegionOfInterest(stepwise[i], app::kDefaultRoiMargin), false));
+  }
+  const auto table = app::SupportOf(f.scene);
+  app::AttachObstacleVoxels(&maps, &stepwise, table, 1);
+  app::AttachCollisionMeshes(f.scene, targets, &stepwise, nullptr, 1);
+  for (int threads : {1, 2, 5}) {
+    std::vector<planning::GraspScene> tasks = scenes();
+    const app::SceneObstacles o =
+        app::BuildSceneObstacles(f.cloud, f.labels, f.scene, targets, {}, app::kDefaultRoiMargin,
+                                 table, &tasks, nullptr, threads);
+    ASSERT_TRUE(o.scene_map.has_value());
+    ASSERT_EQ(o.maps.size(), 2u);
+    for (size_t i = 0; i < targets.size(); ++i) {
+      EXPECT_EQ(o.maps[i].message, maps[i].message) << threads;
+      EXPECT_EQ(tasks[i].obstacle_voxels_W.centers_W, stepwise[i].obstacle_voxels_W.centers_W);
+      ASSERT_NE(tasks[i].obstacle_voxels_built, nullptr);
+      ASSERT_NE(tasks[i].object_built, nullptr);
+      EXPECT_EQ(tasks[i].obstacles_built.size(), 2u);  // the other object and the table
+    }
+    EXPECT_GT(tasks[0].obstacle_voxels_W.centers_W.size(), 100u);
+    EXPECT_EQ(tasks[0].object_built, tasks[1].obstacles_built[0]);  // the can's tree, shared
+  }
+  std::vector<planning::GraspScene> one_short(1);
+  EXPECT_THROW(app::BuildSceneObstacles(f.cloud, f.labels, f.scene, targets, {},
+                                        app::kDefaultRoiMargin, table, &one_short, nullptr, 2),
+               std::invalid_argument);
+}
+
 }  // namespace
 
 namespace app {
