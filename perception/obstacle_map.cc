@@ -171,8 +171,20 @@ class KeyBox {
     return k[0] >= lo_[0] && k[0] <= hi_[0] && k[1] >= lo_[1] && k[1] <= hi_[1] && k[2] >= lo_[2] &&
            k[2] <= hi_[2];
   }
+  // The box's corners as keys; a box with no key (an ROI between two voxels' centres) gives a
+  // box of one key, never contained.
+  octomap::OcTreeKey lo() const { return Key(lo_); }
+  octomap::OcTreeKey hi() const {
+    for (int a = 0; a < 3; ++a)
+      if (hi_[a] < lo_[a]) return Key(lo_);
+    return Key(hi_);
+  }
 
  private:
+  static octomap::OcTreeKey Key(const std::array<int, 3>& k) {
+    auto c = [](int v) { return static_cast<octomap::key_type>(std::clamp(v, 0, 65535)); };
+    return octomap::OcTreeKey(c(k[0]), c(k[1]), c(k[2]));
+  }
   std::array<int, 3> lo_{0, 0, 0}, hi_{65535, 65535, 65535};
 };
 
@@ -493,14 +505,15 @@ ObstacleMapResult SceneObstacleMap::For(int target, const std::optional<Eigen::A
 
   // Shadows: unknown voxels behind obstacle points (obstacles, and other objects for a target).
   if (options.unknown_occupied && options.shadow_depth > 0) {
-    std::vector<uint64_t> target_keys;  // the end voxels of the target (of every object for none)
+    // The end voxels of the target (of every object for none), and the shadows found, in the
+    // ROI (only voxels in it are looked up): bitmaps over its box of keys.
+    internal::KeyMarks target_keys(in_roi.lo(), in_roi.hi()), shadow_keys(in_roi.lo(), in_roi.hi());
     for (const auto& [key, e] : m.ends) {
-      if (target < 0 ? !e.objects.empty() : e.Holds(target))
-        target_keys.push_back(internal::Pack(key));
+      if (in_roi.Contains(key) && (target < 0 ? !e.objects.empty() : e.Holds(target)))
+        target_keys.Insert(key);
     }
-    std::sort(target_keys.begin(), target_keys.end());
     const double reach2 = options.shadow_depth * options.shadow_depth;
-    std::vector<uint64_t> shadow;
+    std::vector<uint64_t> shadow;  // each once
     octomap::KeyRay ray;
     for (size_t i = 0; i < m.points_C.size(); ++i) {
       const int owner = m.owners[i];
@@ -527,14 +540,14 @@ ObstacleMapResult SceneObstacleMap::For(int target, const std::optional<Eigen::A
         // The target or the support ends a shadow (their own shadows are not counted); other
         // obstacles' voxels (other objects' too, occupied in this map) and voxels some ray has
         // seen free are passed over.
-        if (m.support_ends->Contains(k) ||
-            std::binary_search(target_keys.begin(), target_keys.end(), internal::Pack(k)))
-          break;
-        if (!m.known->Contains(k)) shadow.push_back(internal::Pack(k));
+        if (m.support_ends->Contains(k) || target_keys.Contains(k)) break;
+        if (!m.known->Contains(k) && !shadow_keys.Contains(k)) {
+          shadow_keys.Insert(k);
+          shadow.push_back(internal::Pack(k));
+        }
       }
     }
     std::sort(shadow.begin(), shadow.end());
-    shadow.erase(std::unique(shadow.begin(), shadow.end()), shadow.end());
     keys.insert(keys.end(), shadow.begin(), shadow.end());
     r.shadow_voxels = static_cast<int>(shadow.size());
   }
