@@ -111,12 +111,15 @@ const HalfAngleTrig& Trig(double theta) {
 
 // Signed distance of p to the surface (positive outside) and the outward normal there.
 // `finite` false: the infinite side surface (cylinder, cone) used while fitting.
-double Distance(const Model& m, bool finite, const Vector3d& p, Vector3d* nhat) {
+// kNormal false: the distance alone (the same value), *nhat untouched: least squares' residuals
+// need no normal, and the normal's divisions were a good part of the cost.
+template <bool kNormal>
+double DistanceT(const Model& m, bool finite, const Vector3d& p, Vector3d* nhat) {
   switch (m.type) {
     case Type::kSphere: {
       const Vector3d v = p - m.c;
       const double len = v.norm();
-      *nhat = len > 0 ? Vector3d(v / len) : Vector3d::UnitZ();
+      if constexpr (kNormal) *nhat = len > 0 ? Vector3d(v / len) : Vector3d::UnitZ();
       return len - m.r;
     }
     case Type::kCylinder: {
@@ -124,10 +127,11 @@ double Distance(const Model& m, bool finite, const Vector3d& p, Vector3d* nhat) 
       const double t = v.dot(m.a);
       const Vector3d w = v - t * m.a;
       const double rho = w.norm();
-      const Vector3d u = rho > 0 ? Vector3d(w / rho) : FrameFromZ(m.a).col(0);
+      Vector3d u;
+      if constexpr (kNormal) u = rho > 0 ? Vector3d(w / rho) : FrameFromZ(m.a).col(0);
       const double dx = rho - m.r;
       if (!finite) {
-        *nhat = u;
+        if constexpr (kNormal) *nhat = u;
         return dx;
       }
       const double hm = 0.5 * (m.t0 + m.t1), hh = 0.5 * (m.t1 - m.t0);
@@ -136,14 +140,14 @@ double Distance(const Model& m, bool finite, const Vector3d& p, Vector3d* nhat) 
       if (dx > 0 || dy > 0) {
         const double ox = std::max(dx, 0.0), oy = std::max(dy, 0.0);
         const double d = std::hypot(ox, oy);
-        *nhat = (ox * u + oy * s * m.a) / d;
+        if constexpr (kNormal) *nhat = (ox * u + oy * s * m.a) / d;
         return d;
       }
       if (dx > dy) {
-        *nhat = u;
+        if constexpr (kNormal) *nhat = u;
         return dx;
       }
-      *nhat = s * m.a;
+      if constexpr (kNormal) *nhat = s * m.a;
       return dy;
     }
     case Type::kCone: {
@@ -151,17 +155,20 @@ double Distance(const Model& m, bool finite, const Vector3d& p, Vector3d* nhat) 
       const double h = v.dot(m.a);
       const Vector3d w = v - h * m.a;
       const double rho = w.norm();
-      const Vector3d u = rho > 0 ? Vector3d(w / rho) : FrameFromZ(m.a).col(0);
       const HalfAngleTrig& trig = Trig(m.theta);
       const double ct = trig.ct, st = trig.st;
-      const Vector3d side = ct * u - st * m.a;
+      Vector3d side;
+      if constexpr (kNormal) {
+        const Vector3d u = rho > 0 ? Vector3d(w / rho) : FrameFromZ(m.a).col(0);
+        side = ct * u - st * m.a;
+      }
       if (!finite) {
         if (h * ct + rho * st < 0) {  // nearest to the apex
           const double len = v.norm();
-          *nhat = len > 0 ? Vector3d(v / len) : side;
+          if constexpr (kNormal) *nhat = len > 0 ? Vector3d(v / len) : side;
           return len;
         }
-        *nhat = side;
+        if constexpr (kNormal) *nhat = side;
         return rho * ct - h * st;
       }
       const double R = m.t1 * trig.tn;
@@ -172,10 +179,10 @@ double Distance(const Model& m, bool finite, const Vector3d& p, Vector3d* nhat) 
       const double db = std::hypot(rho - std::clamp(rho, 0.0, R), h - m.t1);
       const bool inside = h >= 0 && h <= m.t1 && rho * ct <= h * st;
       if (dl <= db) {
-        *nhat = side;
+        if constexpr (kNormal) *nhat = side;
         return inside ? -dl : dl;
       }
-      *nhat = m.a;
+      if constexpr (kNormal) *nhat = m.a;
       return inside ? -db : db;
     }
     case Type::kBox: {
@@ -184,18 +191,27 @@ double Distance(const Model& m, bool finite, const Vector3d& p, Vector3d* nhat) 
       if ((e.array() > 0).any()) {
         const Vector3d o = e.cwiseMax(0.0);
         const double d = o.norm();
-        Vector3d nl;
-        for (int k = 0; k < 3; ++k) nl[k] = (q[k] >= 0 ? 1.0 : -1.0) * o[k] / d;
-        *nhat = m.R * nl;
+        if constexpr (kNormal) {
+          Vector3d nl;
+          for (int k = 0; k < 3; ++k) nl[k] = (q[k] >= 0 ? 1.0 : -1.0) * o[k] / d;
+          *nhat = m.R * nl;
+        }
         return d;
       }
       int k = 0;
       const double d = e.maxCoeff(&k);
-      *nhat = (q[k] >= 0 ? 1.0 : -1.0) * m.R.col(k);
+      if constexpr (kNormal) *nhat = (q[k] >= 0 ? 1.0 : -1.0) * m.R.col(k);
       return d;
     }
   }
   return kInf;
+}
+
+double Distance(const Model& m, bool finite, const Vector3d& p, Vector3d* nhat) {
+  return DistanceT<true>(m, finite, p, nhat);
+}
+double DistanceOnly(const Model& m, bool finite, const Vector3d& p) {
+  return DistanceT<false>(m, finite, p, nullptr);
 }
 
 // The sign (+1 or -1) of the majority of n_i · nhat_i among the points within `gate` of the
@@ -304,9 +320,8 @@ Model Unpack(const VectorXd& x, const Model& base) {
 void Residuals(const Model& m, bool finite, const Points& pts, const std::vector<int>& idx,
                const VectorXd& sqrt_w, VectorXd* r) {
   r->resize(static_cast<Eigen::Index>(idx.size()));
-  Vector3d nm;
   for (size_t k = 0; k < idx.size(); ++k)
-    (*r)[k] = sqrt_w[k] * Distance(m, finite, pts.p[idx[k]], &nm);
+    (*r)[k] = sqrt_w[k] * DistanceOnly(m, finite, pts.p[idx[k]]);
 }
 
 // Levenberg-Marquardt with a forward-difference Jacobian on the true point-to-surface distance.
