@@ -283,15 +283,19 @@ struct GraspTester::Impl {
       }
       return false;
     };
-    h.object = collides(*object_obb);
+    // A mesh whose bounds (meshes are in W) miss the link's pieces' bounds cannot collide with
+    // them: FCL is not asked (most obstacles are far from most links).
+    const Eigen::AlignedBox3d box = PiecesBox(link, X_WL);
+    auto near = [&box](const fcl::CollisionGeometryd& mesh) {
+      return box.intersects(Eigen::AlignedBox3d(mesh.aabb_local.min_, mesh.aabb_local.max_));
+    };
+    h.object = near(*object_obb) && collides(*object_obb);
     for (const auto& o : obstacles) {
       if (h.obstacle) break;
-      h.obstacle = collides(*o);
+      h.obstacle = near(*o) && collides(*o);
     }
     // The occupancy cells (an fcl::OcTree) collide through the same call.
-    if (!h.obstacle && voxels && voxels->MayOverlap(PiecesBox(link, X_WL))) {
-      h.obstacle = collides(*voxels->tree);
-    }
+    if (!h.obstacle && voxels && voxels->MayOverlap(box)) h.obstacle = collides(*voxels->tree);
     return h;
   }
 
