@@ -81,12 +81,19 @@ class KeyMarks {
     const int64_t v = Index(k);
     bits_[v >> 6] |= uint64_t{1} << (v & 63);
   }
+  // Small enough to be inlined in the shadows' loop, which asks four times per voxel; the hash
+  // set's lookup out of line.
   bool Contains(const octomap::OcTreeKey& k) const {
-    if (!dense_) return set_.count(k) > 0;
-    for (int i = 0; i < 3; ++i) {
-      if (k[i] < lo_[i] || static_cast<int64_t>(k[i]) - lo_[i] >= dims_[i]) return false;
-    }
-    const int64_t v = Index(k);
+    if (!dense_) return SparseContains(k);
+    // Below lo_ wraps around to a large unsigned offset: one comparison per axis.
+    const uint64_t x = static_cast<uint32_t>(k[0] - lo_[0]),
+                   y = static_cast<uint32_t>(k[1] - lo_[1]),
+                   z = static_cast<uint32_t>(k[2] - lo_[2]);
+    if (x >= static_cast<uint64_t>(dims_[0]) || y >= static_cast<uint64_t>(dims_[1]) ||
+        z >= static_cast<uint64_t>(dims_[2]))
+      return false;
+    const uint64_t v =
+        x + static_cast<uint64_t>(dims_[0]) * (y + static_cast<uint64_t>(dims_[1]) * z);
     return (bits_[v >> 6] >> (v & 63)) & 1;
   }
   // Adds every key of `other`, a set over the same box.
@@ -120,6 +127,9 @@ class KeyMarks {
 
  private:
   static constexpr int64_t kMaxDenseKeys = int64_t{1} << 28;  // 32 MB of bits
+  [[gnu::noinline]] bool SparseContains(const octomap::OcTreeKey& k) const {
+    return set_.count(k) > 0;
+  }
   int64_t Index(const octomap::OcTreeKey& k) const {
     return (k[0] - lo_[0]) + dims_[0] * ((k[1] - lo_[1]) + dims_[1] * (k[2] - lo_[2]));
   }
