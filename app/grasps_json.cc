@@ -118,6 +118,8 @@ nlohmann::ordered_json GraspsJson(const GraspsFileInfo& info,
                   ? nlohmann::ordered_json(Clean(c.check_friction, 1e-12))
                   : nlohmann::ordered_json(nullptr);
           j["check"]["critical_contacts"] = c.critical_contacts;
+          j["check"]["bare_force_closure"] = c.bare_force_closure;
+          j["check"]["shifted_holds"] = c.shifted_holds;
         } else {
           j["check"] = nullptr;
         }

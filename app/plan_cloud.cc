@@ -85,8 +85,24 @@ planning::ObjectPlan PlanFittedObject(const model::Scene& fitted, const model::S
     if (check.obstacles_W.size() == scene.obstacles_W.size()) {
       check.obstacles_built = scene.obstacles_built;
     }
+    // The check again with only the scene's obstacles (the table), without the other objects'
+    // meshes and the voxels, whose shapes the cloud tells least (MakeGraspScene lists the other
+    // objects first, then the scene's obstacles).
+    planning::GraspScene bare = check;
+    const auto others = static_cast<std::ptrdiff_t>(
+        bare.obstacles_W.size() - std::min(bare.obstacles_W.size(), tested.obstacles.size()));
+    bare.obstacles_W.erase(bare.obstacles_W.begin(), bare.obstacles_W.begin() + others);
+    if (bare.obstacles_built.size() == check.obstacles_W.size()) {
+      auto& built = bare.obstacles_built;
+      built.erase(built.begin(), built.begin() + others);
+    } else {
+      bare.obstacles_built.clear();
+    }
+    bare.obstacle_voxels_W = {};
+    bare.obstacle_voxels_built = nullptr;
     planning::CrossCheckAndRank(hand, std::move(check),
-                                on_primitives ? "reconstructed" : "primitives", options, &plan);
+                                on_primitives ? "reconstructed" : "primitives", options, &plan,
+                                std::move(bare));
   }
   return plan;
 }

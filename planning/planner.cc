@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <atomic>
 #include <chrono>
+#include <memory>
 #include <numeric>
 #include <sstream>
 #include <stdexcept>
@@ -156,7 +157,8 @@ int CriticalContacts(const std::vector<Contact>& contacts) {
 }
 
 void CrossCheckAndRank(const hand::HandModel& hand, GraspScene other, const std::string& checked_on,
-                       const PlannerOptions& options, ObjectPlan* plan) {
+                       const PlannerOptions& options, ObjectPlan* plan,
+                       std::optional<GraspScene> bare) {
   std::string error;
   if (!options.IsValid(&error)) throw std::invalid_argument("PlannerOptions: " + error);
   if (!plan) throw std::invalid_argument("CrossCheckAndRank: plan must not be null");
@@ -165,6 +167,10 @@ void CrossCheckAndRank(const hand::HandModel& hand, GraspScene other, const std:
   tester_options.threads = std::max(1, options.threads);
   tester_options.compute_volume = false;  // the check's epsilon is all the ranking uses
   const GraspTester tester(hand, std::move(other), tester_options);
+  std::unique_ptr<const GraspTester> bare_tester;
+  if (bare) {
+    bare_tester = std::make_unique<const GraspTester>(hand, std::move(*bare), tester_options);
+  }
   const int n = static_cast<int>(plan->ranked.size());
   std::vector<CrossCheck> checks(n);
   // The most friction any contact could have: the hand's contact links on the grippiest material.
@@ -189,6 +195,10 @@ void CrossCheckAndRank(const hand::HandModel& hand, GraspScene other, const std:
     if (r.quality.force_closure && static_cast<int>(contacts.size()) <= kMaxCriticalContacts) {
       c.critical_contacts = CriticalOfHolding(contacts);
     }
+    if (r.quality.force_closure && bare_tester) {
+      const GraspResult b = bare_tester->Test(g.candidate);
+      c.bare_force_closure = b.outcome == Outcome::kEvaluated && b.quality.force_closure;
+    }
     // The friction decides only among grasps whose worse epsilons tie, in practice at 0.
     if (c.robust_epsilon == 0) c.check_friction = HoldingFriction(contacts, mu_cap);
   };
@@ -212,6 +222,7 @@ void CrossCheckAndRank(const hand::HandModel& hand, GraspScene other, const std:
     const CrossCheck& ca = checks[a];
     const CrossCheck& cb = checks[b];
     if (ca.quality.force_closure != cb.quality.force_closure) return ca.quality.force_closure;
+    if (ca.bare_force_closure != cb.bare_force_closure) return ca.bare_force_closure;
     if (ca.critical_contacts != cb.critical_contacts) {
       return ca.critical_contacts < cb.critical_contacts;
     }
@@ -222,6 +233,29 @@ void CrossCheckAndRank(const hand::HandModel& hand, GraspScene other, const std:
     }
     return a < b;  // the former rank: the plan's epsilon, then volume, then generation order
   });
+  // The leading grasps (up to kShiftedLeaders that hold on the check, bare alike) again on the
+  // check from starts kShiftedStart off along the palm's x and y axes: those whose closure
+  // survives more of the four shifts first.
+  int leaders = 0;
+  while (leaders < std::min(n, kShiftedLeaders) && checks[order[leaders]].quality.force_closure &&
+         checks[order[leaders]].bare_force_closure == checks[order[0]].bare_force_closure) {
+    ++leaders;
+  }
+  if (leaders > 1) {
+    std::vector<char> held(leaders * 4, 0);
+    model::ParallelFor(leaders * 4, options.threads, [&](int k) {
+      GraspCandidate shifted = plan->ranked[order[k / 4]].candidate;
+      const int axis = (k % 4) / 2, sign = k % 2 ? -1 : 1;
+      shifted.X_WH_start.translation() +=
+          sign * kShiftedStart * shifted.X_WH_start.linear().col(axis);
+      const GraspResult r = tester.Test(shifted);
+      held[k] = r.outcome == Outcome::kEvaluated && r.quality.force_closure;
+    });
+    for (int k = 0; k < leaders * 4; ++k) checks[order[k / 4]].shifted_holds += held[k];
+    std::stable_sort(order.begin(), order.begin() + leaders, [&](int a, int b) {
+      return checks[a].shifted_holds > checks[b].shifted_holds;
+    });
+  }
   std::vector<GraspResult> ranked;
   plan->checks.clear();
   for (int i : order) {

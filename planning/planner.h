@@ -7,6 +7,7 @@
 
 #include <limits>
 #include <map>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -58,6 +59,13 @@ struct CrossCheck {
   /// CriticalContacts of the check's contacts: how many of them the check's force closure cannot
   /// lose (0 without it, and for a closure of more than kMaxCriticalContacts contacts).
   int critical_contacts = 0;
+  /// Whether the check still holds with only the obstacles known for certain (CrossCheckAndRank's
+  /// `bare` scene: e.g. the table, not the other objects' meshes nor the voxels); false when the
+  /// check does not hold or no bare scene was given.
+  bool bare_force_closure = false;
+  /// For the leading grasps only (CrossCheckAndRank): of the check re-executed from four starts
+  /// kShiftedStart off along the palm's x and y axes, how many hold; 0 for the others.
+  int shifted_holds = 0;
 };
 
 /// CrossCheckAndRank counts critical contacts only for checks of at most this many contacts; a
@@ -67,6 +75,12 @@ struct CrossCheck {
 /// for the rest of its plan. In the sim-to-truth plans, no grasp of more than 12 contacts among
 /// each object's best ten had a critical one.)
 constexpr int kMaxCriticalContacts = 12;
+
+/// CrossCheckAndRank re-executes the leading grasps (up to this many that hold on the check) from
+/// starts this far off (m) along the palm's x and y axes: the error of a hand placed by an arm,
+/// and about the fit's rms.
+constexpr int kShiftedLeaders = 5;
+constexpr double kShiftedStart = 1e-3;
 
 struct ObjectPlan {
   std::string object;
@@ -89,18 +103,24 @@ ObjectPlan PlanObject(const std::string& name, const std::vector<model::Primitiv
 /// object, e.g. its fitted primitives, with the same obstacles), and when none of them holds
 /// there too (the two models disagree about the object) every other evaluated grasp as well;
 /// records the checks under the name `checked_on`, and re-ranks by
-/// 1. force closure on the check (true first),
+/// 1. force closure on the check (true first), and among those that hold there, force closure of
+///    the check re-executed in `bare` (when given: `other` with only the obstacles known for
+///    certain, e.g. the table; true first: a closure that does not rest on the uncertain ones),
 /// 2. the check's critical contacts (CriticalContacts, ascending: a closure that survives the loss
 ///    of any one contact first; counted for checks of up to kMaxCriticalContacts contacts),
 /// 3. the worse of the two epsilons (descending),
 /// 4. the friction the check's contacts need (CrossCheck::check_friction, ascending),
 /// 5. the friction the plan's contacts need (CrossCheck::holding_friction, ascending),
-/// 6. the former rank (the plan's epsilon, volume, generation order).
+/// 6. the former rank (the plan's epsilon, volume, generation order);
+/// then the leading grasps (up to kShiftedLeaders that hold on the check, all with the first one's
+/// bare closure) are re-executed on the check from four starts kShiftedStart off along the palm's
+/// x and y axes, and ordered by how many of those hold (descending; ties keep the order above).
 /// So a grasp that holds on both models comes before one that holds on one only, and when the
 /// check rejects every grasp, the one nearest to holding comes first.
 /// Deterministic for any `options.threads`.
 void CrossCheckAndRank(const hand::HandModel& hand, GraspScene other, const std::string& checked_on,
-                       const PlannerOptions& options, ObjectPlan* plan);
+                       const PlannerOptions& options, ObjectPlan* plan,
+                       std::optional<GraspScene> bare = std::nullopt);
 
 /// The smallest friction coefficient mu in [0, mu_max] such that `contacts` with every friction set
 /// to mu have force closure, to within `tolerance` (bisection: force closure only grows with mu);

@@ -394,6 +394,83 @@ TEST(PlannerTest, CriticalContactsAreTheContactsAClosureCannotLose) {
   EXPECT_EQ(CriticalContacts({}), 0);
 }
 
+TEST(PlannerTest, AmongGraspsHoldingOnTheCheckThoseHoldingInTheBareSceneComeFirst) {
+  const model::Primitive body{"body", model::Cylinder(0.035, 0.15), Eigen::Isometry3d::Identity(),
+                              std::nullopt, std::nullopt};
+  PlannerOptions options;
+  options.tester.compute_volume = false;
+  const ObjectPlan plan = PlanObject("can", {body}, Barrett(), CylinderScene(0.035, 0.15), options);
+  // The bare scene: the same can with a wall where the starts on the +x side stand, so that some
+  // grasps holding on the check (the plain can) fail there.
+  GraspScene bare = CylinderScene(0.035, 0.15);
+  model::TriangleMesh wall = model::Tessellate(model::Box(0.05, 0.6, 0.6));
+  for (auto& v : wall.vertices) v.x() += 0.115;
+  bare.obstacles_W.push_back(wall);
+  ObjectPlan robust = plan;
+  CrossCheckAndRank(Barrett(), CylinderScene(0.035, 0.15), "plastic", options, &robust, bare);
+  const GraspTester bare_tester(Barrett(), bare, options.tester);
+  int bare_held = 0, bare_failed = 0;
+  bool seen_bare_failure = false;
+  for (size_t i = 0; i < robust.ranked.size(); ++i) {
+    const CrossCheck& c = robust.checks[i];
+    if (!c.quality.force_closure) {
+      EXPECT_FALSE(c.bare_force_closure);
+      continue;
+    }
+    const GraspResult b = bare_tester.Test(robust.ranked[i].candidate);
+    const bool holds = b.outcome == Outcome::kEvaluated && b.quality.force_closure;
+    EXPECT_EQ(c.bare_force_closure, holds) << "rank " << i + 1;
+    (holds ? bare_held : bare_failed)++;
+    if (!holds) seen_bare_failure = true;
+    EXPECT_FALSE(holds && seen_bare_failure) << "rank " << i + 1 << " holds bare after a failure";
+  }
+  EXPECT_GT(bare_held, 0);
+  EXPECT_GT(bare_failed, 0);
+  // Without a bare scene nothing is marked.
+  ObjectPlan plain = plan;
+  CrossCheckAndRank(Barrett(), CylinderScene(0.035, 0.15), "plastic", options, &plain);
+  for (const CrossCheck& c : plain.checks) EXPECT_FALSE(c.bare_force_closure);
+}
+
+TEST(PlannerTest, TheLeadingGraspsAreRankedByHowManyShiftedStartsHoldOnTheCheck) {
+  const model::Primitive body{"body", model::Cylinder(0.035, 0.15), Eigen::Isometry3d::Identity(),
+                              std::nullopt, std::nullopt};
+  PlannerOptions options;
+  options.tester.compute_volume = false;
+  const ObjectPlan plan = PlanObject("can", {body}, Barrett(), CylinderScene(0.035, 0.15), options);
+  ObjectPlan robust = plan;
+  CrossCheckAndRank(Barrett(), CylinderScene(0.035, 0.15), "plastic", options, &robust);
+  const GraspTester tester(Barrett(), CylinderScene(0.035, 0.15), options.tester);
+  int leaders = 0;
+  while (leaders < std::min<int>(kShiftedLeaders, robust.ranked.size()) &&
+         robust.checks[leaders].quality.force_closure) {
+    ++leaders;
+  }
+  ASSERT_GT(leaders, 1);
+  for (int i = 0; i < static_cast<int>(robust.ranked.size()); ++i) {
+    const CrossCheck& c = robust.checks[i];
+    if (i >= leaders) {
+      EXPECT_EQ(c.shifted_holds, 0) << "rank " << i + 1;
+      continue;
+    }
+    if (i > 0) {
+      EXPECT_GE(robust.checks[i - 1].shifted_holds, c.shifted_holds) << "rank " << i + 1;
+    }
+    // The count is that of the four starts 1 mm off along the palm's x and y axes.
+    int held = 0;
+    for (int axis = 0; axis < 2; ++axis) {
+      for (int sign : {1, -1}) {
+        GraspCandidate shifted = robust.ranked[i].candidate;
+        shifted.X_WH_start.translation() +=
+            sign * kShiftedStart * shifted.X_WH_start.linear().col(axis);
+        const GraspResult r = tester.Test(shifted);
+        held += r.outcome == Outcome::kEvaluated && r.quality.force_closure;
+      }
+    }
+    EXPECT_EQ(c.shifted_holds, held) << "rank " << i + 1;
+  }
+}
+
 TEST(PlannerTest, WhenNoGraspHoldsOnBothModelsThoseHoldingOnTheCheckComeFirst) {
   // Planned on a frictionless can, no grasp has force closure; the check, on the same can of
   // plastic, is run for every grasp, and those that hold there come first.
