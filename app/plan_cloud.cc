@@ -100,9 +100,11 @@ planning::ObjectPlan PlanFittedObject(const model::Scene& fitted, const model::S
     }
     bare.obstacle_voxels_W = {};
     bare.obstacle_voxels_built = nullptr;
+    // Nothing to leave out (one object, no voxels): the bare check would be the check.
+    const bool same = others == 0 && check.obstacle_voxels_W.empty();
     planning::CrossCheckAndRank(hand, std::move(check),
                                 on_primitives ? "reconstructed" : "primitives", options, &plan,
-                                std::move(bare));
+                                same ? std::nullopt : std::make_optional(std::move(bare)));
   }
   return plan;
 }

@@ -195,7 +195,8 @@ void CrossCheckAndRank(const hand::HandModel& hand, GraspScene other, const std:
     if (r.quality.force_closure && static_cast<int>(contacts.size()) <= kMaxCriticalContacts) {
       c.critical_contacts = CriticalOfHolding(contacts);
     }
-    if (r.quality.force_closure && bare_tester) {
+    c.bare_force_closure = r.quality.force_closure;  // without a bare scene, the check's own
+    if (c.bare_force_closure && bare_tester) {
       const GraspResult b = bare_tester->Test(g.candidate);
       c.bare_force_closure = b.outcome == Outcome::kEvaluated && b.quality.force_closure;
     }

@@ -61,7 +61,7 @@ struct CrossCheck {
   int critical_contacts = 0;
   /// Whether the check still holds with only the obstacles known for certain (CrossCheckAndRank's
   /// `bare` scene: e.g. the table, not the other objects' meshes nor the voxels); false when the
-  /// check does not hold or no bare scene was given.
+  /// check does not hold; the check's own closure when no bare scene was given.
   bool bare_force_closure = false;
   /// For the leading grasps only (CrossCheckAndRank): of the check re-executed from four starts
   /// kShiftedStart off along the palm's x and y axes, how many hold; 0 for the others.
@@ -104,8 +104,9 @@ ObjectPlan PlanObject(const std::string& name, const std::vector<model::Primitiv
 /// there too (the two models disagree about the object) every other evaluated grasp as well;
 /// records the checks under the name `checked_on`, and re-ranks by
 /// 1. force closure on the check (true first), and among those that hold there, force closure of
-///    the check re-executed in `bare` (when given: `other` with only the obstacles known for
-///    certain, e.g. the table; true first: a closure that does not rest on the uncertain ones),
+///    the check re-executed in `bare` (`other` with only the obstacles known for certain, e.g.
+///    the table; true first: a closure that does not rest on the uncertain ones; when no bare
+///    scene is given, e.g. `other` has no uncertain obstacles, the check's closure stands for it),
 /// 2. the check's critical contacts (CriticalContacts, ascending: a closure that survives the loss
 ///    of any one contact first; counted for checks of up to kMaxCriticalContacts contacts),
 /// 3. the worse of the two epsilons (descending),

@@ -394,12 +394,17 @@ TEST(PlannerTest, CriticalContactsAreTheContactsAClosureCannotLose) {
   EXPECT_EQ(CriticalContacts({}), 0);
 }
 
-TEST(PlannerTest, AmongGraspsHoldingOnTheCheckThoseHoldingInTheBareSceneComeFirst) {
+// The plan of a plastic can (radius 35 mm, 15 cm tall) standing in free space.
+ObjectPlan PlanCan(const PlannerOptions& options) {
   const model::Primitive body{"body", model::Cylinder(0.035, 0.15), Eigen::Isometry3d::Identity(),
                               std::nullopt, std::nullopt};
+  return PlanObject("can", {body}, Barrett(), CylinderScene(0.035, 0.15), options);
+}
+
+TEST(PlannerTest, AmongGraspsHoldingOnTheCheckThoseHoldingInTheBareSceneComeFirst) {
   PlannerOptions options;
   options.tester.compute_volume = false;
-  const ObjectPlan plan = PlanObject("can", {body}, Barrett(), CylinderScene(0.035, 0.15), options);
+  const ObjectPlan plan = PlanCan(options);
   // The bare scene: the same can with a wall where the starts on the +x side stand, so that some
   // grasps holding on the check (the plain can) fail there.
   GraspScene bare = CylinderScene(0.035, 0.15);
@@ -426,18 +431,18 @@ TEST(PlannerTest, AmongGraspsHoldingOnTheCheckThoseHoldingInTheBareSceneComeFirs
   }
   EXPECT_GT(bare_held, 0);
   EXPECT_GT(bare_failed, 0);
-  // Without a bare scene nothing is marked.
+  // Without a bare scene the check's own closure stands for it.
   ObjectPlan plain = plan;
   CrossCheckAndRank(Barrett(), CylinderScene(0.035, 0.15), "plastic", options, &plain);
-  for (const CrossCheck& c : plain.checks) EXPECT_FALSE(c.bare_force_closure);
+  for (const CrossCheck& c : plain.checks) {
+    EXPECT_EQ(c.bare_force_closure, c.quality.force_closure);
+  }
 }
 
 TEST(PlannerTest, TheLeadingGraspsAreRankedByHowManyShiftedStartsHoldOnTheCheck) {
-  const model::Primitive body{"body", model::Cylinder(0.035, 0.15), Eigen::Isometry3d::Identity(),
-                              std::nullopt, std::nullopt};
   PlannerOptions options;
   options.tester.compute_volume = false;
-  const ObjectPlan plan = PlanObject("can", {body}, Barrett(), CylinderScene(0.035, 0.15), options);
+  const ObjectPlan plan = PlanCan(options);
   ObjectPlan robust = plan;
   CrossCheckAndRank(Barrett(), CylinderScene(0.035, 0.15), "plastic", options, &robust);
   const GraspTester tester(Barrett(), CylinderScene(0.035, 0.15), options.tester);
