@@ -235,8 +235,8 @@ void CrossCheckAndRank(const hand::HandModel& hand, GraspScene other, const std:
     return a < b;  // the former rank: the plan's epsilon, then volume, then generation order
   });
   // The leading grasps (up to kShiftedLeaders that hold on the check, bare alike) again on the
-  // check from starts kShiftedStart off along the palm's x and y axes: those whose closure
-  // survives more of the four shifts first.
+  // bare check (the check without a bare scene) from starts kShiftedStart off along the palm's x
+  // and y axes: those whose closure survives more of the four shifts first.
   int leaders = 0;
   while (leaders < std::min(n, kShiftedLeaders) && checks[order[leaders]].quality.force_closure &&
          checks[order[leaders]].bare_force_closure == checks[order[0]].bare_force_closure) {
@@ -249,7 +249,7 @@ void CrossCheckAndRank(const hand::HandModel& hand, GraspScene other, const std:
       const int axis = (k % 4) / 2, sign = k % 2 ? -1 : 1;
       shifted.X_WH_start.translation() +=
           sign * kShiftedStart * shifted.X_WH_start.linear().col(axis);
-      const GraspResult r = tester.Test(shifted);
+      const GraspResult r = (bare_tester ? *bare_tester : tester).Test(shifted);
       held[k] = r.outcome == Outcome::kEvaluated && r.quality.force_closure;
     });
     for (int k = 0; k < leaders * 4; ++k) checks[order[k / 4]].shifted_holds += held[k];

@@ -63,8 +63,9 @@ struct CrossCheck {
   /// `bare` scene: e.g. the table, not the other objects' meshes nor the voxels); false when the
   /// check does not hold; the check's own closure when no bare scene was given.
   bool bare_force_closure = false;
-  /// For the leading grasps only (CrossCheckAndRank): of the check re-executed from four starts
-  /// kShiftedStart off along the palm's x and y axes, how many hold; 0 for the others.
+  /// For the leading grasps only (CrossCheckAndRank): of the bare check (the check without a bare
+  /// scene) re-executed from four starts kShiftedStart off along the palm's x and y axes, how many
+  /// hold; 0 for the others.
   int shifted_holds = 0;
 };
 
@@ -114,8 +115,9 @@ ObjectPlan PlanObject(const std::string& name, const std::vector<model::Primitiv
 /// 5. the friction the plan's contacts need (CrossCheck::holding_friction, ascending),
 /// 6. the former rank (the plan's epsilon, volume, generation order);
 /// then the leading grasps (up to kShiftedLeaders that hold on the check, all with the first one's
-/// bare closure) are re-executed on the check from four starts kShiftedStart off along the palm's
-/// x and y axes, and ordered by how many of those hold (descending; ties keep the order above).
+/// bare closure) are re-executed in `bare` (or `other`, without it) from four starts kShiftedStart
+/// off along the palm's x and y axes, and ordered by how many of those hold (descending; ties keep
+/// the order above).
 /// So a grasp that holds on both models comes before one that holds on one only, and when the
 /// check rejects every grasp, the one nearest to holding comes first.
 /// Deterministic for any `options.threads`.

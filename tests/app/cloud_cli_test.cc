@@ -1,6 +1,7 @@
 // `primgrasp fit` and `primgrasp plan CLOUD` end to end, on a scene from the project's generator
 // and on the recorded clouds in ../shared/data/clouds.
 
+#include <algorithm>
 #include <filesystem>
 #include <string>
 #include <tuple>
@@ -57,8 +58,9 @@ double DeepestBelowTable(const nlohmann::json& grasps, const model::Scene& scene
 
 // Robust ranking (the default): each force-closure grasp of a plan from a cloud is checked on the
 // primitives (every grasp when none of those holds there too) and ranked by the check's force
-// closure, its critical contacts (fewer first), then the worse epsilon; the fields are added, the
-// contract's are all there.
+// closure, the bare check's, the check's critical contacts (fewer first), then the worse epsilon;
+// the leading grasps (up to 5 holding on the check, bare alike) then by how many shifted starts
+// hold (more first); the fields are added, the contract's are all there.
 // With a table: no start pose comes from below it, and the support rules are there.
 void ExpectRobustRankingAndStartsFromAbove(const nlohmann::json& grasps,
                                            const model::Scene& fitted) {
@@ -72,8 +74,29 @@ void ExpectRobustRankingAndStartsFromAbove(const nlohmann::json& grasps,
     EXPECT_EQ(o["checked_on"], "primitives");
     bool agree = false;  // some grasp holds on both models
     for (const auto& g : o["grasps"]) agree |= g["robust_epsilon"].get<double>() > 0;
-    std::tuple<bool, int, double> previous{true, 0, 1e9};  // (holds, -critical, robust)
-    for (const auto& g : o["grasps"]) {
+    // The leading grasps: those the shifted starts reorder.
+    const auto& list = o["grasps"];
+    size_t leaders = 0;
+    auto bare = [&](size_t i) { return list[i]["check"]["bare_force_closure"].get<bool>(); };
+    while (leaders < std::min<size_t>(5, list.size()) && list[leaders]["check"].is_object() &&
+           list[leaders]["check"]["force_closure"].get<bool>() && bare(leaders) == bare(0)) {
+      ++leaders;
+    }
+    // (holds, holds bare, -critical, robust); over the leaders, the least of theirs.
+    using Key = std::tuple<bool, bool, int, double>;
+    Key previous{true, true, 0, 1e9};
+    for (size_t i = 0; i < list.size(); ++i) {
+      const auto& g = list[i];
+      if (g["check"].is_object()) {
+        const int shifted = g["check"]["shifted_holds"].get<int>();
+        EXPECT_TRUE(shifted >= 0 && shifted <= 4) << shifted;
+        if (i >= leaders || leaders < 2) {
+          EXPECT_EQ(shifted, 0) << "rank " << i + 1;
+        }
+        if (i > 0 && i < leaders) {
+          EXPECT_LE(shifted, list[i - 1]["check"]["shifted_holds"].get<int>()) << "rank " << i + 1;
+        }
+      }
       for (const char* field : {"rank", "epsilon", "volume", "force_closure", "primitive", "rule",
                                 "preshape", "start_pose", "pose", "dofs", "joints", "contacts",
                                 "weakest", "backoffs"}) {
@@ -84,15 +107,18 @@ void ExpectRobustRankingAndStartsFromAbove(const nlohmann::json& grasps,
       if (g["force_closure"].get<bool>() || !agree) {
         ASSERT_TRUE(g["check"].is_object());
         EXPECT_LE(robust, g["check"]["epsilon"].get<double>());
-        const std::tuple<bool, int, double> key{g["check"]["force_closure"].get<bool>(),
-                                                -g["check"]["critical_contacts"].get<int>(),
-                                                robust};
-        EXPECT_LE(key, previous);
-        previous = key;
+        const Key key{g["check"]["force_closure"].get<bool>(), bare(i),
+                      -g["check"]["critical_contacts"].get<int>(), robust};
+        if (i < leaders) {
+          previous = i == 0 ? key : std::min(previous, key);
+        } else {
+          EXPECT_LE(key, previous) << "rank " << i + 1;
+          previous = key;
+        }
       } else {
         EXPECT_TRUE(g["check"].is_null());
         EXPECT_EQ(robust, 0);
-        const std::tuple<bool, int, double> key{false, 0, 0};
+        const Key key{false, false, 0, 0};
         EXPECT_LE(key, previous);
         previous = key;
       }
