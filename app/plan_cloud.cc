@@ -228,7 +228,7 @@ SceneObstacles BuildSceneObstacles(const perception::PointCloud& cloud,
   std::promise<void> cast;
   const std::shared_future<void> cast_done = cast.get_future().share();
   model::ParallelFor(1 + meshes + maps, threads, [&](int i) {
-    const auto t0 = std::chrono::steady_clock::now();
+    auto t0 = std::chrono::steady_clock::now();
     if (i == 0) {
       try {
         out.scene_map.emplace(cloud, labels, map_options);
@@ -243,6 +243,7 @@ SceneObstacles BuildSceneObstacles(const perception::PointCloud& cloud,
       const int j = i - 1 - meshes;
       cast_done.wait();
       if (!out.scene_map) return;
+      t0 = std::chrono::steady_clock::now();  // the map's own time, not the wait
       // The target's tree only when it is the one written (a single target).
       out.maps[j] =
           out.scene_map->For(targets[j], RegionOfInterest((*scenes)[j], roi_margin), maps == 1);

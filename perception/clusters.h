@@ -45,7 +45,8 @@ std::optional<Eigen::Vector4d> ViewBounds(const PointCloud& cloud);
 /// pcl::EuclideanClusterExtraction finds: two points are neighbours when their squared distance,
 /// summed in single precision as its kd-tree sums it, is below the tolerance's square. Each
 /// component's indices ascend; components are ordered by their first index. A point that is not
-/// finite is a component of its own. A grid of cells a tolerance wide holds the points, so only
+/// finite, or so far out that the grid cannot index it (beyond 1e15 tolerances), is a component
+/// of its own (PCL would still join exact copies of the latter). A grid of cells a tolerance wide holds the points, so only
 /// the pairs in one cell or in touching cells are compared (PCL searches a kd-tree for every
 /// point's neighbours, ~80 of them at 15 mm in a 3 mm voxel cloud, where connecting two points
 /// needs one). Throws std::invalid_argument unless the tolerance is finite and > 0.
