@@ -198,30 +198,9 @@ class KeyBox {
   std::array<int, 3> lo_{0, 0, 0}, hi_{65535, 65535, 65535};
 };
 
-// The occupied leaves of `tree`, each split into cubes of the finest resolution, centres in
-// `out`, filtered by `roi` when set.
-void OccupiedCentres(const octomap::OcTree& tree, const std::optional<Eigen::AlignedBox3d>& roi,
-                     std::vector<Eigen::Vector3d>* out) {
-  const unsigned max_depth = tree.getTreeDepth();
-  for (auto it = tree.begin_leafs(), end = tree.end_leafs(); it != end; ++it) {
-    if (!tree.isNodeOccupied(*it)) continue;
-    // The finest keys under the leaf: its key with the low (max_depth - depth) bits free. Centres
-    // come from the keys, so a voxel has the same centre however the tree was pruned.
-    const octomap::OcTreeKey k0 = it.getIndexKey();
-    const int n = 1 << (max_depth - it.getDepth());
-    for (int i = 0; i < n; ++i)
-      for (int j = 0; j < n; ++j)
-        for (int k = 0; k < n; ++k) {
-          const octomap::OcTreeKey key(static_cast<octomap::key_type>(k0[0] + i),
-                                       static_cast<octomap::key_type>(k0[1] + j),
-                                       static_cast<octomap::key_type>(k0[2] + k));
-          const Eigen::Vector3d c = FromOcto(tree.keyToCoord(key));
-          if (!roi || roi->contains(c)) out->push_back(c);
-        }
-  }
-}
-
-// The occupied leaves of `tree` as finest keys (Pack), in no order.
+// The occupied leaves of `tree` as finest keys (Pack), in no order: each leaf's key with the low
+// (max_depth - depth) bits free. Centres come from these keys, so a voxel has the same centre
+// however the tree was pruned.
 void OccupiedKeys(const octomap::OcTree& tree, std::vector<uint64_t>* out) {
   const unsigned max_depth = tree.getTreeDepth();
   for (auto it = tree.begin_leafs(), end = tree.end_leafs(); it != end; ++it) {
@@ -238,10 +217,14 @@ void OccupiedKeys(const octomap::OcTree& tree, std::vector<uint64_t>* out) {
   }
 }
 
-void SortCentres(std::vector<Eigen::Vector3d>* c) {
-  std::sort(c->begin(), c->end(), [](const Eigen::Vector3d& a, const Eigen::Vector3d& b) {
-    return std::lexicographical_compare(a.data(), a.data() + 3, b.data(), b.data() + 3);
-  });
+// The centres of `keys` (Pack), sorted by (x, y, z): the keys' packed order.
+std::vector<Eigen::Vector3d> SortedCentres(const octomap::OcTree& tree,
+                                           std::vector<uint64_t> keys) {
+  std::sort(keys.begin(), keys.end());
+  std::vector<Eigen::Vector3d> centres;
+  centres.reserve(keys.size());
+  for (uint64_t k : keys) centres.push_back(FromOcto(tree.keyToCoord(Unpack(k))));
+  return centres;
 }
 
 }  // namespace
@@ -273,8 +256,9 @@ size_t ObstacleMap::num_leaves() const { return impl_->tree.getNumLeafNodes(); }
 model::OccupiedVoxels ObstacleMap::OccupiedLeaves() const {
   model::OccupiedVoxels v;
   v.resolution = resolution();
-  internal::OccupiedCentres(impl_->tree, std::nullopt, &v.centers_W);
-  internal::SortCentres(&v.centers_W);
+  std::vector<uint64_t> keys;
+  internal::OccupiedKeys(impl_->tree, &keys);
+  v.centers_W = internal::SortedCentres(impl_->tree, std::move(keys));
   return v;
 }
 
@@ -561,13 +545,8 @@ ObstacleMapResult SceneObstacleMap::For(int target, const std::optional<Eigen::A
     keys.insert(keys.end(), shadow.begin(), shadow.end());
     r.shadow_voxels = static_cast<int>(shadow.size());
   }
-  std::sort(keys.begin(), keys.end());
-  std::vector<Eigen::Vector3d> centres;
-  centres.reserve(keys.size());
-  for (uint64_t k : keys)
-    centres.push_back(internal::FromOcto(tree.keyToCoord(internal::Unpack(k))));
   r.voxels_C.resolution = tree.getResolution();
-  r.voxels_C.centers_W = std::move(centres);
+  r.voxels_C.centers_W = internal::SortedCentres(tree, std::move(keys));
 
   std::ostringstream os;
   os << m.points_C.size() << " points (" << r.target_points << " target, " << r.support_points
