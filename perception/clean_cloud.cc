@@ -10,12 +10,15 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
+#include <functional>
 #include <limits>
 #include <memory>
+#include <numeric>
 #include <stdexcept>
 #include <string>
 
 #include "model/parallel_for.h"
+#include "model/radix_sort.h"
 #include "model/stopwatch.h"
 
 namespace perception {
@@ -74,6 +77,190 @@ int Chunks(size_t n, int threads) {
   }
   return static_cast<int>(std::min<size_t>(n, threads == 1 ? 1 : 4 * threads));
 }
+
+// Exact k nearest neighbours on a grid of cubes, for the outlier statistics: each query's
+// candidates are the points of the 3x3x3 cells around its own, shared by the queries of a cell.
+// Its `want` smallest squared distances are the kd-tree's when the largest of them is below the
+// squared distance to the block's faces (then no point outside the block can come nearer); the
+// distances are float sums in the order FLANN's L2_Simple adds them, (dx² + dy²) + dz², so the
+// values are the tree's to the bit. Queries the block cannot settle (sparse places, outliers) go
+// back to the tree.
+class KnnGrid {
+ public:
+  struct Scratch {
+    std::vector<float> x, y, z, d2;
+  };
+
+  // `nearest(i, &d2)`: the tree's `want` smallest squared distances of point i, for the cell
+  // edge: a little more than the median distance of the want-th neighbour on a sample, so that
+  // the 27 cells around a query hold about a hundred candidates.
+  KnnGrid(const std::vector<Eigen::Vector3f>& points, int want,
+          const std::function<void(int, std::vector<float>*)>& nearest)
+      : points_(points), want_(want) {
+    const int n = static_cast<int>(points.size());
+    const int samples = std::min(n, 128);
+    std::vector<float> reach, d2;
+    for (int s = 0; s < samples; ++s) {
+      nearest(static_cast<int>(static_cast<int64_t>(n) * s / samples), &d2);
+      if (!d2.empty()) reach.push_back(*std::max_element(d2.begin(), d2.end()));
+    }
+    if (reach.empty()) return;
+    std::nth_element(reach.begin(), reach.begin() + reach.size() / 2, reach.end());
+    edge_ = kEdgePerReach * std::sqrt(static_cast<double>(reach[reach.size() / 2]));
+    if (!(edge_ > 0) || !std::isfinite(edge_)) return;
+    inv_ = 1.0 / edge_;
+    Eigen::Array3d lo = Eigen::Array3d::Constant(kInf), hi = -lo;
+    for (const auto& p : points) {
+      if (!p.allFinite()) return;
+      const Eigen::Array3d c = Cell(p);
+      lo = lo.min(c);
+      hi = hi.max(c);
+    }
+    // Bits per axis for the cell indices, with a free cell on either side so that a
+    // neighbour's index stays in range.
+    for (int k = 0; k < 3; ++k) {
+      int b = 1;
+      while (b < 20 && std::ldexp(1.0, b) < hi[k] - lo[k] + 3) ++b;
+      if (std::ldexp(1.0, b) < hi[k] - lo[k] + 3) return;  // too fine a grid: the tree
+      width_[k] = b;
+    }
+    shift_y_ = width_[2];
+    shift_x_ = width_[2] + width_[1];
+    origin_ = lo - 1;
+    keys_.resize(n);
+    std::vector<std::pair<uint64_t, int>> coded(n);
+    for (int i = 0; i < n; ++i) coded[i] = {keys_[i] = Key(points[i]), i};
+    model::StableSortByCode(&coded);
+    order_.resize(n);
+    sorted_.resize(n);
+    for (int i = 0; i < n; ++i) sorted_[i] = coded[i].first, order_[i] = coded[i].second;
+    usable_ = true;
+  }
+
+  // The positions in `indices`, grouped cell by cell (in one cell, in their order).
+  std::vector<int> Group(const std::vector<int>& indices) const {
+    std::vector<int> pos(indices.size());
+    if (!usable_) {
+      std::iota(pos.begin(), pos.end(), 0);
+      return pos;
+    }
+    std::vector<std::pair<uint64_t, int>> coded(indices.size());
+    for (size_t j = 0; j < indices.size(); ++j) {
+      coded[j] = {keys_[indices[j]], static_cast<int>(j)};
+    }
+    model::StableSortByCode(&coded);
+    for (size_t j = 0; j < coded.size(); ++j) pos[j] = coded[j].second;
+    return pos;
+  }
+
+  // `chunks` + 1 boundaries into `pos` of about equal parts, each at a change of cell.
+  std::vector<size_t> Split(const std::vector<int>& pos, const std::vector<int>& indices,
+                            int chunks) const {
+    std::vector<size_t> b(chunks + 1, pos.size());
+    b[0] = 0;
+    for (int c = 1; c < chunks; ++c) {
+      size_t at = std::max(b[c - 1], pos.size() * c / chunks);
+      while (usable_ && at > b[c - 1] && at < pos.size() &&
+             keys_[indices[pos[at]]] == keys_[indices[pos[at - 1]]]) {
+        ++at;
+      }
+      b[c] = at;
+    }
+    return b;
+  }
+
+  // f(j, nearest) for the positions pos[begin, end): nearest the `want` smallest squared
+  // distances of point indices[j] to the cloud's points (itself too), ascending; null where the
+  // grid cannot tell.
+  template <class F>
+  void ForEach(const std::vector<int>& pos, const std::vector<int>& indices, size_t begin,
+               size_t end, Scratch* s, F&& f) const {
+    size_t a = begin;
+    while (a < end) {
+      size_t b = a + 1;
+      while (usable_ && b < end && keys_[indices[pos[b]]] == keys_[indices[pos[a]]]) ++b;
+      if (!usable_ || !Gather(keys_[indices[pos[a]]], s)) {
+        for (size_t j = a; j < b; ++j) f(pos[j], nullptr);
+        a = b;
+        continue;
+      }
+      const size_t m = s->x.size();
+      s->d2.resize(m);
+      for (size_t j = a; j < b; ++j) {
+        const Eigen::Vector3f& q = points_[indices[pos[j]]];
+        if (m < static_cast<size_t>(want_)) {
+          f(pos[j], nullptr);
+          continue;
+        }
+        for (size_t c = 0; c < m; ++c) {
+          const float dx = q.x() - s->x[c], dy = q.y() - s->y[c], dz = q.z() - s->z[c];
+          s->d2[c] = dx * dx + dy * dy + dz * dz;
+        }
+        std::nth_element(s->d2.begin(), s->d2.begin() + (want_ - 1), s->d2.begin() + m);
+        std::sort(s->d2.begin(), s->d2.begin() + (want_ - 1));
+        // The block's faces less a margin for the round-off of the cell indices and of the
+        // float distances.
+        const Eigen::Array3d c = Cell(q), p = q.cast<double>().array();
+        const double face =
+            std::min((p - (c - 1) * edge_).minCoeff(), ((c + 2) * edge_ - p).minCoeff()) -
+            1e-6 * edge_;
+        const double worst = s->d2[want_ - 1];
+        f(pos[j], face > 0 && worst < face * face * (1 - 1e-6) ? s->d2.data() : nullptr);
+      }
+      a = b;
+    }
+  }
+
+ private:
+  static constexpr double kInf = std::numeric_limits<double>::infinity();
+  static constexpr double kEdgePerReach = 1.2;
+  static constexpr size_t kMaxCandidates = 4096;  // more in one block: the tree is cheaper
+
+  Eigen::Array3d Cell(const Eigen::Vector3f& p) const {
+    return (p.cast<double>().array() * inv_).floor();
+  }
+  uint64_t Key(const Eigen::Vector3f& p) const {
+    const Eigen::Array3d c = Cell(p) - origin_;
+    return (static_cast<uint64_t>(c[0]) << shift_x_) | (static_cast<uint64_t>(c[1]) << shift_y_) |
+           static_cast<uint64_t>(c[2]);
+  }
+
+  // The points of the 27 cells around the cell `key` into s->x, y, z; false if too many.
+  bool Gather(uint64_t key, Scratch* s) const {
+    s->x.clear();
+    s->y.clear();
+    s->z.clear();
+    const uint64_t z = key & ((uint64_t{1} << width_[2]) - 1);
+    for (int dx = -1; dx <= 1; ++dx) {
+      for (int dy = -1; dy <= 1; ++dy) {
+        // Unsigned: adding -1 << shift wraps round to the cell below.
+        const uint64_t row = key - z + (static_cast<uint64_t>(dx) << shift_x_) +
+                             (static_cast<uint64_t>(dy) << shift_y_);
+        const uint64_t first = row + z - 1, last = row + z + 1;
+        auto it = std::lower_bound(sorted_.begin(), sorted_.end(), first);
+        for (size_t i = it - sorted_.begin(); i < sorted_.size() && sorted_[i] <= last; ++i) {
+          const Eigen::Vector3f& p = points_[order_[i]];
+          s->x.push_back(p.x());
+          s->y.push_back(p.y());
+          s->z.push_back(p.z());
+        }
+        if (s->x.size() > kMaxCandidates) return false;
+      }
+    }
+    return true;
+  }
+
+  const std::vector<Eigen::Vector3f>& points_;
+  const int want_;
+  double edge_ = 0, inv_ = 0;
+  Eigen::Array3d origin_ = Eigen::Array3d::Zero();  // one cell below the lowest
+  int width_[3] = {0, 0, 0};                        // bits of the cell index per axis
+  int shift_x_ = 0, shift_y_ = 0;
+  bool usable_ = false;
+  std::vector<uint64_t> keys_;    // of each point
+  std::vector<int> order_;        // the points by key
+  std::vector<uint64_t> sorted_;  // their keys
+};
 
 std::string Bad(const std::string& field, double value, const std::string& rule) {
   return "CleanOptions: " + field + " must be " + rule + "; got " + std::to_string(value);
@@ -159,23 +346,41 @@ std::vector<double> CloudNeighbours::MeanNeighbourDistances(const std::vector<in
   }
   CheckIndices(indices, "MeanNeighbourDistances");
   std::vector<double> out(indices.size(), 0.0);
-  if (points_.size() < 2) return out;
+  if (points_.size() < 2 || indices.empty()) return out;
   const int want = std::min<int>(k + 1, static_cast<int>(points_.size()));  // the point itself too
-  const int chunks = internal::Chunks(indices.size(), threads);
+  // By the tree: its `want` nearest, sorted by distance; the point itself left out wherever it
+  // comes, the first k others summed in order.
+  auto by_tree = [&](size_t j, pcl::Indices* found, std::vector<float>* d2) {
+    const int got = impl_->tree->nearestKSearch((*impl_->cloud)[indices[j]], want, *found, *d2);
+    double sum = 0;
+    int others = 0;
+    for (int q = 0; q < got; ++q) {
+      if ((*found)[q] == indices[j]) continue;
+      sum += std::sqrt(static_cast<double>((*d2)[q]));
+      if (++others == k) break;
+    }
+    out[j] = others > 0 ? sum / others : 0.0;
+  };
+  const internal::KnnGrid grid(points_, want, [&](int i, std::vector<float>* d2) {
+    pcl::Indices found;
+    impl_->tree->nearestKSearch((*impl_->cloud)[i], want, found, *d2);
+  });
+  const std::vector<int> pos = grid.Group(indices);  // query positions, cell by cell
+  const int chunks = internal::Chunks(pos.size(), threads);
+  const std::vector<size_t> bounds = grid.Split(pos, indices, chunks);
   model::ParallelFor(chunks, threads, [&](int c) {
     pcl::Indices found;
     std::vector<float> d2;
-    for (size_t j = indices.size() * c / chunks; j < indices.size() * (c + 1) / chunks; ++j) {
-      const int got = impl_->tree->nearestKSearch((*impl_->cloud)[indices[j]], want, found, d2);
-      double sum = 0;
-      int others = 0;
-      for (int q = 0; q < got; ++q) {
-        if (found[q] == indices[j]) continue;
-        sum += std::sqrt(static_cast<double>(d2[q]));
-        if (++others == k) break;
-      }
-      out[j] = others > 0 ? sum / others : 0.0;
-    }
+    internal::KnnGrid::Scratch scratch;
+    grid.ForEach(pos, indices, bounds[c], bounds[c + 1], &scratch,
+                 [&](size_t j, const float* nearest) {
+                   if (nearest == nullptr) return by_tree(j, &found, &d2);
+                   // The same distances as the tree's, ascending, the point's own 0 first: the
+                   // others summed in the same order.
+                   double sum = 0;
+                   for (int q = 1; q < want; ++q) sum += std::sqrt(static_cast<double>(nearest[q]));
+                   out[j] = sum / (want - 1);
+                 });
   });
   return out;
 }

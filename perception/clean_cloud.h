@@ -74,8 +74,9 @@ class CloudNeighbours {
   std::vector<Eigen::Vector3f> Normals(const std::vector<int>& indices, double radius, int k = 0,
                                        int threads = 1) const;
   /// The mean distance of each of points `indices` to its k >= 1 nearest other points (what
-  /// pcl::StatisticalOutlierRemoval compares); 0 when the cloud has no other point. Throws
-  /// std::invalid_argument for k < 1 or an index that is no point's.
+  /// pcl::StatisticalOutlierRemoval compares); 0 when the cloud has no other point. Found on a
+  /// grid of cubes where the 27 cells around a point settle it, by the tree elsewhere: the same
+  /// values to the bit. Throws std::invalid_argument for k < 1 or an index that is no point's.
   std::vector<double> MeanNeighbourDistances(const std::vector<int>& indices, int k,
                                              int threads = 1) const;
 

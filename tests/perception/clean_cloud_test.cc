@@ -123,6 +123,50 @@ TEST(CloudNeighboursTest, SubsetStatisticsAreTheWholeCloudsOnAnyThreads) {
   EXPECT_TRUE(CloudNeighbours({}).Normals({}, 0.015).empty());
 }
 
+// The mean distances are the kd-tree's to the bit, wherever a point is: on dense surfaces (the
+// grid's blocks settle them), alone far out or in a sparse patch (the blocks cannot: the tree
+// does), on a duplicate. Reference: every squared distance in float as FLANN's L2_Simple sums it,
+// ascending, the point's own 0 left out, the square roots summed in order.
+TEST(CloudNeighboursTest, MeanNeighbourDistancesAreExactEverywhere) {
+  std::vector<Eigen::Vector3f> pts = MakePlane(40).cloud.points;
+  std::mt19937 rng(7);
+  std::uniform_real_distribution<float> unit(-1.f, 1.f);
+  for (int i = 0; i < 3000; ++i) {  // a sphere of 5 cm, 2-3 mm apart
+    Eigen::Vector3f d(unit(rng), unit(rng), unit(rng));
+    if (d.norm() < 0.1f) continue;
+    pts.push_back(Eigen::Vector3f(0.3f, 0.1f, 0.9f) + 0.05f * d.normalized());
+  }
+  for (int i = 0; i < 30; ++i) {  // sparse points far out
+    pts.push_back(Eigen::Vector3f(-0.5f + 0.03f * i, 0.4f + 0.002f * i, 1.2f));
+  }
+  pts.push_back(pts[123]);  // a duplicate
+  const int n = static_cast<int>(pts.size());
+  const CloudNeighbours nb(pts);
+  std::vector<int> all(n);
+  for (int i = 0; i < n; ++i) all[i] = i;
+  for (int k : {1, 8, 20}) {
+    const std::vector<double> got = nb.MeanNeighbourDistances(all, k, 2);
+    ASSERT_EQ(got.size(), all.size());
+    for (int i = 0; i < n; i += (i < n - 200 ? 7 : 1)) {  // every far point and the duplicate
+      std::vector<float> d2(n);
+      for (int q = 0; q < n; ++q) {
+        const float dx = pts[i].x() - pts[q].x(), dy = pts[i].y() - pts[q].y(),
+                    dz = pts[i].z() - pts[q].z();
+        d2[q] = dx * dx + dy * dy + dz * dz;
+      }
+      std::partial_sort(d2.begin(), d2.begin() + k + 1, d2.end());
+      double sum = 0;
+      for (int q = 1; q <= k; ++q) sum += std::sqrt(static_cast<double>(d2[q]));
+      EXPECT_EQ(got[i], sum / k) << "point " << i << ", k " << k;
+    }
+  }
+  // A cloud with fewer points than k + 1: the mean over all the others.
+  const CloudNeighbours three({{0, 0, 1}, {0.01f, 0, 1}, {0, 0.02f, 1}});
+  const std::vector<double> d = three.MeanNeighbourDistances({0, 1, 2}, 20);
+  EXPECT_NEAR(d[0], (0.01 + 0.02) / 2, 1e-9);
+  EXPECT_NEAR(d[1], (0.01 + std::sqrt(0.0005)) / 2, 1e-9);
+}
+
 TEST(CleanCloudTest, CropKeepsTheClosedRangeInterval) {
   PointCloud c;
   for (float z : {0.05f, 0.1f, 0.5f, 1.999f, 2.0f, 2.5f}) c.points.emplace_back(0.f, 0.f, z);
