@@ -10,9 +10,9 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
-#include <functional>
 #include <limits>
 #include <memory>
+#include <mutex>
 #include <numeric>
 #include <stdexcept>
 #include <string>
@@ -91,22 +91,29 @@ class KnnGrid {
     std::vector<float> x, y, z, d2;
   };
 
-  // `nearest(i, &d2)`: the tree's `want` smallest squared distances of point i, for the cell
-  // edge: a little more than the median distance of the want-th neighbour on a sample, so that
-  // the 27 cells around a query hold about a hundred candidates.
-  KnnGrid(const std::vector<Eigen::Vector3f>& points, int want,
-          const std::function<void(int, std::vector<float>*)>& nearest)
-      : points_(points), want_(want) {
+  // The cell edge: 1.2 times the median distance of the want-th neighbour on a sample of points
+  // (by brute force: the sample is small), so that the 27 cells around a query hold about a
+  // hundred candidates and settle nearly every query.
+  KnnGrid(const std::vector<Eigen::Vector3f>& points, int want) : points_(points), want_(want) {
     const int n = static_cast<int>(points.size());
-    const int samples = std::min(n, 128);
-    std::vector<float> reach, d2;
+    const int samples = std::min(n, 24);
+    std::vector<float> reach, nearest;
     for (int s = 0; s < samples; ++s) {
-      nearest(static_cast<int>(static_cast<int64_t>(n) * s / samples), &d2);
-      if (!d2.empty()) reach.push_back(*std::max_element(d2.begin(), d2.end()));
+      const Eigen::Vector3f& q = points[static_cast<int64_t>(n) * (2 * s + 1) / (2 * samples)];
+      nearest.assign(want, std::numeric_limits<float>::infinity());  // a max-heap
+      for (const auto& p : points) {
+        const float d2 = (q - p).squaredNorm();
+        if (d2 < nearest.front()) {
+          std::pop_heap(nearest.begin(), nearest.end());
+          nearest.back() = d2;
+          std::push_heap(nearest.begin(), nearest.end());
+        }
+      }
+      reach.push_back(nearest.front());
     }
     if (reach.empty()) return;
     std::nth_element(reach.begin(), reach.begin() + reach.size() / 2, reach.end());
-    edge_ = kEdgePerReach * std::sqrt(static_cast<double>(reach[reach.size() / 2]));
+    edge_ = 1.2 * std::sqrt(static_cast<double>(reach[reach.size() / 2]));
     if (!(edge_ > 0) || !std::isfinite(edge_)) return;
     inv_ = 1.0 / edge_;
     Eigen::Array3d lo = Eigen::Array3d::Constant(kInf), hi = -lo;
@@ -213,7 +220,6 @@ class KnnGrid {
 
  private:
   static constexpr double kInf = std::numeric_limits<double>::infinity();
-  static constexpr double kEdgePerReach = 1.2;
   static constexpr size_t kMaxCandidates = 4096;  // more in one block: the tree is cheaper
 
   Eigen::Array3d Cell(const Eigen::Vector3f& p) const {
@@ -271,16 +277,24 @@ std::string Bad(const std::string& field, double value, const std::string& rule)
 
 struct CloudNeighbours::Impl {
   internal::Cloud::Ptr cloud;
-  pcl::search::KdTree<pcl::PointXYZ>::Ptr tree;
+  // Built on first use (Tree()), once, whichever thread asks: the outlier statistics build it as
+  // one task beside their grid's.
+  mutable std::once_flag built;
+  mutable pcl::search::KdTree<pcl::PointXYZ>::Ptr tree;
+  const pcl::search::KdTree<pcl::PointXYZ>& Tree() const {
+    std::call_once(built, [this] {
+      // Unsorted neighbours: neither a covariance nor a mean needs them in order, and sorting
+      // them is costly.
+      tree = std::make_shared<pcl::search::KdTree<pcl::PointXYZ>>(/*sorted=*/false);
+      if (!cloud->empty()) tree->setInputCloud(cloud);
+    });
+    return *tree;
+  }
 };
 
 CloudNeighbours::CloudNeighbours(std::vector<Eigen::Vector3f> points_C)
     : points_(std::move(points_C)), impl_(std::make_unique<Impl>()) {
   impl_->cloud = internal::ToPcl(points_);
-  // Unsorted neighbours: neither a covariance nor a mean needs them in order, and sorting them
-  // is costly.
-  impl_->tree = std::make_shared<pcl::search::KdTree<pcl::PointXYZ>>(/*sorted=*/false);
-  if (!points_.empty()) impl_->tree->setInputCloud(impl_->cloud);
 }
 
 CloudNeighbours::~CloudNeighbours() = default;
@@ -316,6 +330,7 @@ std::vector<Eigen::Vector3f> CloudNeighbours::Normals(const std::vector<int>& in
     pcl::NormalEstimation<pcl::PointXYZ, pcl::Normal> ne;
     ne.setInputCloud(impl_->cloud);
     ne.setIndices(std::make_shared<pcl::Indices>(indices.begin() + begin, indices.begin() + end));
+    impl_->Tree();
     ne.setSearchMethod(impl_->tree);  // its input is the cloud already: not rebuilt
     if (k > 0) {
       ne.setKSearch(k);
@@ -351,7 +366,7 @@ std::vector<double> CloudNeighbours::MeanNeighbourDistances(const std::vector<in
   // By the tree: its `want` nearest, sorted by distance; the point itself left out wherever it
   // comes, the first k others summed in order.
   auto by_tree = [&](size_t j, pcl::Indices* found, std::vector<float>* d2) {
-    const int got = impl_->tree->nearestKSearch((*impl_->cloud)[indices[j]], want, *found, *d2);
+    const int got = impl_->Tree().nearestKSearch((*impl_->cloud)[indices[j]], want, *found, *d2);
     double sum = 0;
     int others = 0;
     for (int q = 0; q < got; ++q) {
@@ -361,26 +376,39 @@ std::vector<double> CloudNeighbours::MeanNeighbourDistances(const std::vector<in
     }
     out[j] = others > 0 ? sum / others : 0.0;
   };
-  const internal::KnnGrid grid(points_, want, [&](int i, std::vector<float>* d2) {
-    pcl::Indices found;
-    impl_->tree->nearestKSearch((*impl_->cloud)[i], want, found, *d2);
-  });
+  const internal::KnnGrid grid(points_, want);
   const std::vector<int> pos = grid.Group(indices);  // query positions, cell by cell
   const int chunks = internal::Chunks(pos.size(), threads);
   const std::vector<size_t> bounds = grid.Split(pos, indices, chunks);
-  model::ParallelFor(chunks, threads, [&](int c) {
-    pcl::Indices found;
-    std::vector<float> d2;
+  // Task 0 builds the tree (for the points the grid cannot settle, and for the normals that
+  // follow) while the others run the grid; then the tree's points.
+  std::vector<std::vector<size_t>> unsettled(chunks);
+  model::ParallelFor(chunks + 1, threads, [&](int task) {
+    if (task == 0) {
+      impl_->Tree();
+      return;
+    }
+    const int c = task - 1;
     internal::KnnGrid::Scratch scratch;
     grid.ForEach(pos, indices, bounds[c], bounds[c + 1], &scratch,
                  [&](size_t j, const float* nearest) {
-                   if (nearest == nullptr) return by_tree(j, &found, &d2);
+                   if (nearest == nullptr) return unsettled[c].push_back(j);
                    // The same distances as the tree's, ascending, the point's own 0 first: the
                    // others summed in the same order.
                    double sum = 0;
                    for (int q = 1; q < want; ++q) sum += std::sqrt(static_cast<double>(nearest[q]));
                    out[j] = sum / (want - 1);
                  });
+  });
+  std::vector<size_t> rest;
+  for (const auto& u : unsettled) rest.insert(rest.end(), u.begin(), u.end());
+  const int rest_chunks = internal::Chunks(rest.size(), threads);
+  model::ParallelFor(rest_chunks, threads, [&](int c) {
+    pcl::Indices found;
+    std::vector<float> d2;
+    for (size_t r = rest.size() * c / rest_chunks; r < rest.size() * (c + 1) / rest_chunks; ++r) {
+      by_tree(rest[r], &found, &d2);
+    }
   });
   return out;
 }
