@@ -113,105 +113,113 @@ const HalfAngleTrig& Trig(double theta) {
 // `finite` false: the infinite side surface (cylinder, cone) used while fitting.
 // kNormal false: the distance alone (the same value), *nhat untouched: least squares' residuals
 // need no normal, and the normal's divisions were a good part of the cost.
+template <bool kNormal, Type kType>
+[[gnu::always_inline]] inline double DistanceOf(const Model& m, bool finite, const Vector3d& p,
+                                                Vector3d* nhat) {
+  if constexpr (kType == Type::kSphere) {
+    const Vector3d v = p - m.c;
+    const double len = v.norm();
+    if constexpr (kNormal) *nhat = len > 0 ? Vector3d(v / len) : Vector3d::UnitZ();
+    return len - m.r;
+  } else if constexpr (kType == Type::kCylinder) {
+    const Vector3d v = p - m.c;
+    const double t = v.dot(m.a);
+    const Vector3d w = v - t * m.a;
+    const double rho = w.norm();
+    Vector3d u;
+    if constexpr (kNormal) u = rho > 0 ? Vector3d(w / rho) : FrameFromZ(m.a).col(0);
+    const double dx = rho - m.r;
+    if (!finite) {
+      if constexpr (kNormal) *nhat = u;
+      return dx;
+    }
+    const double hm = 0.5 * (m.t0 + m.t1), hh = 0.5 * (m.t1 - m.t0);
+    const double s = t >= hm ? 1.0 : -1.0;
+    const double dy = std::abs(t - hm) - hh;
+    if (dx > 0 || dy > 0) {
+      const double ox = std::max(dx, 0.0), oy = std::max(dy, 0.0);
+      const double d = std::hypot(ox, oy);
+      if constexpr (kNormal) *nhat = (ox * u + oy * s * m.a) / d;
+      return d;
+    }
+    if (dx > dy) {
+      if constexpr (kNormal) *nhat = u;
+      return dx;
+    }
+    if constexpr (kNormal) *nhat = s * m.a;
+    return dy;
+  } else if constexpr (kType == Type::kCone) {
+    const Vector3d v = p - m.c;
+    const double h = v.dot(m.a);
+    const Vector3d w = v - h * m.a;
+    const double rho = w.norm();
+    const HalfAngleTrig& trig = Trig(m.theta);
+    const double ct = trig.ct, st = trig.st;
+    Vector3d side;
+    if constexpr (kNormal) {
+      const Vector3d u = rho > 0 ? Vector3d(w / rho) : FrameFromZ(m.a).col(0);
+      side = ct * u - st * m.a;
+    }
+    if (!finite) {
+      if (h * ct + rho * st < 0) {  // nearest to the apex
+        const double len = v.norm();
+        if constexpr (kNormal) *nhat = len > 0 ? Vector3d(v / len) : side;
+        return len;
+      }
+      if constexpr (kNormal) *nhat = side;
+      return rho * ct - h * st;
+    }
+    const double R = m.t1 * trig.tn;
+    // 2-D (rho, h): lateral segment apex (0,0) to rim (R, t1); base segment (0,t1) to (R,t1).
+    const double len2 = R * R + m.t1 * m.t1;
+    const double s = std::clamp((rho * R + h * m.t1) / len2, 0.0, 1.0);
+    const double dl = std::hypot(rho - s * R, h - s * m.t1);
+    const double db = std::hypot(rho - std::clamp(rho, 0.0, R), h - m.t1);
+    const bool inside = h >= 0 && h <= m.t1 && rho * ct <= h * st;
+    if (dl <= db) {
+      if constexpr (kNormal) *nhat = side;
+      return inside ? -dl : dl;
+    }
+    if constexpr (kNormal) *nhat = m.a;
+    return inside ? -db : db;
+  } else if constexpr (kType == Type::kBox) {
+    const Vector3d q = m.R.transpose() * (p - m.c);
+    const Vector3d e = q.cwiseAbs() - m.half;
+    if ((e.array() > 0).any()) {
+      const Vector3d o = e.cwiseMax(0.0);
+      const double d = o.norm();
+      if constexpr (kNormal) {
+        Vector3d nl;
+        for (int k = 0; k < 3; ++k) nl[k] = (q[k] >= 0 ? 1.0 : -1.0) * o[k] / d;
+        *nhat = m.R * nl;
+      }
+      return d;
+    }
+    int k = 0;
+    const double d = e.maxCoeff(&k);
+    if constexpr (kNormal) *nhat = (q[k] >= 0 ? 1.0 : -1.0) * m.R.col(k);
+    return d;
+  }
+  return kInf;
+}
+
 template <bool kNormal>
 double DistanceT(const Model& m, bool finite, const Vector3d& p, Vector3d* nhat) {
   switch (m.type) {
-    case Type::kSphere: {
-      const Vector3d v = p - m.c;
-      const double len = v.norm();
-      if constexpr (kNormal) *nhat = len > 0 ? Vector3d(v / len) : Vector3d::UnitZ();
-      return len - m.r;
-    }
-    case Type::kCylinder: {
-      const Vector3d v = p - m.c;
-      const double t = v.dot(m.a);
-      const Vector3d w = v - t * m.a;
-      const double rho = w.norm();
-      Vector3d u;
-      if constexpr (kNormal) u = rho > 0 ? Vector3d(w / rho) : FrameFromZ(m.a).col(0);
-      const double dx = rho - m.r;
-      if (!finite) {
-        if constexpr (kNormal) *nhat = u;
-        return dx;
-      }
-      const double hm = 0.5 * (m.t0 + m.t1), hh = 0.5 * (m.t1 - m.t0);
-      const double s = t >= hm ? 1.0 : -1.0;
-      const double dy = std::abs(t - hm) - hh;
-      if (dx > 0 || dy > 0) {
-        const double ox = std::max(dx, 0.0), oy = std::max(dy, 0.0);
-        const double d = std::hypot(ox, oy);
-        if constexpr (kNormal) *nhat = (ox * u + oy * s * m.a) / d;
-        return d;
-      }
-      if (dx > dy) {
-        if constexpr (kNormal) *nhat = u;
-        return dx;
-      }
-      if constexpr (kNormal) *nhat = s * m.a;
-      return dy;
-    }
-    case Type::kCone: {
-      const Vector3d v = p - m.c;
-      const double h = v.dot(m.a);
-      const Vector3d w = v - h * m.a;
-      const double rho = w.norm();
-      const HalfAngleTrig& trig = Trig(m.theta);
-      const double ct = trig.ct, st = trig.st;
-      Vector3d side;
-      if constexpr (kNormal) {
-        const Vector3d u = rho > 0 ? Vector3d(w / rho) : FrameFromZ(m.a).col(0);
-        side = ct * u - st * m.a;
-      }
-      if (!finite) {
-        if (h * ct + rho * st < 0) {  // nearest to the apex
-          const double len = v.norm();
-          if constexpr (kNormal) *nhat = len > 0 ? Vector3d(v / len) : side;
-          return len;
-        }
-        if constexpr (kNormal) *nhat = side;
-        return rho * ct - h * st;
-      }
-      const double R = m.t1 * trig.tn;
-      // 2-D (rho, h): lateral segment apex (0,0) to rim (R, t1); base segment (0,t1) to (R,t1).
-      const double len2 = R * R + m.t1 * m.t1;
-      const double s = std::clamp((rho * R + h * m.t1) / len2, 0.0, 1.0);
-      const double dl = std::hypot(rho - s * R, h - s * m.t1);
-      const double db = std::hypot(rho - std::clamp(rho, 0.0, R), h - m.t1);
-      const bool inside = h >= 0 && h <= m.t1 && rho * ct <= h * st;
-      if (dl <= db) {
-        if constexpr (kNormal) *nhat = side;
-        return inside ? -dl : dl;
-      }
-      if constexpr (kNormal) *nhat = m.a;
-      return inside ? -db : db;
-    }
-    case Type::kBox: {
-      const Vector3d q = m.R.transpose() * (p - m.c);
-      const Vector3d e = q.cwiseAbs() - m.half;
-      if ((e.array() > 0).any()) {
-        const Vector3d o = e.cwiseMax(0.0);
-        const double d = o.norm();
-        if constexpr (kNormal) {
-          Vector3d nl;
-          for (int k = 0; k < 3; ++k) nl[k] = (q[k] >= 0 ? 1.0 : -1.0) * o[k] / d;
-          *nhat = m.R * nl;
-        }
-        return d;
-      }
-      int k = 0;
-      const double d = e.maxCoeff(&k);
-      if constexpr (kNormal) *nhat = (q[k] >= 0 ? 1.0 : -1.0) * m.R.col(k);
-      return d;
-    }
+    case Type::kSphere:
+      return DistanceOf<kNormal, Type::kSphere>(m, finite, p, nhat);
+    case Type::kCylinder:
+      return DistanceOf<kNormal, Type::kCylinder>(m, finite, p, nhat);
+    case Type::kCone:
+      return DistanceOf<kNormal, Type::kCone>(m, finite, p, nhat);
+    case Type::kBox:
+      return DistanceOf<kNormal, Type::kBox>(m, finite, p, nhat);
   }
   return kInf;
 }
 
 double Distance(const Model& m, bool finite, const Vector3d& p, Vector3d* nhat) {
   return DistanceT<true>(m, finite, p, nhat);
-}
-double DistanceOnly(const Model& m, bool finite, const Vector3d& p) {
-  return DistanceT<false>(m, finite, p, nullptr);
 }
 
 // The sign (+1 or -1) of the majority of n_i · nhat_i among the points within `gate` of the
@@ -317,11 +325,26 @@ Model Unpack(const VectorXd& x, const Model& base) {
 }
 
 // Distances of the points idx, each times its weight's square root.
+// (The type chosen once per call, not once per point: the distance is inlined into the loop.)
+template <Type kType>
+void ResidualsOf(const Model& m, bool finite, const Points& pts, const std::vector<int>& idx,
+                 const VectorXd& sqrt_w, VectorXd* r) {
+  for (size_t k = 0; k < idx.size(); ++k)
+    (*r)[k] = sqrt_w[k] * DistanceOf<false, kType>(m, finite, pts.p[idx[k]], nullptr);
+}
 void Residuals(const Model& m, bool finite, const Points& pts, const std::vector<int>& idx,
                const VectorXd& sqrt_w, VectorXd* r) {
   r->resize(static_cast<Eigen::Index>(idx.size()));
-  for (size_t k = 0; k < idx.size(); ++k)
-    (*r)[k] = sqrt_w[k] * DistanceOnly(m, finite, pts.p[idx[k]]);
+  switch (m.type) {
+    case Type::kSphere:
+      return ResidualsOf<Type::kSphere>(m, finite, pts, idx, sqrt_w, r);
+    case Type::kCylinder:
+      return ResidualsOf<Type::kCylinder>(m, finite, pts, idx, sqrt_w, r);
+    case Type::kCone:
+      return ResidualsOf<Type::kCone>(m, finite, pts, idx, sqrt_w, r);
+    case Type::kBox:
+      return ResidualsOf<Type::kBox>(m, finite, pts, idx, sqrt_w, r);
+  }
 }
 
 // Levenberg-Marquardt with a forward-difference Jacobian on the true point-to-surface distance.
