@@ -74,10 +74,11 @@ inline void FillEmptyTree(octomap::OcTree* tree,
   // A node the walk has left for good: its children are finished, so it takes their largest
   // log-odds (updateInnerOccupancy), which is already a maximum-likelihood value
   // (toMaxLikelihood: the largest of values mapped by a non-decreasing step), and is pruned when
-  // its eight children are equal leaves (prune, which leaves the root alone).
+  // its eight children are equal leaves (prune, which leaves the root alone). A leaf (at depth
+  // 16, or a block made one below) takes its maximum-likelihood value.
   auto done = [&](octomap::OcTreeNode* node, int depth) {
     if (!pruned) return;
-    if (depth == 16) {
+    if (depth == 16 || !tree->nodeHasChildren(node)) {
       tree->nodeToMaxLikelihood(node);
       return;
     }
@@ -89,6 +90,36 @@ inline void FillEmptyTree(octomap::OcTree* tree,
     node->setLogOdds(most);
     if (depth > 0) tree->pruneNode(node);
   };
+  // When pruned: how many of the first i leaves are occupied once maximum-likelihood (their
+  // clamped update at or above the occupancy threshold), so that a block of 8^k consecutive
+  // codes whose leaves would all prune to one is made that one leaf at once, not 8^k leaves
+  // and their inner nodes pruned away again.
+  std::vector<uint32_t> occupied_before;
+  if (pruned) {
+    occupied_before.resize(coded.size() + 1, 0);
+    const float lo = tree->getClampingThresMinLog(), hi = tree->getClampingThresMaxLog();
+    const float occ = tree->getOccupancyThresLog();
+    for (size_t i = 0; i < coded.size(); ++i) {
+      const float v = std::min(std::max(0.0f + coded[i].second, lo), hi);
+      occupied_before[i + 1] = occupied_before[i] + (v >= occ ? 1 : 0);
+    }
+  }
+  // The depth of the largest block starting at leaf i that would prune to one node (16: none):
+  // its codes aligned and consecutive, its leaves all occupied or all free. Never the root.
+  auto block_depth = [&](size_t i) {
+    int depth = 16;
+    if (!pruned) return depth;
+    const uint64_t code = coded[i].first;
+    for (int d = 15; d >= 1; --d) {
+      const uint64_t size = uint64_t{1} << (3 * (16 - d));
+      if ((code & (size - 1)) != 0 || i + size > coded.size()) break;
+      if (coded[i + size - 1].first != code + size - 1) break;
+      const uint32_t occ = occupied_before[i + size] - occupied_before[i];
+      if (occ != 0 && occ != size) break;
+      depth = d;
+    }
+    return depth;
+  };
   // The first leaf through updateNode (it makes the root); the others below the shared path.
   tree->updateNode(coded[0].key, coded[0].second, /*lazy_eval=*/true);
   octomap::OcTreeNode* path[17];  // path[d]: the node at depth d on the previous leaf's path
@@ -97,22 +128,25 @@ inline void FillEmptyTree(octomap::OcTree* tree,
     path[d + 1] =
         tree->getNodeChild(path[d], static_cast<unsigned>((coded[0].first >> (3 * (15 - d))) & 7));
   }
-  for (size_t i = 1; i < coded.size(); ++i) {
+  int leaf_depth = 16;  // of the previous leaf
+  for (size_t i = 1; i < coded.size();) {
     const uint64_t code = coded[i].first, diff = code ^ coded[i - 1].first;
     if (diff == 0) throw std::invalid_argument("FillEmptyTree: a key is given twice");
     // The first level (from the root) whose child index differs from the previous leaf's.
     const int highest = 63 - __builtin_clzll(diff);
     int d = 15 - highest / 3;
-    for (int k = 16; k > d; --k) done(path[k], k);  // the previous leaf's nodes below path[d]
-    for (; d < 16; ++d) {
+    for (int k = leaf_depth; k > d; --k) done(path[k], k);  // the previous leaf's, below path[d]
+    leaf_depth = block_depth(i);
+    for (; d < leaf_depth; ++d) {
       const unsigned child = static_cast<unsigned>((code >> (3 * (15 - d))) & 7);
       octomap::OcTreeNode* node = path[d];
       path[d + 1] = tree->nodeChildExists(node, child) ? tree->getNodeChild(node, child)
                                                        : tree->createNodeChild(node, child);
     }
-    tree->updateNodeLogOdds(path[16], coded[i].second);
+    tree->updateNodeLogOdds(path[leaf_depth], coded[i].second);
+    i += size_t{1} << (3 * (16 - leaf_depth));
   }
-  for (int k = 16; k >= 0; --k) done(path[k], k);
+  for (int k = leaf_depth; k >= 0; --k) done(path[k], k);
 }
 
 }  // namespace model

@@ -42,20 +42,27 @@ TEST(FillEmptyTreeTest, GivesTheTreeUpdateNodeGivesInAnyOrder) {
     reference.updateNode(k, occupied, /*lazy_eval=*/true);
   }
   // Solid blocks that prune: a free 16^3 (to one node at depth 12), an occupied 8^3, and a free
-  // 8^3 with one occupied leaf (prunes around that leaf only).
-  auto block = [&](int x0, int y0, int z0, int n, bool occupied, int odd) {
+  // 8^3 with one occupied leaf (prunes around that leaf only); an occupied 8^3 whose updates
+  // differ (equal once maximum-likelihood: prunes), a free 8^3 across block boundaries (prunes in
+  // part), and a free 4^3 at the lowest keys (holding the first leaf of the walk).
+  auto block = [&](int x0, int y0, int z0, int n, bool occupied, int odd, bool mixed = false) {
     for (int i = 0; i < n * n * n; ++i) {
       const octomap::OcTreeKey k(static_cast<octomap::key_type>(x0 + i % n),
                                  static_cast<octomap::key_type>(y0 + (i / n) % n),
                                  static_cast<octomap::key_type>(z0 + i / (n * n)));
       const bool occ = occupied != (i == odd);
-      leaves.emplace_back(k, occ ? reference.getProbHitLog() : reference.getProbMissLog());
-      reference.updateNode(k, occ, /*lazy_eval=*/true);
+      float v = occ ? reference.getProbHitLog() : reference.getProbMissLog();
+      if (mixed && i % 3 == 0) v *= 2.5f;
+      leaves.emplace_back(k, v);
+      reference.updateNode(k, v, /*lazy_eval=*/true);
     }
   };
   block(40000, 40000, 40000, 16, false, -1);
   block(40016, 40000, 40000, 8, true, -1);
   block(40000, 40016, 40000, 8, false, 100);
+  block(40032, 40000, 40000, 8, true, -1, /*mixed=*/true);
+  block(40004, 40032, 40000, 8, false, -1);
+  block(0, 0, 0, 4, false, -1);
   ASSERT_GT(leaves.size(), 15000u);
   octomap::OcTree filled(0.005), finished(0.005);
   model::FillEmptyTree(&filled, leaves);
