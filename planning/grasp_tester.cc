@@ -51,20 +51,71 @@ std::shared_ptr<fcl::CollisionGeometryd> MakeShape(const model::Shape& shape) {
   return g;
 }
 
+// How far above the touch distance the contact distance queries start (m). FCL's distance search
+// keeps the nearest pair found so far (from a pair of first triangles, then depth first, nearer
+// bounding volumes first) and skips a pair of volumes whose distance bound is no smaller than it.
+// Started at touch_distance + this margin in place of infinity, it visits the same pairs in the
+// same order but for volumes that cannot hold a pair nearer than that bound, so whenever the
+// nearest pair is within the touch distance it finds that very pair (and its points) first; when
+// it is not, both answers exceed the touch distance and the link is skipped alike. The margin
+// covers any shortfall of the volumes' distance bounds (their rounding, about 1e-16 m) many
+// times over.
+constexpr double kDistanceBoundMargin = 1e-4;
+
 // Distance of the part of `p` orthogonal to the unit axis through the origin.
 double RadialDistance(const Eigen::Vector3d& p, const Eigen::Vector3d& axis) {
   return (p - p.dot(axis) * axis).norm();
 }
 
-// What a link collides with at one configuration.
+// What a link collides with at one configuration. The tester uses only `any()` and whether an
+// obstacle blocks without the object (`obstacle && !object`), so once the object is hit the
+// obstacles are not asked (`obstacle` then stays false).
 struct Hit {
   bool object = false;
   bool obstacle = false;
   bool any() const { return object || obstacle; }
 };
 
+bool SameMesh(const model::TriangleMesh& a, const model::TriangleMesh& b) {
+  return a.vertices == b.vertices && a.triangles == b.triangles;
+}
+
 }  // namespace
+
+// Which of a scene's obstacles a run treats as left out (ObstaclesLeftOut), and whether one of
+// the run's collision answers rested on them. Per Test call.
+struct Trace {
+  const std::vector<char>* left_out = nullptr;  // per Impl::obstacles entry; null: none
+  bool voxels_left_out = false;
+  bool relied = false;
+};
+
 }  // namespace internal
+
+std::optional<ObstaclesLeftOut> LeftOut(const GraspScene& scene, const GraspScene& smaller) {
+  if (!internal::SameMesh(scene.object_W, smaller.object_W) ||
+      scene.object_material != smaller.object_material || scene.center_W != smaller.center_W ||
+      scene.torque_scale != smaller.torque_scale || scene.arm != smaller.arm) {
+    return std::nullopt;
+  }
+  ObstaclesLeftOut out;
+  const auto& a = scene.obstacle_voxels_W;
+  const auto& b = smaller.obstacle_voxels_W;
+  if (b.empty()) {
+    out.voxels = !a.empty();
+  } else if (a.resolution != b.resolution || a.centers_W != b.centers_W) {
+    return std::nullopt;
+  }
+  // smaller's obstacles, in order, matched to the first equal mesh of scene's not yet matched.
+  out.meshes.assign(scene.obstacles_W.size(), true);
+  size_t i = 0;
+  for (const auto& m : smaller.obstacles_W) {
+    while (i < scene.obstacles_W.size() && !internal::SameMesh(scene.obstacles_W[i], m)) ++i;
+    if (i == scene.obstacles_W.size()) return std::nullopt;
+    out.meshes[i++] = false;
+  }
+  return out;
+}
 
 class VoxelObstacles {
  public:
@@ -247,9 +298,11 @@ struct GraspTester::Impl {
       link_shapes;
   std::vector<Eigen::AlignedBox3d> link_boxes_L;  // each link's bounds in its own frame
   std::vector<std::shared_ptr<ObbBvh>> obstacles;
+  std::vector<int> obstacle_index;  // per obstacles entry: its index in the scene's obstacles_W
   std::shared_ptr<const VoxelObstacles> voxels;  // null when the scene has no obstacle voxels
   std::vector<FingerInfo> fingers;
   std::vector<double> link_friction;  // μ of each link on the object
+  bool shortcuts = true;              // TesterOptions::shortcuts
 
   // The world bounds of link's primitive pieces at X_WL (from their FCL local bounds), grown by
   // 1 mm.
@@ -268,48 +321,109 @@ struct GraspTester::Impl {
     return box;
   }
 
-  internal::Hit LinkHit(int link, const Eigen::Isometry3d& X_WL) const {
+  // Whether the link's pieces at X_WL (bounded by `box`, PiecesBox) collide with the mesh. A
+  // mesh whose bounds miss `box` (meshes are in W), or (with shortcuts) whose tree's root box is
+  // 1 mm or more from a piece's box, cannot collide with it: FCL is not asked (most obstacles are
+  // far from most links, and the table's bounds, tilted in the sensor frame, hold most of its
+  // scene).
+  bool MeshCollides(int link, const Eigen::Isometry3d& X_WL, const Eigen::AlignedBox3d& box,
+                    const ObbBvh& mesh) const {
+    if (!box.intersects(Eigen::AlignedBox3d(mesh.aabb_local.min_, mesh.aabb_local.max_))) {
+      return false;
+    }
+    const fcl::OBBd& root = mesh.getBV(0).bv;
+    for (const auto& [shape, X_LG] : link_shapes[link]) {
+      const Eigen::Isometry3d X_WG = X_WL * X_LG;
+      if (shortcuts) {
+        // The piece's box grown by 1 mm against the root box: first its bounding ball along the
+        // root box's axes, then the box itself with FCL's own test (which pads the boxes'
+        // projections, so "disjoint" holds for the boxes themselves).
+        const fcl::AABBd& local = shape->aabb_local;
+        const Eigen::Vector3d half =
+            0.5 * (local.max_ - local.min_) + Eigen::Vector3d::Constant(1e-3);
+        const Eigen::Vector3d c_W = X_WG * local.center();
+        const Eigen::Vector3d d = root.axis.transpose() * (c_W - root.To);
+        if ((d.cwiseAbs() - root.extent).maxCoeff() > half.norm()) continue;
+        if (!fcl::OBBd(X_WG.linear(), c_W, half).overlap(root)) continue;
+      }
+      if (Collides(*shape, X_WG, mesh)) return true;
+    }
+    return false;
+  }
+
+  bool VoxelsCollide(int link, const Eigen::Isometry3d& X_WL,
+                     const Eigen::AlignedBox3d& box) const {
+    if (!voxels || !voxels->MayOverlap(box)) return false;
+    for (const auto& [shape, X_LG] : link_shapes[link]) {
+      if (Collides(*shape, X_WL * X_LG, *voxels->tree)) return true;
+    }
+    return false;
+  }
+
+  // One primitive against a mesh or the voxels: near a face this is about 100 times faster than
+  // FCL's mesh-versus-mesh test (0.3 µs against 30-60 µs).
+  static bool Collides(const fcl::CollisionGeometryd& shape, const Eigen::Isometry3d& X_WG,
+                       const fcl::CollisionGeometryd& other) {
+    fcl::CollisionResultd result;
+    fcl::collide(&shape, X_WG, &other, Eigen::Isometry3d::Identity(), fcl::CollisionRequestd(),
+                 result);
+    return result.isCollision();
+  }
+
+  // Whether the link at X_WL collides with the obstacles kept (`kept`) or with those `trace`
+  // leaves out (!kept); without a trace every obstacle is kept.
+  bool ObstaclesCollide(int link, const Eigen::Isometry3d& X_WL, const Eigen::AlignedBox3d& box,
+                        const internal::Trace* trace, bool kept) const {
+    const bool any_left_out = trace && (trace->left_out || trace->voxels_left_out);
+    if (!kept && !any_left_out) return false;
+    for (size_t i = 0; i < obstacles.size(); ++i) {
+      const bool out = trace && trace->left_out && (*trace->left_out)[i];
+      if (out != !kept) continue;
+      if (MeshCollides(link, X_WL, box, *obstacles[i])) return true;
+    }
+    const bool voxels_out = trace && trace->voxels_left_out;
+    return voxels_out == !kept && VoxelsCollide(link, X_WL, box);
+  }
+
+  // What the link collides with at X_WL (see internal::Hit): the object, else the kept obstacles,
+  // else those the trace leaves out (an answer that then rests on them).
+  internal::Hit LinkHit(int link, const Eigen::Isometry3d& X_WL, internal::Trace* trace) const {
     internal::Hit h;
     if (!links[link]) return h;
-    const fcl::CollisionRequestd request;
-    // Each primitive of the link against the mesh: near a face this is about 100 times faster
-    // than FCL's mesh-versus-mesh test (0.3 µs against 30-60 µs).
-    auto collides = [&](const fcl::CollisionGeometryd& other) {
-      for (const auto& [shape, X_LG] : link_shapes[link]) {
-        fcl::CollisionResultd result;
-        fcl::collide(shape.get(), X_WL * X_LG, &other, Eigen::Isometry3d::Identity(), request,
-                     result);
-        if (result.isCollision()) return true;
-      }
-      return false;
-    };
-    // A mesh whose bounds (meshes are in W) miss the link's pieces' bounds cannot collide with
-    // them: FCL is not asked (most obstacles are far from most links).
     const Eigen::AlignedBox3d box = PiecesBox(link, X_WL);
-    auto near = [&box](const fcl::CollisionGeometryd& mesh) {
-      return box.intersects(Eigen::AlignedBox3d(mesh.aabb_local.min_, mesh.aabb_local.max_));
-    };
-    h.object = near(*object_obb) && collides(*object_obb);
-    for (const auto& o : obstacles) {
-      if (h.obstacle) break;
-      h.obstacle = near(*o) && collides(*o);
+    h.object = MeshCollides(link, X_WL, box, *object_obb);
+    if (h.object) return h;
+    h.obstacle = ObstaclesCollide(link, X_WL, box, trace, true);
+    if (!h.obstacle && ObstaclesCollide(link, X_WL, box, trace, false)) {
+      h.obstacle = trace->relied = true;
     }
-    // The occupancy cells (an fcl::OcTree) collide through the same call.
-    if (!h.obstacle && voxels && voxels->MayOverlap(box)) h.obstacle = collides(*voxels->tree);
     return h;
   }
 
-  // Whether the links `which` collide with anything with the hand at X_WH in state s.
-  internal::Hit HandHit(const hand::HandModel& hand, const Eigen::Isometry3d& X_WH,
-                        const hand::HandState& s, const std::vector<int>& which) const {
-    const auto X_HL = hand::LinkPoses(hand, s);
-    internal::Hit h;
-    for (int l : which) {
-      const internal::Hit hl = LinkHit(l, X_WH * X_HL[l]);
-      h.object = h.object || hl.object;
-      h.obstacle = h.obstacle || hl.obstacle;
+  // Whether any of the links `which` collides with anything with the hand at X_WH and the links
+  // at X_HL: the object and kept obstacles for every link first, then what the trace leaves out
+  // (an answer that then rests on it).
+  bool HandCollides(const Eigen::Isometry3d& X_WH, const std::vector<Eigen::Isometry3d>& X_HL,
+                    const std::vector<int>& which, internal::Trace* trace) const {
+    std::vector<Eigen::AlignedBox3d> boxes(which.size());
+    for (size_t k = 0; k < which.size(); ++k) {
+      const int l = which[k];
+      if (!links[l]) continue;
+      const Eigen::Isometry3d X_WL = X_WH * X_HL[l];
+      boxes[k] = PiecesBox(l, X_WL);
+      if (MeshCollides(l, X_WL, boxes[k], *object_obb) ||
+          ObstaclesCollide(l, X_WL, boxes[k], trace, true)) {
+        return true;
+      }
     }
-    return h;
+    if (!trace || (!trace->left_out && !trace->voxels_left_out)) return false;
+    for (size_t k = 0; k < which.size(); ++k) {
+      const int l = which[k];
+      if (links[l] && ObstaclesCollide(l, X_WH * X_HL[l], boxes[k], trace, false)) {
+        return trace->relied = true;
+      }
+    }
+    return false;
   }
 };
 
@@ -344,6 +458,7 @@ GraspTester::GraspTester(const hand::HandModel& hand, GraspScene scene, TesterOp
   }
   // The object's two trees (0.05-0.07 s each for 20k triangles) side by side, unless they are
   // built already.
+  impl_->shortcuts = options_.shortcuts;
   if (scene_.object_built) {
     impl_->object_obb = scene_.object_built->tree;
     impl_->object = scene_.object_built->distance_tree;
@@ -356,7 +471,10 @@ GraspTester::GraspTester(const hand::HandModel& hand, GraspScene scene, TesterOp
     std::shared_ptr<const CollisionMesh> built = scene_.obstacles_built.empty()
                                                      ? BuildCollisionMesh(scene_.obstacles_W[i])
                                                      : scene_.obstacles_built[i];
-    if (built) impl_->obstacles.push_back(built->tree);
+    if (built) {
+      impl_->obstacles.push_back(built->tree);
+      impl_->obstacle_index.push_back(static_cast<int>(i));
+    }
   }
   if (scene_.obstacle_voxels_built) {
     const VoxelObstacles& v = *scene_.obstacle_voxels_built;
@@ -430,6 +548,33 @@ double GraspTester::PalmRadius() const {
 }
 
 GraspResult GraspTester::Test(const GraspCandidate& candidate) const {
+  return Run(candidate, nullptr);
+}
+
+GraspResult GraspTester::Test(const GraspCandidate& candidate, const ObstaclesLeftOut& left_out,
+                              bool* same_without) const {
+  if (!same_without) throw std::invalid_argument("GraspTester::Test: same_without is null");
+  if (left_out.meshes.size() > scene_.obstacles_W.size()) {
+    throw std::invalid_argument("GraspTester::Test: left_out names " +
+                                std::to_string(left_out.meshes.size()) + " obstacles of " +
+                                std::to_string(scene_.obstacles_W.size()));
+  }
+  std::vector<char> out(impl_->obstacles.size(), 0);
+  bool any = false;
+  for (size_t i = 0; i < out.size(); ++i) {
+    const size_t k = impl_->obstacle_index[i];
+    out[i] = k < left_out.meshes.size() && left_out.meshes[k];
+    any = any || out[i];
+  }
+  internal::Trace trace;
+  trace.left_out = any ? &out : nullptr;
+  trace.voxels_left_out = left_out.voxels;
+  GraspResult r = Run(candidate, &trace);
+  *same_without = !trace.relied;
+  return r;
+}
+
+GraspResult GraspTester::Run(const GraspCandidate& candidate, internal::Trace* trace) const {
   const Impl& im = *impl_;
   const double tol = options_.contact_tolerance;
   GraspResult r;
@@ -453,7 +598,8 @@ GraspResult GraspTester::Test(const GraspCandidate& candidate) const {
   for (int l = 0; l < num_links; ++l) all_links.push_back(l);
 
   // 1. The start pose must be free.
-  if (im.HandHit(hand_, X_WH, open, all_links).any()) {
+  const std::vector<Eigen::Isometry3d> X_HL_open = hand::LinkPoses(hand_, open);
+  if (im.HandCollides(X_WH, X_HL_open, all_links, trace)) {
     return finish(Outcome::kCollisionAtStart, open);
   }
   // With an arm, every palm pose must be reachable; each answer seeds the next (continuity).
@@ -477,7 +623,7 @@ GraspResult GraspTester::Test(const GraspCandidate& candidate) const {
     double free = 0, hit = -1;
     while (free < options_.max_travel) {
       const double next = free + options_.max_step;
-      if (im.HandHit(hand_, at(next), open, all_links).any()) {
+      if (im.HandCollides(at(next), X_HL_open, all_links, trace)) {
         hit = next;
         break;
       }
@@ -486,7 +632,7 @@ GraspResult GraspTester::Test(const GraspCandidate& candidate) const {
     if (hit < 0) return finish(Outcome::kNoContact, open);
     while (hit - free > tol) {
       const double mid = 0.5 * (free + hit);
-      (im.HandHit(hand_, at(mid), open, all_links).any() ? hit : free) = mid;
+      (im.HandCollides(at(mid), X_HL_open, all_links, trace) ? hit : free) = mid;
     }
     // The arm follows the approach in the same steps.
     if (scene_.arm) {
@@ -522,19 +668,20 @@ GraspResult GraspTester::Test(const GraspCandidate& candidate) const {
           if (room <= 1e-12) return;  // a joint limit stops this phase
           const double step = std::min(options_.max_step, room);
           const hand::HandState next = moved(s, vp * step, vd * step);
-          if (!im.HandHit(hand_, X_WH, next, links).any()) {
+          if (!im.HandCollides(X_WH, hand::LinkPoses(hand_, next), links, trace)) {
             s = next;
             continue;
           }
           double lo = 0, hi = step;
           while (hi - lo > tol) {
             const double mid = 0.5 * (lo + hi);
-            (im.HandHit(hand_, X_WH, moved(s, vp * mid, vd * mid), links).any() ? hi : lo) = mid;
+            const hand::HandState at_mid = moved(s, vp * mid, vd * mid);
+            (im.HandCollides(X_WH, hand::LinkPoses(hand_, at_mid), links, trace) ? hi : lo) = mid;
           }
           const hand::HandState touching = moved(s, vp * hi, vd * hi);
           const auto X_HL = hand::LinkPoses(hand_, touching);
-          *proximal = im.LinkHit(f.proximal_link, X_WH * X_HL[f.proximal_link]);
-          *distal = im.LinkHit(f.distal_link, X_WH * X_HL[f.distal_link]);
+          *proximal = im.LinkHit(f.proximal_link, X_WH * X_HL[f.proximal_link], trace);
+          *distal = im.LinkHit(f.distal_link, X_WH * X_HL[f.distal_link], trace);
           s = moved(s, vp * lo, vd * lo);
           return;
         }
@@ -578,7 +725,13 @@ GraspResult GraspTester::Test(const GraspCandidate& candidate) const {
         if (!near.isCollision()) continue;
       }
       fcl::DistanceRequestd request(true);
-      fcl::DistanceResultd result;
+      // Started at a bound just above the touch distance, FCL's search prunes what cannot come
+      // nearer than that, and finds the same nearest pair as from infinity whenever that pair is
+      // within the touch distance (the only answers used; see kDistanceBoundMargin).
+      const double bound = options_.shortcuts
+                               ? options_.touch_distance + internal::kDistanceBoundMargin
+                               : std::numeric_limits<double>::max();
+      fcl::DistanceResultd result(bound);
       fcl::distance(im.links[l].get(), X_WL, im.object.get(), Eigen::Isometry3d::Identity(),
                     request, result);
       if (result.min_distance > options_.touch_distance) continue;
@@ -594,7 +747,7 @@ GraspResult GraspTester::Test(const GraspCandidate& candidate) const {
         fcl::collide(&shell, X_WV, im.object_obb.get(), Eigen::Isometry3d::Identity(),
                      fcl::CollisionRequestd(), near);
         if (!near.isCollision()) continue;
-        fcl::DistanceResultd vr;
+        fcl::DistanceResultd vr(bound);
         // Mesh first: FCL 0.7's mesh-shape distance reports the mesh's triangle in b1 and its
         // point, in W, in nearest_points[0] (whatever the order; the shape's point is local).
         fcl::distance(im.object.get(), Eigen::Isometry3d::Identity(), &probe, X_WV, request, vr);

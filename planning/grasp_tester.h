@@ -18,6 +18,7 @@
 
 #include <Eigen/Geometry>
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -44,6 +45,12 @@ struct TesterOptions {
   /// Threads (>= 1) to build the object's two bounding-volume trees side by side (they do not
   /// depend on it); the planner passes its own count.
   int threads = 1;
+  /// Exact shortcuts: skip the FCL collision queries of pieces 1 mm or more from a mesh's root
+  /// box, start the contacts' distance queries at a bound just above touch_distance, and (in
+  /// CrossCheckAndRank) take a check that did not rest on the bare scene's left-out obstacles as
+  /// its own bare check. Results are the same either way (the tests compare both); false only
+  /// for those tests.
+  bool shortcuts = true;
   bool IsValid(std::string* error) const;
 };
 
@@ -125,6 +132,22 @@ struct GraspResult {
   Eigen::VectorXd arm_joints;
 };
 
+/// Obstacles of a scene to leave out (GraspTester::Test's second form).
+struct ObstaclesLeftOut {
+  std::vector<bool> meshes;  ///< Per obstacles_W entry: left out (entries past the end: kept).
+  bool voxels = false;       ///< The obstacle voxels are left out.
+};
+
+/// What `smaller` leaves out of `scene` when it is `scene` with some of its obstacle meshes (the
+/// rest in order) and possibly its voxels left out, everything else the same (object mesh,
+/// material, centre, torque scale, arm); nullopt when it is not. Prebuilt trees are taken to be
+/// their meshes' (the testers check their counts only).
+std::optional<ObstaclesLeftOut> LeftOut(const GraspScene& scene, const GraspScene& smaller);
+
+namespace internal {
+struct Trace;
+}
+
 /// Collision geometry of a scene and a hand, built once and shared (read-only) by every thread.
 /// FCL stays inside the .cc.
 class GraspTester {
@@ -136,6 +159,14 @@ class GraspTester {
 
   /// Runs one candidate. Thread-safe: concurrent calls share only read-only geometry.
   GraspResult Test(const GraspCandidate& candidate) const;
+  /// Test(candidate), telling too whether Test in this scene without the obstacles `left_out`
+  /// gives this very result: *same_without is true when none of the run's collision answers
+  /// rested on them (each link query is asked of the object and the kept obstacles first; only one
+  /// that none of those but a left-out obstacle answers "collides" rests on it). Then every query
+  /// of the run has the same answer in the smaller scene, so its run takes the same steps to the
+  /// same result. False does not mean the result differs there.
+  GraspResult Test(const GraspCandidate& candidate, const ObstaclesLeftOut& left_out,
+                   bool* same_without) const;
 
   /// The hand's largest extent along +z_H in `preshape` (open), m: how far in front of the palm the
   /// open hand reaches, so a start pose that far (plus a margin) from the surface is clear of it.
@@ -147,6 +178,7 @@ class GraspTester {
   const GraspScene& scene() const { return scene_; }
 
  private:
+  GraspResult Run(const GraspCandidate& candidate, internal::Trace* trace) const;
   struct Impl;
   const hand::HandModel& hand_;
   GraspScene scene_;

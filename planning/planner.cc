@@ -166,6 +166,10 @@ void CrossCheckAndRank(const hand::HandModel& hand, GraspScene other, const std:
   TesterOptions tester_options = options.tester;
   tester_options.threads = std::max(1, options.threads);
   tester_options.compute_volume = false;  // the check's epsilon is all the ranking uses
+  // When the bare scene is the check's with obstacles left out (as a cloud's plan makes it), a
+  // check whose run did not rest on those obstacles is its own bare check (GraspTester::Test).
+  std::optional<ObstaclesLeftOut> left_out;
+  if (bare && options.tester.shortcuts) left_out = LeftOut(other, *bare);
   const GraspTester tester(hand, std::move(other), tester_options);
   std::unique_ptr<const GraspTester> bare_tester;
   if (bare) {
@@ -184,7 +188,9 @@ void CrossCheckAndRank(const hand::HandModel& hand, GraspScene other, const std:
   const auto check = [&](int i) {
     const GraspResult& g = plan->ranked[i];
     CrossCheck& c = checks[i];
-    const GraspResult r = tester.Test(g.candidate);
+    bool bare_same = false;
+    const GraspResult r =
+        left_out ? tester.Test(g.candidate, *left_out, &bare_same) : tester.Test(g.candidate);
     c.tested = true;
     c.outcome = r.outcome;
     c.robust_epsilon = 0;
@@ -196,7 +202,7 @@ void CrossCheckAndRank(const hand::HandModel& hand, GraspScene other, const std:
       c.critical_contacts = CriticalOfHolding(contacts);
     }
     c.bare_force_closure = r.quality.force_closure;  // without a bare scene, the check's own
-    if (c.bare_force_closure && bare_tester) {
+    if (c.bare_force_closure && bare_tester && !bare_same) {
       const GraspResult b = bare_tester->Test(g.candidate);
       c.bare_force_closure = b.outcome == Outcome::kEvaluated && b.quality.force_closure;
     }

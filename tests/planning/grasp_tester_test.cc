@@ -787,5 +787,187 @@ TEST(GraspTesterTest, PosesTheArmCannotReachAreDiscardedAsUnreachable) {
   EXPECT_EQ(OutcomeName(Outcome::kUnreachable), "unreachable");
 }
 
+
+namespace {
+
+// Bit for bit: the same steps gave the same grasp.
+void ExpectSameResult(const GraspResult& a, const GraspResult& b, const std::string& what) {
+  ASSERT_EQ(a.outcome, b.outcome) << what;
+  EXPECT_TRUE(a.X_WH.matrix() == b.X_WH.matrix()) << what;
+  EXPECT_TRUE(a.closed.q == b.closed.q) << what;
+  EXPECT_TRUE(a.dofs == b.dofs) << what;
+  EXPECT_EQ(a.backoffs, b.backoffs) << what;
+  ASSERT_EQ(a.contacts.size(), b.contacts.size()) << what;
+  for (size_t k = 0; k < a.contacts.size(); ++k) {
+    EXPECT_EQ(a.contacts[k].link, b.contacts[k].link) << what;
+    EXPECT_TRUE(a.contacts[k].contact.p_W == b.contacts[k].contact.p_W) << what << " contact " << k;
+    EXPECT_TRUE(a.contacts[k].contact.nhat_W == b.contacts[k].contact.nhat_W) << what;
+    EXPECT_EQ(a.contacts[k].contact.friction, b.contacts[k].contact.friction) << what;
+  }
+  EXPECT_EQ(a.quality.force_closure, b.quality.force_closure) << what;
+  EXPECT_EQ(a.quality.epsilon, b.quality.epsilon) << what;
+  EXPECT_EQ(a.quality.volume, b.quality.volume) << what;
+}
+
+// A can standing on a table, a box beside it and a block of occupancy cells behind it, all
+// tilted and moved off the origin (as a sensor frame sees a table), with the can's primitive.
+struct TableScene {
+  GraspScene scene;
+  model::Primitive body{"body", model::Cylinder(0.035, 0.15), Eigen::Isometry3d::Identity(),
+                        std::nullopt, std::nullopt};
+  Eigen::Isometry3d X_WS;  // the table's frame S: top face at z = 0
+};
+
+TableScene CanOnATiltedTable(int can_segments = 64) {
+  TableScene t;
+  t.X_WS = Eigen::Isometry3d::Identity();
+  t.X_WS.linear() = Eigen::AngleAxisd(0.7, Eigen::Vector3d(1, 0.3, 0).normalized()).matrix();
+  t.X_WS.translation() = Eigen::Vector3d(0.1, -0.05, 0.6);
+  auto at = [&](const model::Shape& shape, const Eigen::Vector3d& p_S, int segments) {
+    Eigen::Isometry3d X_SP = Eigen::Isometry3d::Identity();
+    X_SP.translation() = p_S;
+    return model::Tessellate(shape, segments).Transformed(t.X_WS * X_SP);
+  };
+  t.body.X_WP = t.X_WS * Eigen::Translation3d(0, 0, 0.075);
+  t.scene = CylinderScene(0.035, 0.15);
+  t.scene.object_W = at(model::Cylinder(0.035, 0.15), {0, 0, 0.075}, can_segments);
+  t.scene.center_W = t.X_WS * Eigen::Vector3d(0, 0, 0.075);
+  t.scene.obstacles_W.push_back(at(model::Box(0.05, 0.05, 0.1), {0.085, 0.03, 0.05}, 16));
+  t.scene.obstacles_W.push_back(at(model::Box(0.8, 0.6, 0.02), {0, 0, -0.01}, 16));
+  const model::OccupiedVoxels block =
+      VoxelBlock({-0.03, -0.11, 0.0}, {0.03, -0.09, 0.12}, 0.005);
+  t.scene.obstacle_voxels_W.resolution = block.resolution;
+  for (const auto& c : block.centers_W) t.scene.obstacle_voxels_W.centers_W.push_back(t.X_WS * c);
+  return t;
+}
+
+// The scene with only the table (the bare scene of a cloud's plan).
+GraspScene TableOnly(GraspScene s) {
+  s.obstacles_W.erase(s.obstacles_W.begin());
+  s.obstacle_voxels_W = {};
+  return s;
+}
+
+}  // namespace
+
+TEST(GraspTesterTest, ShortcutsGiveTheResultsOfEveryQueryAsked) {
+  // The plan and its robust ranking with the exact shortcuts (root-box prefilter, bounded
+  // contact distances, checks standing for their bare checks) and without: the same grasps,
+  // bit for bit.
+  const TableScene t = CanOnATiltedTable();
+  PlannerOptions fast;
+  fast.tester.compute_volume = false;
+  fast.generation.support = SupportPlane{t.X_WS.translation(), t.X_WS.linear().col(2)};
+  PlannerOptions slow = fast;
+  slow.tester.shortcuts = false;
+  const ObjectPlan a = PlanObject("can", {t.body}, Barrett(), t.scene, fast);
+  const ObjectPlan b = PlanObject("can", {t.body}, Barrett(), t.scene, slow);
+  ASSERT_EQ(a.ranked.size(), b.ranked.size());
+  EXPECT_EQ(a.stats.discarded, b.stats.discarded);
+  EXPECT_GT(a.stats.force_closure, 3);
+  EXPECT_GT(a.stats.discarded.at("collision_at_start"), 0);
+  for (size_t i = 0; i < a.ranked.size(); ++i) {
+    ExpectSameResult(a.ranked[i], b.ranked[i], "rank " + std::to_string(i + 1));
+  }
+  // The check on a coarser can, its bare scene with the table only.
+  const GraspScene check = CanOnATiltedTable(24).scene;
+  ObjectPlan ra = a, rb = b;
+  CrossCheckAndRank(Barrett(), check, "coarse", fast, &ra, TableOnly(check));
+  CrossCheckAndRank(Barrett(), check, "coarse", slow, &rb, TableOnly(check));
+  int bare_held = 0;
+  for (size_t i = 0; i < ra.ranked.size(); ++i) {
+    const std::string what = "rank " + std::to_string(i + 1);
+    ExpectSameResult(ra.ranked[i], rb.ranked[i], what);
+    const CrossCheck &ca = ra.checks[i], &cb = rb.checks[i];
+    EXPECT_EQ(ca.outcome, cb.outcome) << what;
+    EXPECT_EQ(ca.quality.epsilon, cb.quality.epsilon) << what;
+    EXPECT_EQ(ca.bare_force_closure, cb.bare_force_closure) << what;
+    EXPECT_EQ(ca.critical_contacts, cb.critical_contacts) << what;
+    EXPECT_EQ(ca.shifted_holds, cb.shifted_holds) << what;
+    EXPECT_EQ(ca.check_friction, cb.check_friction) << what;
+    bare_held += ca.bare_force_closure;
+  }
+  EXPECT_GT(bare_held, 0);
+}
+
+TEST(GraspTesterTest, ARunThatDoesNotRestOnLeftOutObstaclesIsTheRunWithoutThem) {
+  const TableScene t = CanOnATiltedTable();
+  const GraspScene bare = TableOnly(t.scene);
+  const std::optional<ObstaclesLeftOut> out = LeftOut(t.scene, bare);
+  ASSERT_TRUE(out.has_value());
+  EXPECT_EQ(out->meshes, (std::vector<bool>{true, false}));
+  EXPECT_TRUE(out->voxels);
+  PlannerOptions options;
+  options.tester.compute_volume = false;
+  const ObjectPlan plan = PlanObject("can", {t.body}, Barrett(), t.scene, options);
+  const GraspTester full(Barrett(), t.scene, options.tester);
+  const GraspTester without(Barrett(), bare, options.tester);
+  int same = 0, rested = 0, differs = 0;
+  for (size_t i = 0; i < plan.candidates.size(); ++i) {
+    const std::string what = "candidate " + std::to_string(i);
+    bool same_without = false;
+    const GraspResult r = full.Test(plan.candidates[i], *out, &same_without);
+    ExpectSameResult(r, full.Test(plan.candidates[i]), what);
+    const GraspResult w = without.Test(plan.candidates[i]);
+    if (same_without) {
+      ++same;
+      ExpectSameResult(r, w, what);
+    } else {
+      ++rested;
+      differs += r.outcome != w.outcome || r.X_WH.matrix() != w.X_WH.matrix();
+    }
+  }
+  EXPECT_GT(same, 10);
+  EXPECT_GT(differs, 0);  // the box and the voxels do stop some grasps
+  EXPECT_GE(rested, differs);
+  // Nothing left out: every run is its own.
+  bool same_without = false;
+  full.Test(plan.candidates[0], ObstaclesLeftOut{}, &same_without);
+  EXPECT_TRUE(same_without);
+  EXPECT_THROW(full.Test(plan.candidates[0], *out, nullptr), std::invalid_argument);
+  EXPECT_THROW(full.Test(plan.candidates[0], ObstaclesLeftOut{{true, true, true}, false},
+                         &same_without),
+               std::invalid_argument);
+}
+
+TEST(GraspTesterTest, LeftOutNamesTheObstaclesASmallerSceneLacks) {
+  const GraspScene s = CanOnATiltedTable().scene;
+  // Nothing left out.
+  const auto none = LeftOut(s, s);
+  ASSERT_TRUE(none.has_value());
+  EXPECT_EQ(none->meshes, (std::vector<bool>{false, false}));
+  EXPECT_FALSE(none->voxels);
+  // The table left out, the box and the voxels kept.
+  GraspScene no_table = s;
+  no_table.obstacles_W.pop_back();
+  const auto table = LeftOut(s, no_table);
+  ASSERT_TRUE(table.has_value());
+  EXPECT_EQ(table->meshes, (std::vector<bool>{false, true}));
+  EXPECT_FALSE(table->voxels);
+  // Not a smaller version of the scene: another object, material, centre, an obstacle moved or
+  // added, the obstacles' order changed, other voxels.
+  GraspScene other = s;
+  other.object_W.vertices[0].x() += 1e-9;
+  EXPECT_FALSE(LeftOut(s, other).has_value());
+  other = s;
+  other.object_material = "rubber";
+  EXPECT_FALSE(LeftOut(s, other).has_value());
+  other = s;
+  other.center_W.z() += 0.01;
+  EXPECT_FALSE(LeftOut(s, other).has_value());
+  other = s;
+  other.obstacles_W[1].vertices[0].z() += 0.01;
+  EXPECT_FALSE(LeftOut(s, other).has_value());
+  other = s;
+  other.obstacles_W.push_back(model::TriangleMesh{});
+  EXPECT_FALSE(LeftOut(s, other).has_value());
+  other = s;
+  std::swap(other.obstacles_W[0], other.obstacles_W[1]);
+  EXPECT_FALSE(LeftOut(s, other).has_value());
+  other = s;
+  other.obstacle_voxels_W.centers_W.pop_back();
+  EXPECT_FALSE(LeftOut(s, other).has_value());
+}
+
 }  // namespace
 }  // namespace planning
