@@ -389,6 +389,41 @@ int ExtendToSimplex(const WrenchMatrix& W, double scale,
   return static_cast<int>(points->size()) - 1;
 }
 
+// Step k of AbsDeterminant()'s LU on a[column][row] (k a constant, so that
+// the loops unroll).
+template <int k>
+void LuStep(double (&a)[6][6]) {
+  int pivot = k;
+  double biggest = std::abs(a[k][k]);
+  for (int i = k + 1; i < 6; ++i) {
+    const double x = std::abs(a[k][i]);
+    if (x > biggest) {
+      biggest = x;
+      pivot = i;
+    }
+  }
+  if (biggest != 0) {
+    if (pivot != k) {
+      for (int c = 0; c < 6; ++c) std::swap(a[c][k], a[c][pivot]);
+    }
+    for (int i = k + 1; i < 6; ++i) a[k][i] /= a[k][k];
+  }
+  for (int j = k + 1; j < 6; ++j) {
+    for (int i = k + 1; i < 6; ++i) a[j][i] -= a[k][i] * a[j][k];
+  }
+}
+
+// AbsDeterminant() of a[column][row], overwriting it.
+double AbsDeterminantInPlace(double (&a)[6][6]) {
+  LuStep<0>(a);
+  LuStep<1>(a);
+  LuStep<2>(a);
+  LuStep<3>(a);
+  LuStep<4>(a);
+  return std::abs((a[0][0] * (a[1][1] * a[2][2])) *
+                  (a[3][3] * (a[4][4] * a[5][5])));
+}
+
 // ----------------------------------------------------------------------------------------------
 // The expanding polytope. Q = conv(some wrenches) grows inside the GWS P. Its
 // nearest facet F (normal u, offset d) is queried for the support point of P
@@ -453,7 +488,12 @@ class ExpandingPolytope {
       if (h <= kBoundaryTol * scale_) return Status::kNoClosure;
       if (h - f.d <= kConvergeTol * scale_) return Finish(id, epsilon, normal);
       if (in_q_[j]) return Fail("support point is already a vertex");
+      const int first = facets_made();
       if (!AddPoint(j, id)) return Status::kFailed;
+      for (int ti = first; ti < facets_made(); ++ti) {
+        heap_.emplace_back(facets_[ti].d, ti);
+        std::push_heap(heap_.begin(), heap_.end(), std::greater<>());
+      }
     }
     return Fail("more steps than points");
   }
@@ -462,30 +502,57 @@ class ExpandingPolytope {
   // the whole hull, and returns its volume as the sum of the simplices that
   // join inner_ to each facet. False (with failure()) when round-off breaks a
   // horizon; then nothing is known about the volume.
+  //
+  // Each wrench starts from the facet it is farthest beyond (the first such
+  // facet by id on ties). The alive facets are scanned as a list of their
+  // planes in id order (dead ones are tombstones until the list is compacted),
+  // with the same arithmetic as a scan of the facets themselves.
   bool CompleteHull(double* volume) {
     const WrenchMatrix& W = *W_;
+    plane_n_.clear();
+    plane_d_.clear();
+    plane_id_.clear();
+    slot_.assign(facets_.size(), -1);
+    for (int fi = 0; fi < facets_made(); ++fi) {
+      if (facets_[fi].alive) AppendPlane(fi);
+    }
+    int dead = 0;
     for (int p = 0; p < W.cols(); ++p) {
       if (in_q_[p]) continue;
       const auto w = W.col(p);
       int start = -1;
       double best = kVisibleTol * scale_;
-      for (int fi = 0; fi < static_cast<int>(facets_.size()); ++fi) {
-        const Facet& f = facets_[fi];
-        if (!f.alive) continue;
-        const double dist = f.n.dot(w) - f.d;
+      for (size_t c = 0; c < plane_id_.size(); ++c) {
+        const double dist = plane_n_[c].dot(w) - plane_d_[c];
         if (dist > best) {
           best = dist;
-          start = fi;
+          start = plane_id_[c];
         }
       }
-      if (start >= 0 && !AddPoint(p, start)) return false;
+      if (start < 0) continue;
+      const int first = facets_made();
+      if (!AddPoint(p, start)) return false;
+      for (int fi : visible_) {
+        // A tombstone: its distance is -inf, never the largest.
+        plane_n_[slot_[fi]].setZero();
+        plane_d_[slot_[fi]] = std::numeric_limits<double>::infinity();
+        ++dead;
+      }
+      if (4 * dead > static_cast<int>(plane_id_.size())) {
+        CompactPlanes();
+        dead = 0;
+      }
+      slot_.resize(facets_.size(), -1);
+      for (int ti = first; ti < facets_made(); ++ti) AppendPlane(ti);
     }
     double sum = 0;
-    Eigen::Matrix<double, 6, 6> A;
+    double a[6][6];  // a[k]: W.col(f.v[k]) - inner_
     for (const Facet& f : facets_) {
       if (!f.alive) continue;
-      for (int k = 0; k < 6; ++k) A.col(k) = W.col(f.v[k]) - inner_;
-      sum += std::abs(A.determinant());
+      for (int k = 0; k < 6; ++k) {
+        for (int r = 0; r < 6; ++r) a[k][r] = W(r, f.v[k]) - inner_[r];
+      }
+      sum += AbsDeterminantInPlace(a);
     }
     *volume = sum / 720.0;  // a 6-simplex is |det| / 6!
     return true;
@@ -513,6 +580,29 @@ class ExpandingPolytope {
   };
 
   const WrenchMatrix& W() const { return *W_; }
+
+  // CompleteHull()'s list of alive planes.
+  void AppendPlane(int fi) {
+    slot_[fi] = static_cast<int>(plane_id_.size());
+    plane_n_.push_back(facets_[fi].n);
+    plane_d_.push_back(facets_[fi].d);
+    plane_id_.push_back(fi);
+  }
+  void CompactPlanes() {
+    size_t kept = 0;
+    for (size_t c = 0; c < plane_id_.size(); ++c) {
+      const int fi = plane_id_[c];
+      if (!facets_[fi].alive) continue;
+      plane_n_[kept] = plane_n_[c];
+      plane_d_[kept] = plane_d_[c];
+      plane_id_[kept] = fi;
+      slot_[fi] = static_cast<int>(kept);
+      ++kept;
+    }
+    plane_n_.resize(kept);
+    plane_d_.resize(kept);
+    plane_id_.resize(kept);
+  }
 
   Status Fail(const std::string& why) {
     failure_ = why;
@@ -590,7 +680,6 @@ class ExpandingPolytope {
       }
     }
     // One new facet per horizon ridge: the ridge plus p.
-    const int first = static_cast<int>(facets_.size());
     keys_.clear();
     for (const auto& [fi, k] : horizon_) {
       Facet t;
@@ -619,16 +708,29 @@ class ExpandingPolytope {
         }
       }
       const int ti = static_cast<int>(facets_.size());
-      for (int i = 0; i < 5; ++i) {
-        std::array<uint64_t, 4> key{};
-        int e = 0;
-        for (int r = 0; r < 5; ++r) {
-          if (r != i) key[e++] = static_cast<uint64_t>(t.v[r]);
-        }
-        std::sort(key.begin(), key.end());
-        keys_.emplace_back(key[0] << 48 | key[1] << 32 | key[2] << 16 | key[3],
-                           ti * 8 + i);
-      }
+      // The ridge of t opposite t.v[i] (i < 5) is p and the other four of
+      // t.v[0..4]; its key is those four in increasing order. Sort the five
+      // once, each as id * 8 + i, and leave one out.
+      std::array<uint64_t, 5> x;
+      for (int i = 0; i < 5; ++i) x[i] = static_cast<uint64_t>(t.v[i]) << 3 | i;
+      const auto order = [&x](int i, int j) {
+        const uint64_t lo = std::min(x[i], x[j]);
+        x[j] = std::max(x[i], x[j]);
+        x[i] = lo;
+      };
+      order(0, 1), order(3, 4), order(2, 4), order(2, 3), order(1, 4);
+      order(0, 3), order(0, 2), order(1, 3), order(1, 2);
+      const uint64_t s0 = x[0] >> 3, s1 = x[1] >> 3, s2 = x[2] >> 3;
+      const uint64_t s3 = x[3] >> 3, s4 = x[4] >> 3;
+      const uint64_t low = s2 << 32 | s3 << 16 | s4;
+      // without[r]: the sorted ids but the r-th.
+      const std::array<uint64_t, 5> without{
+          s1 << 48 | low, s0 << 48 | low, s0 << 48 | s1 << 32 | s3 << 16 | s4,
+          s0 << 48 | s1 << 32 | s2 << 16 | s4,
+          s0 << 48 | s1 << 32 | s2 << 16 | s3};
+      std::array<uint64_t, 5> key;
+      for (int r = 0; r < 5; ++r) key[x[r] & 7] = without[r];
+      for (int i = 0; i < 5; ++i) keys_.emplace_back(key[i], ti * 8 + i);
       facets_.push_back(t);
       // Point g's side of the ridge at the new facet.
       bool relinked = false;
@@ -642,34 +744,35 @@ class ExpandingPolytope {
       if (!relinked) return Bad("horizon neighbour does not point back");
     }
     // New facets meet pairwise at the ridges joining p to the horizon's own:
-    // match their keys in an open-addressing table.
+    // match their keys in an open-addressing table (a cell is empty unless it
+    // carries this call's stamp).
     size_t size = 16;
     while (size < 2 * keys_.size()) size *= 2;
-    table_.assign(size, {kNoKey, -1});
+    if (table_.size() < size) table_.resize(size);
+    if (++table_stamp_ == 0) {
+      std::fill(table_.begin(), table_.end(), Cell{});
+      table_stamp_ = 1;
+    }
     size_t matched = 0;
     for (const auto& [key, slot] : keys_) {
       size_t h =
           static_cast<size_t>((key * 0x9E3779B97F4A7C15ull) >> 40) & (size - 1);
-      while (table_[h].first != kNoKey && table_[h].first != key) {
+      while (table_[h].stamp == table_stamp_ && table_[h].key != key) {
         h = (h + 1) & (size - 1);
       }
-      auto& cell = table_[h];
-      if (cell.first == kNoKey) {
-        cell = {key, slot};
+      Cell& cell = table_[h];
+      if (cell.stamp != table_stamp_) {
+        cell = {key, slot, table_stamp_};
         continue;
       }
-      if (cell.second < 0) return Bad("horizon is not a closed manifold");
-      facets_[cell.second / 8].nbr[cell.second % 8] = slot / 8;
-      facets_[slot / 8].nbr[slot % 8] = cell.second / 8;
-      cell.second = -1;
+      if (cell.slot < 0) return Bad("horizon is not a closed manifold");
+      facets_[cell.slot >> 3].nbr[cell.slot & 7] = slot >> 3;
+      facets_[slot >> 3].nbr[slot & 7] = cell.slot >> 3;
+      cell.slot = -1;
       ++matched;
     }
     if (2 * matched != keys_.size()) return Bad("open horizon");
     for (int fi : visible_) facets_[fi].alive = false;
-    for (int ti = first; ti < static_cast<int>(facets_.size()); ++ti) {
-      heap_.emplace_back(facets_[ti].d, ti);
-      std::push_heap(heap_.begin(), heap_.end(), std::greater<>());
-    }
     in_q_[p] = 1;
     ++vertices_;
     return true;
@@ -689,9 +792,20 @@ class ExpandingPolytope {
   std::vector<std::pair<int, int>> horizon_;
   // (4 sorted vertex ids, 16 bits each; facet * 8 + slot).
   std::vector<std::pair<uint64_t, int>> keys_;
-  // Hash table of keys_ (kNoKey: empty; value -1: matched twice).
-  static constexpr uint64_t kNoKey = ~uint64_t{0};
-  std::vector<std::pair<uint64_t, int>> table_;
+  // Hash table of keys_ (slot -1: matched twice).
+  struct Cell {
+    uint64_t key = 0;
+    int slot = -1;
+    uint32_t stamp = 0;
+  };
+  std::vector<Cell> table_;
+  uint32_t table_stamp_ = 0;
+  // CompleteHull(): the alive facets' planes in id order and each facet's
+  // place among them.
+  std::vector<Wrench> plane_n_;
+  std::vector<double> plane_d_;
+  std::vector<int> plane_id_;
+  std::vector<int> slot_;
   int stamp_ = 0;
   int vertices_ = 0;
   std::string failure_;
@@ -722,6 +836,15 @@ HullOut VolumeHull(const WrenchMatrix& W) {
 }
 
 }  // namespace
+
+double AbsDeterminant(const Eigen::Matrix<double, 6, 6>& A) {
+  double a[6][6];
+  for (int c = 0; c < 6; ++c) {
+    for (int r = 0; r < 6; ++r) a[c][r] = A(r, c);
+  }
+  return AbsDeterminantInPlace(a);
+}
+
 }  // namespace internal
 
 using internal::Num;

@@ -121,4 +121,16 @@ QualityResult EvaluateQuality(const std::vector<Contact>& contacts,
 QualityResult EvaluateQualityReference(const std::vector<Contact>& contacts,
                                        const QualityOptions& options);
 
+namespace internal {
+
+/// std::abs(A.determinant()) bit for bit as Eigen 3.4 computes it for a 6x6
+/// (an unblocked partial-pivot LU: the first largest |pivot| in the column,
+/// division by it, the rank-1 update, then the diagonal's product paired as
+/// (d0 (d1 d2)) (d3 (d4 d5)), as Eigen's unrolled reduction does; the
+/// permutation's sign drops out), at a third of the cost: the volume sums one
+/// per facet. Exposed for its test.
+double AbsDeterminant(const Eigen::Matrix<double, 6, 6>& A);
+
+}  // namespace internal
+
 }  // namespace planning

@@ -3,7 +3,10 @@
 #include <gtest/gtest.h>
 
 #include <Eigen/Geometry>
+#include <Eigen/LU>
 #include <cmath>
+#include <cstdint>
+#include <cstring>
 #include <optional>
 #include <random>
 #include <regex>
@@ -497,6 +500,76 @@ TEST(QualityTest, FastPathMatchesReferenceOnRandomGrasps) {
   }
   EXPECT_GT(closures, 60);
   EXPECT_EQ(fallbacks, 0);
+}
+
+// The bits of a double, so that equal values compare equal only bit for bit.
+uint64_t Bits(double x) {
+  uint64_t b = 0;
+  std::memcpy(&b, &x, sizeof b);
+  return b;
+}
+
+TEST(QualityTest, AbsDeterminantIsEigensBitForBit) {
+  // The volume sums internal::AbsDeterminant() over the hull's facets where
+  // it summed std::abs(A.determinant()); the volume stays the same bits only
+  // if every term does. Gaussian matrices, small integers (tied and zero
+  // pivots, singular matrices), entries over 12 decades, and a dependent
+  // column.
+  std::mt19937_64 rng(11);
+  std::normal_distribution<double> gauss;
+  std::uniform_int_distribution<int> small(-3, 3);
+  int differ = 0, zero = 0;
+  const int kMatrices = 200000;
+  for (int trial = 0; trial < kMatrices; ++trial) {
+    Eigen::Matrix<double, 6, 6> A;
+    for (int c = 0; c < 6; ++c) {
+      for (int r = 0; r < 6; ++r) {
+        switch (trial % 4) {
+          case 0: A(r, c) = gauss(rng); break;
+          case 1: A(r, c) = small(rng); break;
+          case 2: A(r, c) = small(rng) == 0 ? 0.0 : 1e-3 * gauss(rng); break;
+          default: A(r, c) = gauss(rng) * std::pow(10.0, 2 * small(rng));
+        }
+      }
+    }
+    if (trial % 8 == 7) A.col(2) = A.col(0) + 0.5 * A.col(1);
+    const double eigen = std::abs(A.determinant());
+    const double ours = internal::AbsDeterminant(A);
+    zero += eigen == 0;
+    if (Bits(ours) != Bits(eigen)) {
+      ++differ;
+      ADD_FAILURE() << "trial " << trial << ": " << ours << " against Eigen's "
+                    << eigen << " for\n"
+                    << A;
+      if (differ > 5) break;
+    }
+  }
+  EXPECT_EQ(differ, 0);
+  EXPECT_GT(zero, 100);  // exactly singular ones were there
+}
+
+TEST(QualityTest, CompletedHullVolumeMatchesReferenceOnLargeHulls) {
+  // Many contacts and edges: hulls of thousands of facets, so the completion
+  // compacts its list of alive facets many times.
+  std::mt19937 rng(23);
+  int checked = 0;
+  for (int trial = 0; trial < 12; ++trial) {
+    const std::vector<Contact> cs = RandomGrasp(rng, 8 + trial % 5, 0.6);
+    QualityOptions o;
+    o.edges = 12 + 2 * (trial % 3);
+    const QualityResult fast = EvaluateQuality(cs, o);
+    const QualityResult ref = EvaluateQualityReference(cs, o);
+    ASSERT_EQ(fast.force_closure, ref.force_closure) << trial;
+    if (!ref.force_closure) continue;
+    ASSERT_NE(fast.method.find("volume from the completed hull"),
+              std::string::npos)
+        << fast.method;
+    EXPECT_NEAR(fast.volume, ref.volume, kFastVsReferenceRel * ref.volume)
+        << "trial " << trial << "\n"
+        << fast.ToString() << ref.ToString();
+    ++checked;
+  }
+  EXPECT_GT(checked, 6);
 }
 
 }  // namespace
