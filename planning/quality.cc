@@ -679,8 +679,22 @@ class ExpandingPolytope {
         if (!g.visible) horizon_.emplace_back(fi, k);
       }
     }
-    // One new facet per horizon ridge: the ridge plus p.
-    keys_.clear();
+    // One new facet per horizon ridge: the ridge plus p. New facets meet
+    // pairwise at the ridges joining p to the horizon's own: their keys are
+    // matched in an open-addressing table as the facets are made (a cell is
+    // empty unless it carries this call's stamp). A key seen a third time is
+    // reported after the facets are all made, as a failure to make one is
+    // reported first.
+    const size_t keys = 5 * horizon_.size();
+    size_t size = 16;
+    while (size < 2 * keys) size *= 2;
+    if (table_.size() < size) table_.resize(size);
+    if (++table_stamp_ == 0) {
+      std::fill(table_.begin(), table_.end(), Cell{});
+      table_stamp_ = 1;
+    }
+    size_t matched = 0;
+    bool manifold = true;
     for (const auto& [fi, k] : horizon_) {
       Facet t;
       const int gi = facets_[fi].nbr[k];
@@ -730,7 +744,6 @@ class ExpandingPolytope {
           s0 << 48 | s1 << 32 | s2 << 16 | s3};
       std::array<uint64_t, 5> key;
       for (int r = 0; r < 5; ++r) key[x[r] & 7] = without[r];
-      for (int i = 0; i < 5; ++i) keys_.emplace_back(key[i], ti * 8 + i);
       facets_.push_back(t);
       // Point g's side of the ridge at the new facet.
       bool relinked = false;
@@ -742,36 +755,31 @@ class ExpandingPolytope {
         }
       }
       if (!relinked) return Bad("horizon neighbour does not point back");
-    }
-    // New facets meet pairwise at the ridges joining p to the horizon's own:
-    // match their keys in an open-addressing table (a cell is empty unless it
-    // carries this call's stamp).
-    size_t size = 16;
-    while (size < 2 * keys_.size()) size *= 2;
-    if (table_.size() < size) table_.resize(size);
-    if (++table_stamp_ == 0) {
-      std::fill(table_.begin(), table_.end(), Cell{});
-      table_stamp_ = 1;
-    }
-    size_t matched = 0;
-    for (const auto& [key, slot] : keys_) {
-      size_t h =
-          static_cast<size_t>((key * 0x9E3779B97F4A7C15ull) >> 40) & (size - 1);
-      while (table_[h].stamp == table_stamp_ && table_[h].key != key) {
-        h = (h + 1) & (size - 1);
+      Facet* const facets = facets_.data();
+      Cell* const table = table_.data();
+      for (int i = 0; i < 5; ++i) {
+        size_t h = static_cast<size_t>((key[i] * 0x9E3779B97F4A7C15ull) >> 40) &
+                   (size - 1);
+        while (table[h].stamp == table_stamp_ && table[h].key != key[i]) {
+          h = (h + 1) & (size - 1);
+        }
+        Cell& cell = table[h];
+        if (cell.stamp != table_stamp_) {
+          cell = {key[i], ti * 8 + i, table_stamp_};
+          continue;
+        }
+        if (cell.slot < 0) {
+          manifold = false;
+          continue;
+        }
+        facets[cell.slot >> 3].nbr[cell.slot & 7] = ti;
+        facets[ti].nbr[i] = cell.slot >> 3;
+        cell.slot = -1;
+        ++matched;
       }
-      Cell& cell = table_[h];
-      if (cell.stamp != table_stamp_) {
-        cell = {key, slot, table_stamp_};
-        continue;
-      }
-      if (cell.slot < 0) return Bad("horizon is not a closed manifold");
-      facets_[cell.slot >> 3].nbr[cell.slot & 7] = slot >> 3;
-      facets_[slot >> 3].nbr[slot & 7] = cell.slot >> 3;
-      cell.slot = -1;
-      ++matched;
     }
-    if (2 * matched != keys_.size()) return Bad("open horizon");
+    if (!manifold) return Bad("horizon is not a closed manifold");
+    if (2 * matched != keys) return Bad("open horizon");
     for (int fi : visible_) facets_[fi].alive = false;
     in_q_[p] = 1;
     ++vertices_;
@@ -790,9 +798,8 @@ class ExpandingPolytope {
   std::vector<int> visible_;
   // (visible facet, slot of the horizon ridge in it).
   std::vector<std::pair<int, int>> horizon_;
-  // (4 sorted vertex ids, 16 bits each; facet * 8 + slot).
-  std::vector<std::pair<uint64_t, int>> keys_;
-  // Hash table of keys_ (slot -1: matched twice).
+  // Hash table of ridge keys (4 sorted vertex ids, 16 bits each) to
+  // facet * 8 + slot (-1: matched twice).
   struct Cell {
     uint64_t key = 0;
     int slot = -1;
