@@ -41,21 +41,24 @@ constexpr double kMergeTol = 1e-12;
 // Barycentric weights below this are zero in the minimum-norm-point search.
 constexpr double kWeightTol = 1e-12;
 
+// 17 significant digits, as an ostream with precision(17) prints a double
+// (both are printf's "%.17g"), without the stream's cost: the reasons of
+// no-closure results are made on the planner's hot path.
 std::string Num(double v) {
-  std::ostringstream os;
-  os.precision(17);
-  os << v;
-  return os.str();
+  char text[32];
+  const int n = std::snprintf(text, sizeof text, "%.17g", v);
+  return std::string(text, static_cast<size_t>(n));
 }
 
 template <typename Derived>
 std::string Vec(const Eigen::MatrixBase<Derived>& v) {
-  std::ostringstream os;
-  os.precision(17);
-  os << "[";
-  for (Eigen::Index i = 0; i < v.size(); ++i) os << (i ? ", " : "") << v[i];
-  os << "]";
-  return os.str();
+  std::string out = "[";
+  for (Eigen::Index i = 0; i < v.size(); ++i) {
+    if (i) out += ", ";
+    out += Num(v[i]);
+  }
+  out += "]";
+  return out;
 }
 
 bool IsFinite(const Eigen::Vector3d& v) { return v.allFinite(); }
@@ -141,14 +144,20 @@ WrenchMatrix BuildWrenches(const std::vector<Contact>& contacts, int edges,
   int count = 0;
   for (const Cone& k : cones) count += (merge && k.mu == 0) ? 1 : edges;
   WrenchMatrix W(6, count);
+  // The edge angles' cosines and sines, the same for every contact.
+  std::vector<double> cos_th(edges), sin_th(edges);
+  for (int j = 0; j < edges; ++j) {
+    const double th = 2.0 * M_PI * j / edges;
+    cos_th[j] = std::cos(th);
+    sin_th[j] = std::sin(th);
+  }
   int col = 0;
   for (const Cone& k : cones) {
     const Eigen::Vector3d r = (k.p - frame.center) / frame.rho;
     const int m = (merge && k.mu == 0) ? 1 : edges;
     for (int j = 0; j < m; ++j) {
-      const double th = 2.0 * M_PI * j / edges;
       const Eigen::Vector3d f =
-          k.n + k.mu * (std::cos(th) * k.t1 + std::sin(th) * k.t2);
+          k.n + k.mu * (cos_th[j] * k.t1 + sin_th[j] * k.t2);
       W.col(col).head<3>() = f;
       W.col(col).tail<3>() = r.cross(f);
       ++col;
