@@ -518,9 +518,7 @@ class ExpandingPolytope {
   // with the same arithmetic as a scan of the facets themselves.
   bool CompleteHull(double* volume) {
     const WrenchMatrix& W = *W_;
-    plane_n_.clear();
-    plane_d_.clear();
-    plane_id_.clear();
+    planes_.clear();
     slot_.assign(facets_.size(), -1);
     for (int fi = 0; fi < facets_made(); ++fi) {
       if (facets_[fi].alive) AppendPlane(fi);
@@ -531,11 +529,11 @@ class ExpandingPolytope {
       const auto w = W.col(p);
       int start = -1;
       double best = kVisibleTol * scale_;
-      for (size_t c = 0; c < plane_id_.size(); ++c) {
-        const double dist = plane_n_[c].dot(w) - plane_d_[c];
+      for (const Plane& q : planes_) {
+        const double dist = q.n.dot(w) - q.d;
         if (dist > best) {
           best = dist;
-          start = plane_id_[c];
+          start = q.id;
         }
       }
       if (start < 0) continue;
@@ -543,11 +541,11 @@ class ExpandingPolytope {
       if (!AddPoint(p, start)) return false;
       for (int fi : visible_) {
         // A tombstone: its distance is -inf, never the largest.
-        plane_n_[slot_[fi]].setZero();
-        plane_d_[slot_[fi]] = std::numeric_limits<double>::infinity();
+        planes_[slot_[fi]].n.setZero();
+        planes_[slot_[fi]].d = std::numeric_limits<double>::infinity();
         ++dead;
       }
-      if (4 * dead > static_cast<int>(plane_id_.size())) {
+      if (4 * dead > static_cast<int>(planes_.size())) {
         CompactPlanes();
         dead = 0;
       }
@@ -592,25 +590,17 @@ class ExpandingPolytope {
 
   // CompleteHull()'s list of alive planes.
   void AppendPlane(int fi) {
-    slot_[fi] = static_cast<int>(plane_id_.size());
-    plane_n_.push_back(facets_[fi].n);
-    plane_d_.push_back(facets_[fi].d);
-    plane_id_.push_back(fi);
+    slot_[fi] = static_cast<int>(planes_.size());
+    planes_.push_back({facets_[fi].n, facets_[fi].d, fi});
   }
   void CompactPlanes() {
     size_t kept = 0;
-    for (size_t c = 0; c < plane_id_.size(); ++c) {
-      const int fi = plane_id_[c];
-      if (!facets_[fi].alive) continue;
-      plane_n_[kept] = plane_n_[c];
-      plane_d_[kept] = plane_d_[c];
-      plane_id_[kept] = fi;
-      slot_[fi] = static_cast<int>(kept);
-      ++kept;
+    for (const Plane& q : planes_) {
+      if (!facets_[q.id].alive) continue;
+      slot_[q.id] = static_cast<int>(kept);
+      planes_[kept++] = q;
     }
-    plane_n_.resize(kept);
-    plane_d_.resize(kept);
-    plane_id_.resize(kept);
+    planes_.resize(kept);
   }
 
   Status Fail(const std::string& why) {
@@ -818,9 +808,12 @@ class ExpandingPolytope {
   uint32_t table_stamp_ = 0;
   // CompleteHull(): the alive facets' planes in id order and each facet's
   // place among them.
-  std::vector<Wrench> plane_n_;
-  std::vector<double> plane_d_;
-  std::vector<int> plane_id_;
+  struct Plane {
+    Wrench n;
+    double d;
+    int id;
+  };
+  std::vector<Plane> planes_;
   std::vector<int> slot_;
   int stamp_ = 0;
   int vertices_ = 0;
