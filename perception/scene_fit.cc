@@ -249,8 +249,47 @@ SceneFitResult FitCloud(const PointCloud& input, const SceneFitOptions& options)
   }
   r.clean.after_outliers = n;
   r.clean.seconds_outliers += watch.Lap();
-  const std::vector<Eigen::Vector3f> estimated = neighbours->Normals(
-      off, options.clean.normal_radius, options.clean.normal_k, options.threads);
+  // Stages 3 and 4 on the points alone (neither the split by the support nor the clustering looks
+  // at normals; they only carry them), as one task beside the normals' (whose tree is built on
+  // one thread): the normals are put in afterwards, by index. Should a point have no normal (it
+  // is then dropped, so the indices move), both stages run again on the final cloud.
+  const std::string sampled = "RANSAC on " + std::to_string(sample_cloud.size()) + " of " +
+                              std::to_string(n) + " points: " + on_sample.message;
+  ClusterOptions cluster = options.cluster;
+  auto split_and_cluster = [&](const PointCloud& cloud) {
+    auto t = std::chrono::steady_clock::now();
+    if (on_sample.found) {
+      r.support = SplitBySupport(cloud, on_sample.plane, options.support);
+      r.support.message = sampled + "; in all " + r.support.message;
+    } else {
+      r.support = SupportResult{};
+      r.support.above = cloud;
+      r.support.above_indices.resize(cloud.size());
+      for (size_t i = 0; i < cloud.size(); ++i) r.support.above_indices[i] = static_cast<int>(i);
+      r.support.message = sampled;
+    }
+    r.seconds_support += internal::Since(t);
+    t = std::chrono::steady_clock::now();
+    ClusterOptions c = cluster;
+    if (!c.view_bounds && options.border_rule) c.view_bounds = ViewBounds(cloud);
+    r.clusters = ClusterObjects(r.support.above, c);
+    r.seconds_cluster = internal::Since(t);
+  };
+  const double support_before = r.seconds_support;
+  std::vector<Eigen::Vector3f> estimated;
+  {
+    PointCloud bare;
+    bare.points = points;
+    model::ParallelFor(2, options.threads, [&](int task) {
+      if (task == 0) {
+        estimated = neighbours->Normals(off, options.clean.normal_radius, options.clean.normal_k,
+                                        options.threads);
+        r.clean.seconds_normals += watch.Lap();
+      } else {
+        split_and_cluster(bare);
+      }
+    });
+  }
   std::vector<Eigen::Vector3f> point_normals(n, on_sample.plane.head<3>().cast<float>());
   for (size_t j = 0; j < off.size(); ++j) point_normals[off[j]] = estimated[j];
   r.cloud.points.reserve(n);
@@ -263,7 +302,26 @@ SceneFitResult FitCloud(const PointCloud& input, const SceneFitOptions& options)
     r.cloud.points.push_back(points[i]);
     r.cloud.normals.push_back(point_normals[i]);
   }
-  r.clean.seconds_normals += watch.Lap();
+  if (r.clean.without_normal > 0) {
+    r.seconds_support = support_before;
+    split_and_cluster(r.cloud);
+  } else {
+    auto normals_of = [&](const std::vector<int>& indices, const std::vector<int>* map) {
+      std::vector<Eigen::Vector3f> out;
+      out.reserve(indices.size());
+      for (int k : indices) out.push_back(r.cloud.normals[map ? (*map)[k] : k]);
+      return out;
+    };
+    r.support.above.normals = normals_of(r.support.above_indices, nullptr);
+    for (size_t i = 0; i < r.clusters.objects.size(); ++i) {
+      r.clusters.objects[i].normals =
+          normals_of(r.clusters.object_indices[i], &r.support.above_indices);
+    }
+    for (size_t i = 0; i < r.clusters.obstacles.size(); ++i) {
+      r.clusters.obstacles[i].normals =
+          normals_of(r.clusters.obstacle_indices[i], &r.support.above_indices);
+    }
+  }
   r.seconds_clean += internal::Since(t0);
   r.clean.message += "; off the support plane (" + std::to_string(off.size()) +
                      " points): -> outliers " + std::to_string(r.clean.after_outliers) + " -> " +
@@ -271,29 +329,9 @@ SceneFitResult FitCloud(const PointCloud& input, const SceneFitOptions& options)
                      std::to_string(r.clean.without_normal) + " without; the plane's " +
                      std::to_string(n - off.size()) + " inliers take its normal)";
   msg << "clean: " << r.clean.message << "\n";
-
-  t0 = std::chrono::steady_clock::now();
-  const std::string sampled = "RANSAC on " + std::to_string(sample_cloud.size()) + " of " +
-                              std::to_string(n) + " points: " + on_sample.message;
-  if (on_sample.found) {
-    r.support = SplitBySupport(r.cloud, on_sample.plane, options.support);
-    r.support.message = sampled + "; in all " + r.support.message;
-  } else {
-    r.support.above = r.cloud;
-    r.support.above_indices.resize(r.cloud.size());
-    for (size_t i = 0; i < r.cloud.size(); ++i) r.support.above_indices[i] = static_cast<int>(i);
-    r.support.message = sampled;
-  }
-  r.seconds_support += internal::Since(t0);
   msg << "support: " << r.support.message << "\n";
   r.labels.assign(r.cloud.size(), kUnassigned);
   for (int i : r.support.inliers) r.labels[i] = kSupport;
-
-  t0 = std::chrono::steady_clock::now();
-  ClusterOptions cluster = options.cluster;
-  if (!cluster.view_bounds && options.border_rule) cluster.view_bounds = ViewBounds(r.cloud);
-  r.clusters = ClusterObjects(r.support.above, cluster);
-  r.seconds_cluster = internal::Since(t0);
   msg << "objects: " << r.clusters.message << "\n";
   for (const auto& indices : r.clusters.obstacle_indices) {
     for (int k : indices) r.labels[r.support.above_indices[k]] = kObstacle;

@@ -123,6 +123,48 @@ TEST(PerceptionOnSimTest, FitCloudSampledStagesAgreeWithTheFullOnesOnAnyThreads)
   EXPECT_GT(same, object_points * 98 / 100) << same << " of " << object_points;
 }
 
+// The support split and the clustering run on the points alone, beside the normals, which are
+// put in afterwards by index; a point that gets no normal is dropped and both run again. Either
+// way every cloud carries the final cloud's points with their normals.
+TEST(PerceptionOnSimTest, FitCloudsSupportAndClustersCarryTheCloudsNormals) {
+  const GeneratedScene g = GenerateScene(GeneratorOptions(), 902);
+  perception::PointCloud cloud;
+  for (const auto& p : g.cloud.points)
+    if (p.allFinite()) cloud.points.push_back(p);
+  for (bool lonely : {false, true}) {
+    perception::SceneFitOptions o;
+    o.threads = 2;
+    perception::PointCloud input = cloud;
+    if (lonely) {
+      // Alone in the air 20 cm in front of the sensor, inside the cloud's bounds: no neighbour
+      // within the normal radius, so no normal (outlier removal off, so it gets that far).
+      o.clean.outlier_mean_k = 0;
+      input.points.push_back(Eigen::Vector3f(0.f, 0.f, 0.2f));
+    }
+    const perception::SceneFitResult r = perception::FitCloud(input, o);
+    ASSERT_TRUE(r.support.found) << r.message;
+    ASSERT_FALSE(r.objects.empty()) << r.message;
+    EXPECT_EQ(r.clean.without_normal > 0, lonely) << r.clean.message;
+    ASSERT_EQ(r.cloud.normals.size(), r.cloud.size());
+    ASSERT_EQ(r.labels.size(), r.cloud.size());
+    std::map<std::array<float, 3>, Eigen::Vector3f> by_point;
+    for (size_t i = 0; i < r.cloud.size(); ++i) {
+      const auto& p = r.cloud.points[i];
+      by_point[{p.x(), p.y(), p.z()}] = r.cloud.normals[i];
+    }
+    EXPECT_EQ(by_point.count({0.f, 0.f, 0.2f}), 0u);
+    for (const auto& obj : r.objects) {
+      ASSERT_EQ(obj.cloud.normals.size(), obj.cloud.size());
+      for (size_t i = 0; i < obj.cloud.size(); ++i) {
+        const auto& p = obj.cloud.points[i];
+        const auto it = by_point.find({p.x(), p.y(), p.z()});
+        ASSERT_TRUE(it != by_point.end()) << i;
+        EXPECT_EQ(it->second, obj.cloud.normals[i]) << i;
+      }
+    }
+  }
+}
+
 TEST(PerceptionOnSimTest, InvalidSceneFitOptionsNameTheField) {
   struct Case {
     const char* field;
