@@ -353,15 +353,19 @@ std::vector<Eigen::Vector3f> CloudNeighbours::Normals(const std::vector<int>& in
   return out;
 }
 
-std::vector<double> CloudNeighbours::MeanNeighbourDistances(const std::vector<int>& indices, int k,
-                                                            int threads) const {
+std::vector<double> CloudNeighbours::MeanNeighbourDistances(
+    const std::vector<int>& indices, int k, int threads,
+    const std::function<void()>& beside) const {
   if (k < 1) {
     throw std::invalid_argument("CloudNeighbours::MeanNeighbourDistances: k must be >= 1; got " +
                                 std::to_string(k));
   }
   CheckIndices(indices, "MeanNeighbourDistances");
   std::vector<double> out(indices.size(), 0.0);
-  if (points_.size() < 2 || indices.empty()) return out;
+  if (points_.size() < 2 || indices.empty()) {
+    if (beside) beside();
+    return out;
+  }
   const int want = std::min<int>(k + 1, static_cast<int>(points_.size()));  // the point itself too
   // By the tree: its `want` nearest, sorted by distance; the point itself left out wherever it
   // comes, the first k others summed in order.
@@ -381,11 +385,12 @@ std::vector<double> CloudNeighbours::MeanNeighbourDistances(const std::vector<in
   const int chunks = internal::Chunks(pos.size(), threads);
   const std::vector<size_t> bounds = grid.Split(pos, indices, chunks);
   // Task 0 builds the tree (for the points the grid cannot settle, and for the normals that
-  // follow) while the others run the grid; then the tree's points.
+  // follow) and runs `beside` while the others run the grid; then the tree's points.
   std::vector<std::vector<size_t>> unsettled(chunks);
   model::ParallelFor(chunks + 1, threads, [&](int task) {
     if (task == 0) {
       impl_->Tree();
+      if (beside) beside();
       return;
     }
     const int c = task - 1;

@@ -4,6 +4,7 @@
 
 #include <Eigen/Core>
 #include <cstddef>
+#include <functional>
 #include <memory>
 #include <string>
 #include <vector>
@@ -77,8 +78,11 @@ class CloudNeighbours {
   /// pcl::StatisticalOutlierRemoval compares); 0 when the cloud has no other point. Found on a
   /// grid of cubes where the 27 cells around a point settle it, by the tree elsewhere: the same
   /// values to the bit. Throws std::invalid_argument for k < 1 or an index that is no point's.
+  /// `beside`, if given, is called once, as a task of its own beside the grid's, after the tree
+  /// is built (so it may call Normals()).
   std::vector<double> MeanNeighbourDistances(const std::vector<int>& indices, int k,
-                                             int threads = 1) const;
+                                             int threads = 1,
+                                             const std::function<void()>& beside = {}) const;
 
   struct Impl;
 

@@ -146,6 +146,56 @@ SceneFitResult FitCloud(const PointCloud& input, const SceneFitOptions& options)
           : 1;
   std::vector<int> sample;
   for (size_t i = 0; i < n; i += stride) sample.push_back(static_cast<int>(i));
+  // The band of a plane whose points lie on it: within distance_threshold, and not above
+  // min_height (objects' feet, from min_height up, keep their own normals).
+  auto on = [&options](const Eigen::Vector4d& plane, const Eigen::Vector3f& p) {
+    const double h = plane.head<3>().dot(p.cast<double>()) + plane[3];
+    return h >= -options.support.distance_threshold &&
+           h <= std::min(options.support.distance_threshold, options.support.min_height);
+  };
+  // Stage 3 on the sample: its normals, RANSAC, then the plane refined on every point. It needs
+  // the tree but not the outlier statistics, so it runs as one task beside their grid's.
+  PointCloud sample_cloud;
+  SupportResult on_sample;
+  auto support_on_sample = [&](int threads) {
+    model::Stopwatch lap;
+    const std::vector<Eigen::Vector3f> sample_normals =
+        neighbours->Normals(sample, options.clean.normal_radius, options.clean.normal_k, threads);
+    for (size_t j = 0; j < sample.size(); ++j) {
+      if (sample_normals[j].isZero()) continue;
+      sample_cloud.points.push_back(points[sample[j]]);
+      sample_cloud.normals.push_back(sample_normals[j]);
+    }
+    r.clean.seconds_normals = lap.Lap();
+    on_sample = FindSupport(sample_cloud, options.support);
+    if (on_sample.found) {
+      // The sample's plane refined by least squares on every point near it and not above it (as
+      // PCL refines a plane on its inliers): a sample's few thousand inliers leave it off by a
+      // fraction of a millimetre, enough to move fits that decide on a threshold.
+      const Eigen::Vector4d p0 = on_sample.plane;
+      Eigen::Vector3d mean = Eigen::Vector3d::Zero();
+      std::vector<int> near;
+      for (size_t i = 0; i < n; ++i) {
+        if (on(p0, points[i])) {
+          near.push_back(static_cast<int>(i));
+          mean += points[i].cast<double>();
+        }
+      }
+      if (near.size() >= 3) {
+        mean /= static_cast<double>(near.size());
+        Eigen::Matrix3d cov = Eigen::Matrix3d::Zero();
+        for (int i : near) {
+          const Eigen::Vector3d d = points[i].cast<double>() - mean;
+          cov += d * d.transpose();
+        }
+        Eigen::Vector3d normal =
+            Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d>(cov).eigenvectors().col(0);
+        if (normal.dot(p0.head<3>()) < 0) normal = -normal;
+        on_sample.plane << normal, -normal.dot(mean);
+      }
+    }
+    r.seconds_support = lap.Lap();
+  };
   const int mean_k = options.clean.outlier_mean_k;
   double outlier_limit = std::numeric_limits<double>::infinity();
   std::vector<double> mean_distance;  // of every point, when outliers are removed
@@ -156,60 +206,19 @@ SceneFitResult FitCloud(const PointCloud& input, const SceneFitOptions& options)
     // accuracy fell from 81.8% to 72.7% on seed 1.)
     std::vector<int> all(n);
     for (size_t i = 0; i < n; ++i) all[i] = static_cast<int>(i);
-    mean_distance = neighbours->MeanNeighbourDistances(all, mean_k, options.threads);
+    mean_distance = neighbours->MeanNeighbourDistances(all, mean_k, options.threads,
+                                                       [&] { support_on_sample(1); });
     double sum = 0, sum2 = 0;
     for (double v : mean_distance) sum += v, sum2 += v * v;
     const double m = sum / static_cast<double>(n);
     const double var = n > 1 ? std::max(0.0, (sum2 - sum * m) / (n - 1.0)) : 0.0;
     outlier_limit = m + options.clean.outlier_stddev * std::sqrt(var);
+    r.clean.seconds_outliers = watch.Lap();
+  } else {
+    r.clean.seconds_outliers = watch.Lap();
+    support_on_sample(options.threads);
   }
-  r.clean.seconds_outliers = watch.Lap();
-  const std::vector<Eigen::Vector3f> sample_normals = neighbours->Normals(
-      sample, options.clean.normal_radius, options.clean.normal_k, options.threads);
-  PointCloud sample_cloud;
-  for (size_t j = 0; j < sample.size(); ++j) {
-    if (sample_normals[j].isZero()) continue;
-    sample_cloud.points.push_back(points[sample[j]]);
-    sample_cloud.normals.push_back(sample_normals[j]);
-  }
-  r.clean.seconds_normals = watch.Lap();
   r.seconds_clean = internal::Since(t0);
-  t0 = std::chrono::steady_clock::now();
-  SupportResult on_sample = FindSupport(sample_cloud, options.support);
-  // The band of a plane whose points lie on it: within distance_threshold, and not above
-  // min_height (objects' feet, from min_height up, keep their own normals).
-  auto on = [&options](const Eigen::Vector4d& plane, const Eigen::Vector3f& p) {
-    const double h = plane.head<3>().dot(p.cast<double>()) + plane[3];
-    return h >= -options.support.distance_threshold &&
-           h <= std::min(options.support.distance_threshold, options.support.min_height);
-  };
-  if (on_sample.found) {
-    // The sample's plane refined by least squares on every point near it and not above it (as
-    // PCL refines a plane on its inliers): a sample's few thousand inliers leave it off by a
-    // fraction of a millimetre, enough to move fits that decide on a threshold.
-    const Eigen::Vector4d p0 = on_sample.plane;
-    Eigen::Vector3d mean = Eigen::Vector3d::Zero();
-    std::vector<int> near;
-    for (size_t i = 0; i < n; ++i) {
-      if (on(p0, points[i])) {
-        near.push_back(static_cast<int>(i));
-        mean += points[i].cast<double>();
-      }
-    }
-    if (near.size() >= 3) {
-      mean /= static_cast<double>(near.size());
-      Eigen::Matrix3d cov = Eigen::Matrix3d::Zero();
-      for (int i : near) {
-        const Eigen::Vector3d d = points[i].cast<double>() - mean;
-        cov += d * d.transpose();
-      }
-      Eigen::Vector3d normal =
-          Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d>(cov).eigenvectors().col(0);
-      if (normal.dot(p0.head<3>()) < 0) normal = -normal;
-      on_sample.plane << normal, -normal.dot(mean);
-    }
-  }
-  r.seconds_support = internal::Since(t0);
 
   // Off the plane (or everywhere when there is none): outliers out, then normals by PCA; the
   // points on the plane keep their places and take its normal. Points whose neighbourhood gives
