@@ -94,13 +94,14 @@ class KnnGrid {
   // The cell edge: 1.2 times the median distance of the want-th neighbour on a sample of points
   // (by brute force: the sample is small), so that the 27 cells around a query hold about a
   // hundred candidates and settle nearly every query.
-  KnnGrid(const std::vector<Eigen::Vector3f>& points, int want) : points_(points), want_(want) {
+  KnnGrid(const std::vector<Eigen::Vector3f>& points, int want, int threads)
+      : points_(points), want_(want) {
     const int n = static_cast<int>(points.size());
     const int samples = std::min(n, 24);
-    std::vector<float> reach, nearest;
-    for (int s = 0; s < samples; ++s) {
+    std::vector<float> reach(samples);
+    model::ParallelFor(samples, threads, [&](int s) {
       const Eigen::Vector3f& q = points[static_cast<int64_t>(n) * (2 * s + 1) / (2 * samples)];
-      nearest.assign(want, std::numeric_limits<float>::infinity());  // a max-heap
+      std::vector<float> nearest(want, std::numeric_limits<float>::infinity());  // a max-heap
       for (const auto& p : points) {
         const float d2 = (q - p).squaredNorm();
         if (d2 < nearest.front()) {
@@ -109,8 +110,8 @@ class KnnGrid {
           std::push_heap(nearest.begin(), nearest.end());
         }
       }
-      reach.push_back(nearest.front());
-    }
+      reach[s] = nearest.front();
+    });
     if (reach.empty()) return;
     std::nth_element(reach.begin(), reach.begin() + reach.size() / 2, reach.end());
     edge_ = 1.2 * std::sqrt(static_cast<double>(reach[reach.size() / 2]));
@@ -380,7 +381,7 @@ std::vector<double> CloudNeighbours::MeanNeighbourDistances(
     }
     out[j] = others > 0 ? sum / others : 0.0;
   };
-  const internal::KnnGrid grid(points_, want);
+  const internal::KnnGrid grid(points_, want, threads);
   const std::vector<int> pos = grid.Group(indices);  // query positions, cell by cell
   const int chunks = internal::Chunks(pos.size(), threads);
   const std::vector<size_t> bounds = grid.Split(pos, indices, chunks);
