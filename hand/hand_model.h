@@ -179,6 +179,12 @@ HandState StateFromDofs(const HandModel& hand, const Eigen::VectorXd& dofs);
 std::vector<Eigen::Isometry3d> LinkPoses(const HandModel& hand,
                                          const HandState& state);
 
+/// X_PC, the joint's child link frame in its parent link frame, at joint value
+/// q (clamped to the joint's limits; a fixed joint gives X_PJ): the very
+/// transform LinkPoses composes, so X_HL[child] == X_HL[parent] *
+/// JointTransform(joint, q[j]) bit for bit.
+Eigen::Isometry3d JointTransform(const Joint& joint, double q);
+
 /// The fingertip point p_HT of every finger (fingers() order), at the same
 /// clamped state.
 std::vector<Eigen::Vector3d> FingertipPoints(const HandModel& hand,

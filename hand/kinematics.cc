@@ -97,13 +97,18 @@ std::vector<Eigen::Isometry3d> LinkPoses(const HandModel& hand,
   // joints() is in depth-first order: each joint's parent link is posed before
   // its child.
   for (size_t j = 0; j < J.size(); ++j) {
-    const double q = internal::Clamp(J[j], state.q[static_cast<int>(j)]);
-    Eigen::Isometry3d X_PC = J[j].X_PJ;
-    if (J[j].type == Joint::Type::kRevolute)
-      X_PC.rotate(Eigen::AngleAxisd(q, J[j].axis_J));
-    X_HL[J[j].child_link] = X_HL[J[j].parent_link] * X_PC;
+    X_HL[J[j].child_link] =
+        X_HL[J[j].parent_link] *
+        JointTransform(J[j], state.q[static_cast<int>(j)]);
   }
   return X_HL;
+}
+
+Eigen::Isometry3d JointTransform(const Joint& joint, double q) {
+  Eigen::Isometry3d X_PC = joint.X_PJ;
+  if (joint.type == Joint::Type::kRevolute)
+    X_PC.rotate(Eigen::AngleAxisd(internal::Clamp(joint, q), joint.axis_J));
+  return X_PC;
 }
 
 std::vector<Eigen::Vector3d> FingertipPoints(const HandModel& hand,

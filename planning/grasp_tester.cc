@@ -12,6 +12,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstring>
 #include <limits>
 #include <optional>
 #include <sstream>
@@ -289,6 +290,10 @@ struct GraspTester::Impl {
     double r_proximal;              // proximal link's reach from its axis
     double r_distal;                // distal link's reach from its axis
     double r_distal_from_proximal;  // bound on the distal link's reach from the proximal axis
+    // The joints from the proximal joint's parent link (chain_base) down to the distal link, in
+    // order; empty when the distal link does not hang from the proximal joint.
+    std::vector<int> chain;
+    int chain_base = -1;
   };
   std::vector<std::shared_ptr<Bvh>> links;  // per link; null where a link has no geometry
   std::shared_ptr<Bvh> object;              // for distances
@@ -385,43 +390,93 @@ struct GraspTester::Impl {
     return voxels_out == !kept && VoxelsCollide(link, X_WL, box);
   }
 
+  // One link's collision answers at one pose X_WL, remembered for the run (with shortcuts): a
+  // query asked again at the very same pose (bit for bit) is not asked of FCL again. While a
+  // finger closes alone after breakaway its proximal link does not move, and the contacts of a
+  // phase are found at the pose its last colliding check tested. Each answer is a function of
+  // the link, its pose and the run's obstacles left out only, so it is the answer FCL would give.
+  struct LinkMemo {
+    bool set = false;
+    Eigen::Isometry3d X_WL;
+    Eigen::AlignedBox3d box;                  // PiecesBox(link, X_WL)
+    signed char object = -1, kept = -1, out = -1;  // -1: not asked yet, else the answer
+  };
+
+  // One link at one pose: its answers, asked of FCL only once each when a memo is given.
+  class LinkQuery {
+   public:
+    LinkQuery(const Impl& im, int link, const Eigen::Isometry3d& X_WL, std::vector<LinkMemo>* memo)
+        : im_(im), link_(link), X_WL_(X_WL) {
+      if (memo) {
+        LinkMemo& e = (*memo)[link];
+        if (!e.set || std::memcmp(e.X_WL.data(), X_WL.data(), sizeof(double) * 16) != 0) {
+          e.set = true;
+          e.X_WL = X_WL;
+          e.box = im.PiecesBox(link, X_WL);
+          e.object = e.kept = e.out = -1;
+        }
+        memo_ = &e;
+        box_ = e.box;
+      } else {
+        box_ = im.PiecesBox(link, X_WL);
+      }
+    }
+    bool Object() {
+      return Ask(memo_ ? &memo_->object : nullptr,
+                 [&] { return im_.MeshCollides(link_, X_WL_, box_, *im_.object_obb); });
+    }
+    // The kept obstacles (`kept`), or those the trace leaves out.
+    bool Obstacles(const internal::Trace* trace, bool kept) {
+      return Ask(memo_ ? (kept ? &memo_->kept : &memo_->out) : nullptr,
+                 [&] { return im_.ObstaclesCollide(link_, X_WL_, box_, trace, kept); });
+    }
+
+   private:
+    template <class F>
+    static bool Ask(signed char* slot, F ask) {
+      if (!slot) return ask();
+      if (*slot < 0) *slot = ask() ? 1 : 0;
+      return *slot == 1;
+    }
+    const Impl& im_;
+    int link_;
+    const Eigen::Isometry3d& X_WL_;
+    LinkMemo* memo_ = nullptr;
+    Eigen::AlignedBox3d box_;
+  };
+
   // What the link collides with at X_WL (see internal::Hit): the object, else the kept obstacles,
   // else those the trace leaves out (an answer that then rests on them).
-  internal::Hit LinkHit(int link, const Eigen::Isometry3d& X_WL, internal::Trace* trace) const {
+  internal::Hit LinkHit(int link, const Eigen::Isometry3d& X_WL, internal::Trace* trace,
+                        std::vector<LinkMemo>* memo) const {
     internal::Hit h;
     if (!links[link]) return h;
-    const Eigen::AlignedBox3d box = PiecesBox(link, X_WL);
-    h.object = MeshCollides(link, X_WL, box, *object_obb);
+    LinkQuery query(*this, link, X_WL, memo);
+    h.object = query.Object();
     if (h.object) return h;
-    h.obstacle = ObstaclesCollide(link, X_WL, box, trace, true);
-    if (!h.obstacle && ObstaclesCollide(link, X_WL, box, trace, false)) {
-      h.obstacle = trace->relied = true;
-    }
+    h.obstacle = query.Obstacles(trace, true);
+    if (!h.obstacle && query.Obstacles(trace, false)) h.obstacle = trace->relied = true;
     return h;
   }
 
   // Whether any of the links `which` collides with anything with the hand at X_WH and the links
-  // at X_HL: the object and kept obstacles for every link first, then what the trace leaves out
-  // (an answer that then rests on it).
+  // at X_HL (only the entries of `which` are read): the object and kept obstacles for every link
+  // first, then what the trace leaves out (an answer that then rests on it).
   bool HandCollides(const Eigen::Isometry3d& X_WH, const std::vector<Eigen::Isometry3d>& X_HL,
-                    const std::vector<int>& which, internal::Trace* trace) const {
-    std::vector<Eigen::AlignedBox3d> boxes(which.size());
+                    const std::vector<int>& which, internal::Trace* trace,
+                    std::vector<LinkMemo>* memo) const {
+    std::vector<std::optional<LinkQuery>> queries(which.size());
+    std::vector<Eigen::Isometry3d> X_WL(which.size());
     for (size_t k = 0; k < which.size(); ++k) {
       const int l = which[k];
       if (!links[l]) continue;
-      const Eigen::Isometry3d X_WL = X_WH * X_HL[l];
-      boxes[k] = PiecesBox(l, X_WL);
-      if (MeshCollides(l, X_WL, boxes[k], *object_obb) ||
-          ObstaclesCollide(l, X_WL, boxes[k], trace, true)) {
-        return true;
-      }
+      X_WL[k] = X_WH * X_HL[l];
+      queries[k].emplace(*this, l, X_WL[k], memo);
+      if (queries[k]->Object() || queries[k]->Obstacles(trace, true)) return true;
     }
     if (!trace || (!trace->left_out && !trace->voxels_left_out)) return false;
     for (size_t k = 0; k < which.size(); ++k) {
-      const int l = which[k];
-      if (links[l] && ObstaclesCollide(l, X_WH * X_HL[l], boxes[k], trace, false)) {
-        return trace->relied = true;
-      }
+      if (queries[k] && queries[k]->Obstacles(trace, false)) return trace->relied = true;
     }
     return false;
   }
@@ -519,6 +574,13 @@ GraspTester::GraspTester(const hand::HandModel& hand, GraspScene scene, TesterOp
       distal_norm = std::max(distal_norm, v.norm());
     }
     info.r_distal_from_proximal = jd.X_PJ.translation().norm() + distal_norm;
+    info.chain_base = jp.parent_link;
+    for (int link = info.distal_link; link != info.chain_base && link > 0;) {
+      const int j = hand_.links()[link].parent_joint;
+      info.chain.insert(info.chain.begin(), j);
+      link = hand_.joints()[j].parent_link;
+    }
+    if (info.chain.empty() || info.chain.front() != f.proximal_joint) info.chain.clear();
     impl_->fingers.push_back(info);
   }
 }
@@ -596,10 +658,13 @@ GraspResult GraspTester::Run(const GraspCandidate& candidate, internal::Trace* t
 
   std::vector<int> all_links;
   for (int l = 0; l < num_links; ++l) all_links.push_back(l);
+  // With shortcuts, each link's answers at its latest pose (Impl::LinkMemo).
+  std::vector<Impl::LinkMemo> memo_storage(options_.shortcuts ? num_links : 0);
+  std::vector<Impl::LinkMemo>* memo = options_.shortcuts ? &memo_storage : nullptr;
 
   // 1. The start pose must be free.
   const std::vector<Eigen::Isometry3d> X_HL_open = hand::LinkPoses(hand_, open);
-  if (im.HandCollides(X_WH, X_HL_open, all_links, trace)) {
+  if (im.HandCollides(X_WH, X_HL_open, all_links, trace, memo)) {
     return finish(Outcome::kCollisionAtStart, open);
   }
   // With an arm, every palm pose must be reachable; each answer seeds the next (continuity).
@@ -623,7 +688,7 @@ GraspResult GraspTester::Run(const GraspCandidate& candidate, internal::Trace* t
     double free = 0, hit = -1;
     while (free < options_.max_travel) {
       const double next = free + options_.max_step;
-      if (im.HandCollides(at(next), X_HL_open, all_links, trace)) {
+      if (im.HandCollides(at(next), X_HL_open, all_links, trace, memo)) {
         hit = next;
         break;
       }
@@ -632,7 +697,7 @@ GraspResult GraspTester::Run(const GraspCandidate& candidate, internal::Trace* t
     if (hit < 0) return finish(Outcome::kNoContact, open);
     while (hit - free > tol) {
       const double mid = 0.5 * (free + hit);
-      (im.HandCollides(at(mid), X_HL_open, all_links, trace) ? hit : free) = mid;
+      (im.HandCollides(at(mid), X_HL_open, all_links, trace, memo) ? hit : free) = mid;
     }
     // The arm follows the approach in the same steps.
     if (scene_.arm) {
@@ -661,6 +726,20 @@ GraspResult GraspTester::Run(const GraspCandidate& candidate, internal::Trace* t
       // colliding step to the tolerance. Returns what stopped it (nothing: a joint limit).
       auto close = [&](double vp, double vd, internal::Hit* proximal, internal::Hit* distal) {
         const std::vector<int> links{f.proximal_link, f.distal_link};
+        // The link poses at a state of this phase. Only the finger's two joints move, so with
+        // shortcuts only its chain is posed again, from its base's pose at the phase's start
+        // (the very products LinkPoses forms, so the same transforms bit for bit).
+        std::vector<Eigen::Isometry3d> X_HL_at = hand::LinkPoses(hand_, s);
+        const bool chain = options_.shortcuts && !f.chain.empty();
+        auto poses = [&](const hand::HandState& at) -> const std::vector<Eigen::Isometry3d>& {
+          if (!chain) return X_HL_at = hand::LinkPoses(hand_, at);
+          for (const int j : f.chain) {
+            const hand::Joint& joint = hand_.joints()[j];
+            X_HL_at[joint.child_link] =
+                X_HL_at[joint.parent_link] * hand::JointTransform(joint, at.q[j]);
+          }
+          return X_HL_at;
+        };
         while (true) {
           const double room_p = vp > 0 ? (jp.upper - s.q[f.proximal_joint]) / vp : 1e9;
           const double room_d = vd > 0 ? (jd.upper - s.q[f.distal_joint]) / vd : 1e9;
@@ -668,7 +747,7 @@ GraspResult GraspTester::Run(const GraspCandidate& candidate, internal::Trace* t
           if (room <= 1e-12) return;  // a joint limit stops this phase
           const double step = std::min(options_.max_step, room);
           const hand::HandState next = moved(s, vp * step, vd * step);
-          if (!im.HandCollides(X_WH, hand::LinkPoses(hand_, next), links, trace)) {
+          if (!im.HandCollides(X_WH, poses(next), links, trace, memo)) {
             s = next;
             continue;
           }
@@ -676,12 +755,12 @@ GraspResult GraspTester::Run(const GraspCandidate& candidate, internal::Trace* t
           while (hi - lo > tol) {
             const double mid = 0.5 * (lo + hi);
             const hand::HandState at_mid = moved(s, vp * mid, vd * mid);
-            (im.HandCollides(X_WH, hand::LinkPoses(hand_, at_mid), links, trace) ? hi : lo) = mid;
+            (im.HandCollides(X_WH, poses(at_mid), links, trace, memo) ? hi : lo) = mid;
           }
           const hand::HandState touching = moved(s, vp * hi, vd * hi);
-          const auto X_HL = hand::LinkPoses(hand_, touching);
-          *proximal = im.LinkHit(f.proximal_link, X_WH * X_HL[f.proximal_link], trace);
-          *distal = im.LinkHit(f.distal_link, X_WH * X_HL[f.distal_link], trace);
+          const auto& X_HL = poses(touching);
+          *proximal = im.LinkHit(f.proximal_link, X_WH * X_HL[f.proximal_link], trace, memo);
+          *distal = im.LinkHit(f.distal_link, X_WH * X_HL[f.distal_link], trace, memo);
           s = moved(s, vp * lo, vd * lo);
           return;
         }

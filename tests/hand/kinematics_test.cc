@@ -252,6 +252,25 @@ TEST(HandKinematicsTest, LinkPosesClampEachJointAndKeepBreakawayState) {
   EXPECT_EQ(blocked.q[prox], 0.8);
 }
 
+TEST(HandKinematicsTest, JointTransformComposesLinkPosesBitForBit) {
+  // A finger's chain posed from its base link with JointTransform is LinkPoses's
+  // pose exactly, at joint values inside and beyond the limits.
+  const HandModel hand = Barrett();
+  std::mt19937 rng(7);
+  std::uniform_real_distribution<double> q(-1.0, 3.0);
+  for (int trial = 0; trial < 50; ++trial) {
+    HandState s = StateFromDofs(hand, Dofs(0, 0, 0, 0));
+    for (int j = 0; j < s.q.size(); ++j) s.q[j] = q(rng);
+    const auto X_HL = LinkPoses(hand, s);
+    for (size_t l = 1; l < hand.links().size(); ++l) {
+      const Joint& joint = hand.joints()[hand.links()[l].parent_joint];
+      const Eigen::Isometry3d X = X_HL[joint.parent_link] *
+                                  JointTransform(joint, s.q[hand.links()[l].parent_joint]);
+      EXPECT_TRUE(X.matrix() == X_HL[l].matrix()) << hand.links()[l].name;
+    }
+  }
+}
+
 TEST(HandKinematicsTest, PrecisionTipTipsMeetNearThePalmAxis) {
   const HandModel hand = Barrett();
   const auto tips = FingertipPoints(

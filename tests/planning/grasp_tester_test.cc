@@ -8,6 +8,7 @@
 #include <atomic>
 #include <cmath>
 #include <limits>
+#include <map>
 #include <optional>
 #include <random>
 
@@ -928,6 +929,48 @@ TEST(GraspTesterTest, ARunThatDoesNotRestOnLeftOutObstaclesIsTheRunWithoutThem) 
   EXPECT_THROW(full.Test(plan.candidates[0], ObstaclesLeftOut{{true, true, true}, false},
                          &same_without),
                std::invalid_argument);
+}
+
+TEST(GraspTesterTest, RememberedAnswersAndChainPosesGiveEveryRunsResult) {
+  // Every candidate of a plan run alone with shortcuts (answers remembered per link pose, only
+  // the closing finger's chain posed again) and without: the same result bit for bit, whatever
+  // the outcome, and the same "rests on left-out obstacles" flag. Among them grasps that touch
+  // with a proximal link and close the distal one alone (breakaway, its proximal link still).
+  const TableScene t = CanOnATiltedTable();
+  const GraspScene bare = TableOnly(t.scene);
+  const std::optional<ObstaclesLeftOut> out = LeftOut(t.scene, bare);
+  ASSERT_TRUE(out.has_value());
+  PlannerOptions options;
+  options.tester.compute_volume = false;
+  options.generation.support = SupportPlane{t.X_WS.translation(), t.X_WS.linear().col(2)};
+  const ObjectPlan plan = PlanObject("can", {t.body}, Barrett(), t.scene, options);
+  TesterOptions plain = options.tester;
+  plain.shortcuts = false;
+  const GraspTester fast(Barrett(), t.scene, options.tester);
+  const GraspTester slow(Barrett(), t.scene, plain);
+  std::map<Outcome, int> outcomes;
+  int breakaway = 0;
+  for (size_t i = 0; i < plan.candidates.size(); ++i) {
+    const std::string what = "candidate " + std::to_string(i);
+    bool same_fast = false, same_slow = false;
+    const GraspResult a = fast.Test(plan.candidates[i], *out, &same_fast);
+    const GraspResult b = slow.Test(plan.candidates[i], *out, &same_slow);
+    ExpectSameResult(a, b, what);
+    EXPECT_EQ(same_fast, same_slow) << what;
+    ++outcomes[a.outcome];
+    // A finger whose distal joint closed further than its coupling (a third of the proximal
+    // joint's travel) from the preshape broke away.
+    const hand::HandModel& h = Barrett();
+    const hand::HandState open = hand::StateFromDofs(h, h.Preshape(plan.candidates[i].preshape));
+    for (const auto& f : h.fingers()) {
+      const double dp = a.closed.q[f.proximal_joint] - open.q[f.proximal_joint];
+      const double dd = a.closed.q[f.distal_joint] - open.q[f.distal_joint];
+      breakaway += dd > f.distal_ratio * dp + 1e-3;
+    }
+  }
+  EXPECT_GT(outcomes[Outcome::kEvaluated], 10);
+  EXPECT_GT(outcomes[Outcome::kCollisionAtStart], 0);
+  EXPECT_GT(breakaway, 0);
 }
 
 TEST(GraspTesterTest, LeftOutNamesTheObstaclesASmallerSceneLacks) {
