@@ -63,6 +63,10 @@ std::shared_ptr<fcl::CollisionGeometryd> MakeShape(const model::Shape& shape) {
 // times over.
 constexpr double kDistanceBoundMargin = 1e-4;
 
+// How much larger than the touch ball the ball of a contact's vertex probe is when it is tested
+// against the object tree's boxes before FCL is asked (m): far more than those tests' rounding.
+constexpr double kBallMargin = 1e-5;
+
 // Distance of the part of `p` orthogonal to the unit axis through the origin.
 double RadialDistance(const Eigen::Vector3d& p, const Eigen::Vector3d& axis) {
   return (p - p.dot(axis) * axis).norm();
@@ -373,6 +377,27 @@ struct GraspTester::Impl {
     fcl::collide(&shape, X_WG, &other, Eigen::Isometry3d::Identity(), fcl::CollisionRequestd(),
                  result);
     return result.isCollision();
+  }
+
+  // False when the ball of radius r about p_W misses the boxes of the object's OBB tree down to
+  // its leaves, so no triangle of the object comes within r of p_W and FCL's collision test of a
+  // smaller ball there says "no collision"; true when a leaf's box may hold one (then FCL is
+  // asked). The nodes' boxes hold their triangles (FCL fits them to the vertices' projections).
+  bool BallMayTouch(const Eigen::Vector3d& p_W, double r) const {
+    const double r2 = r * r;
+    int stack[128];
+    int top = 0;
+    stack[top++] = 0;
+    while (top > 0) {
+      const auto& node = object_obb->getBV(stack[--top]);
+      const fcl::OBBd& b = node.bv;
+      const Eigen::Vector3d d = b.axis.transpose() * (p_W - b.To);
+      if ((d.cwiseAbs() - b.extent).cwiseMax(0.0).squaredNorm() > r2) continue;
+      if (node.isLeaf() || top + 2 > 128) return true;
+      stack[top++] = node.rightChild();
+      stack[top++] = node.leftChild();
+    }
+    return false;
   }
 
   // Whether the link at X_WL collides with the obstacles kept (`kept`) or with those `trace`
@@ -822,6 +847,11 @@ GraspResult GraspTester::Run(const GraspCandidate& candidate, internal::Trace* t
         Eigen::Isometry3d X_WV = Eigen::Isometry3d::Identity();
         X_WV.translation() = X_WL * v_L;
         // A cheap collision test of the touch ball first: most vertices are far from the object.
+        // With shortcuts, a vertex whose ball misses the tree's boxes is not asked of FCL.
+        if (options_.shortcuts &&
+            !im.BallMayTouch(X_WV.translation(), options_.touch_distance + internal::kBallMargin)) {
+          continue;
+        }
         fcl::CollisionResultd near;
         fcl::collide(&shell, X_WV, im.object_obb.get(), Eigen::Isometry3d::Identity(),
                      fcl::CollisionRequestd(), near);
