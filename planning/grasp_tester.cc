@@ -486,18 +486,30 @@ struct GraspTester::Impl {
 
   // Whether any of the links `which` collides with anything with the hand at X_WH and the links
   // at X_HL (only the entries of `which` are read): the object and kept obstacles for every link
-  // first, then what the trace leaves out (an answer that then rests on it).
+  // first, then what the trace leaves out (an answer that then rests on it). With `last_hit`
+  // (shortcuts), the link that hit last is asked first and a link that hits is written there:
+  // the answer does not depend on the order, and the next pose's hit is most often that link's.
   bool HandCollides(const Eigen::Isometry3d& X_WH, const std::vector<Eigen::Isometry3d>& X_HL,
                     const std::vector<int>& which, internal::Trace* trace,
-                    std::vector<LinkMemo>* memo) const {
+                    std::vector<LinkMemo>* memo, int* last_hit = nullptr) const {
     std::vector<std::optional<LinkQuery>> queries(which.size());
     std::vector<Eigen::Isometry3d> X_WL(which.size());
-    for (size_t k = 0; k < which.size(); ++k) {
+    size_t first = 0;
+    if (last_hit) {
+      while (first < which.size() && which[first] != *last_hit) ++first;
+      if (first == which.size()) first = 0;
+    }
+    for (size_t i = 0; i < which.size(); ++i) {
+      // `first`, then the others in order.
+      const size_t k = i == 0 ? first : (i <= first ? i - 1 : i);
       const int l = which[k];
       if (!links[l]) continue;
       X_WL[k] = X_WH * X_HL[l];
       queries[k].emplace(*this, l, X_WL[k], memo);
-      if (queries[k]->Object() || queries[k]->Obstacles(trace, true)) return true;
+      if (queries[k]->Object() || queries[k]->Obstacles(trace, true)) {
+        if (last_hit) *last_hit = l;
+        return true;
+      }
     }
     if (!trace || (!trace->left_out && !trace->voxels_left_out)) return false;
     for (size_t k = 0; k < which.size(); ++k) {
@@ -686,10 +698,13 @@ GraspResult GraspTester::Run(const GraspCandidate& candidate, internal::Trace* t
   // With shortcuts, each link's answers at its latest pose (Impl::LinkMemo).
   std::vector<Impl::LinkMemo> memo_storage(options_.shortcuts ? num_links : 0);
   std::vector<Impl::LinkMemo>* memo = options_.shortcuts ? &memo_storage : nullptr;
+  // With shortcuts, the link whose collision answered the latest check that hit.
+  int last_hit_storage = -1;
+  int* last_hit = options_.shortcuts ? &last_hit_storage : nullptr;
 
   // 1. The start pose must be free.
   const std::vector<Eigen::Isometry3d> X_HL_open = hand::LinkPoses(hand_, open);
-  if (im.HandCollides(X_WH, X_HL_open, all_links, trace, memo)) {
+  if (im.HandCollides(X_WH, X_HL_open, all_links, trace, memo, last_hit)) {
     return finish(Outcome::kCollisionAtStart, open);
   }
   // With an arm, every palm pose must be reachable; each answer seeds the next (continuity).
@@ -713,7 +728,7 @@ GraspResult GraspTester::Run(const GraspCandidate& candidate, internal::Trace* t
     double free = 0, hit = -1;
     while (free < options_.max_travel) {
       const double next = free + options_.max_step;
-      if (im.HandCollides(at(next), X_HL_open, all_links, trace, memo)) {
+      if (im.HandCollides(at(next), X_HL_open, all_links, trace, memo, last_hit)) {
         hit = next;
         break;
       }
@@ -722,7 +737,7 @@ GraspResult GraspTester::Run(const GraspCandidate& candidate, internal::Trace* t
     if (hit < 0) return finish(Outcome::kNoContact, open);
     while (hit - free > tol) {
       const double mid = 0.5 * (free + hit);
-      (im.HandCollides(at(mid), X_HL_open, all_links, trace, memo) ? hit : free) = mid;
+      (im.HandCollides(at(mid), X_HL_open, all_links, trace, memo, last_hit) ? hit : free) = mid;
     }
     // The arm follows the approach in the same steps.
     if (scene_.arm) {
@@ -772,7 +787,7 @@ GraspResult GraspTester::Run(const GraspCandidate& candidate, internal::Trace* t
           if (room <= 1e-12) return;  // a joint limit stops this phase
           const double step = std::min(options_.max_step, room);
           const hand::HandState next = moved(s, vp * step, vd * step);
-          if (!im.HandCollides(X_WH, poses(next), links, trace, memo)) {
+          if (!im.HandCollides(X_WH, poses(next), links, trace, memo, last_hit)) {
             s = next;
             continue;
           }
@@ -780,7 +795,7 @@ GraspResult GraspTester::Run(const GraspCandidate& candidate, internal::Trace* t
           while (hi - lo > tol) {
             const double mid = 0.5 * (lo + hi);
             const hand::HandState at_mid = moved(s, vp * mid, vd * mid);
-            (im.HandCollides(X_WH, poses(at_mid), links, trace, memo) ? hi : lo) = mid;
+            (im.HandCollides(X_WH, poses(at_mid), links, trace, memo, last_hit) ? hi : lo) = mid;
           }
           const hand::HandState touching = moved(s, vp * hi, vd * hi);
           const auto& X_HL = poses(touching);
