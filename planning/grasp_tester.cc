@@ -12,6 +12,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstring>
 #include <limits>
 #include <optional>
 #include <sstream>
@@ -61,6 +62,10 @@ std::shared_ptr<fcl::CollisionGeometryd> MakeShape(const model::Shape& shape) {
 // covers any shortfall of the volumes' distance bounds (their rounding, about 1e-16 m) many
 // times over.
 constexpr double kDistanceBoundMargin = 1e-4;
+
+// How much larger than the touch ball the ball of a contact's vertex probe is when it is tested
+// against the object tree's boxes before FCL is asked (m): far more than those tests' rounding.
+constexpr double kBallMargin = 1e-5;
 
 // Distance of the part of `p` orthogonal to the unit axis through the origin.
 double RadialDistance(const Eigen::Vector3d& p, const Eigen::Vector3d& axis) {
@@ -289,6 +294,10 @@ struct GraspTester::Impl {
     double r_proximal;              // proximal link's reach from its axis
     double r_distal;                // distal link's reach from its axis
     double r_distal_from_proximal;  // bound on the distal link's reach from the proximal axis
+    // The joints from the proximal joint's parent link (chain_base) down to the distal link, in
+    // order; empty when the distal link does not hang from the proximal joint.
+    std::vector<int> chain;
+    int chain_base = -1;
   };
   std::vector<std::shared_ptr<Bvh>> links;  // per link; null where a link has no geometry
   std::shared_ptr<Bvh> object;              // for distances
@@ -370,6 +379,27 @@ struct GraspTester::Impl {
     return result.isCollision();
   }
 
+  // False when the ball of radius r about p_W misses the boxes of the object's OBB tree down to
+  // its leaves, so no triangle of the object comes within r of p_W and FCL's collision test of a
+  // smaller ball there says "no collision"; true when a leaf's box may hold one (then FCL is
+  // asked). The nodes' boxes hold their triangles (FCL fits them to the vertices' projections).
+  bool BallMayTouch(const Eigen::Vector3d& p_W, double r) const {
+    const double r2 = r * r;
+    int stack[128];
+    int top = 0;
+    stack[top++] = 0;
+    while (top > 0) {
+      const auto& node = object_obb->getBV(stack[--top]);
+      const fcl::OBBd& b = node.bv;
+      const Eigen::Vector3d d = b.axis.transpose() * (p_W - b.To);
+      if ((d.cwiseAbs() - b.extent).cwiseMax(0.0).squaredNorm() > r2) continue;
+      if (node.isLeaf() || top + 2 > 128) return true;
+      stack[top++] = node.rightChild();
+      stack[top++] = node.leftChild();
+    }
+    return false;
+  }
+
   // Whether the link at X_WL collides with the obstacles kept (`kept`) or with those `trace`
   // leaves out (!kept); without a trace every obstacle is kept.
   bool ObstaclesCollide(int link, const Eigen::Isometry3d& X_WL, const Eigen::AlignedBox3d& box,
@@ -385,43 +415,105 @@ struct GraspTester::Impl {
     return voxels_out == !kept && VoxelsCollide(link, X_WL, box);
   }
 
+  // One link's collision answers at one pose X_WL, remembered for the run (with shortcuts): a
+  // query asked again at the very same pose (bit for bit) is not asked of FCL again. While a
+  // finger closes alone after breakaway its proximal link does not move, and the contacts of a
+  // phase are found at the pose its last colliding check tested. Each answer is a function of
+  // the link, its pose and the run's obstacles left out only, so it is the answer FCL would give.
+  struct LinkMemo {
+    bool set = false;
+    Eigen::Isometry3d X_WL;
+    Eigen::AlignedBox3d box;                  // PiecesBox(link, X_WL)
+    signed char object = -1, kept = -1, out = -1;  // -1: not asked yet, else the answer
+  };
+
+  // One link at one pose: its answers, asked of FCL only once each when a memo is given.
+  class LinkQuery {
+   public:
+    LinkQuery(const Impl& im, int link, const Eigen::Isometry3d& X_WL, std::vector<LinkMemo>* memo)
+        : im_(im), link_(link), X_WL_(X_WL) {
+      if (memo) {
+        LinkMemo& e = (*memo)[link];
+        if (!e.set || std::memcmp(e.X_WL.data(), X_WL.data(), sizeof(double) * 16) != 0) {
+          e.set = true;
+          e.X_WL = X_WL;
+          e.box = im.PiecesBox(link, X_WL);
+          e.object = e.kept = e.out = -1;
+        }
+        memo_ = &e;
+        box_ = e.box;
+      } else {
+        box_ = im.PiecesBox(link, X_WL);
+      }
+    }
+    bool Object() {
+      return Ask(memo_ ? &memo_->object : nullptr,
+                 [&] { return im_.MeshCollides(link_, X_WL_, box_, *im_.object_obb); });
+    }
+    // The kept obstacles (`kept`), or those the trace leaves out.
+    bool Obstacles(const internal::Trace* trace, bool kept) {
+      return Ask(memo_ ? (kept ? &memo_->kept : &memo_->out) : nullptr,
+                 [&] { return im_.ObstaclesCollide(link_, X_WL_, box_, trace, kept); });
+    }
+
+   private:
+    template <class F>
+    static bool Ask(signed char* slot, F ask) {
+      if (!slot) return ask();
+      if (*slot < 0) *slot = ask() ? 1 : 0;
+      return *slot == 1;
+    }
+    const Impl& im_;
+    int link_;
+    const Eigen::Isometry3d& X_WL_;
+    LinkMemo* memo_ = nullptr;
+    Eigen::AlignedBox3d box_;
+  };
+
   // What the link collides with at X_WL (see internal::Hit): the object, else the kept obstacles,
   // else those the trace leaves out (an answer that then rests on them).
-  internal::Hit LinkHit(int link, const Eigen::Isometry3d& X_WL, internal::Trace* trace) const {
+  internal::Hit LinkHit(int link, const Eigen::Isometry3d& X_WL, internal::Trace* trace,
+                        std::vector<LinkMemo>* memo) const {
     internal::Hit h;
     if (!links[link]) return h;
-    const Eigen::AlignedBox3d box = PiecesBox(link, X_WL);
-    h.object = MeshCollides(link, X_WL, box, *object_obb);
+    LinkQuery query(*this, link, X_WL, memo);
+    h.object = query.Object();
     if (h.object) return h;
-    h.obstacle = ObstaclesCollide(link, X_WL, box, trace, true);
-    if (!h.obstacle && ObstaclesCollide(link, X_WL, box, trace, false)) {
-      h.obstacle = trace->relied = true;
-    }
+    h.obstacle = query.Obstacles(trace, true);
+    if (!h.obstacle && query.Obstacles(trace, false)) h.obstacle = trace->relied = true;
     return h;
   }
 
   // Whether any of the links `which` collides with anything with the hand at X_WH and the links
-  // at X_HL: the object and kept obstacles for every link first, then what the trace leaves out
-  // (an answer that then rests on it).
+  // at X_HL (only the entries of `which` are read): the object and kept obstacles for every link
+  // first, then what the trace leaves out (an answer that then rests on it). With `last_hit`
+  // (shortcuts), the link that hit last is asked first and a link that hits is written there:
+  // the answer does not depend on the order, and the next pose's hit is most often that link's.
   bool HandCollides(const Eigen::Isometry3d& X_WH, const std::vector<Eigen::Isometry3d>& X_HL,
-                    const std::vector<int>& which, internal::Trace* trace) const {
-    std::vector<Eigen::AlignedBox3d> boxes(which.size());
-    for (size_t k = 0; k < which.size(); ++k) {
+                    const std::vector<int>& which, internal::Trace* trace,
+                    std::vector<LinkMemo>* memo, int* last_hit = nullptr) const {
+    std::vector<std::optional<LinkQuery>> queries(which.size());
+    std::vector<Eigen::Isometry3d> X_WL(which.size());
+    size_t first = 0;
+    if (last_hit) {
+      while (first < which.size() && which[first] != *last_hit) ++first;
+      if (first == which.size()) first = 0;
+    }
+    for (size_t i = 0; i < which.size(); ++i) {
+      // `first`, then the others in order.
+      const size_t k = i == 0 ? first : (i <= first ? i - 1 : i);
       const int l = which[k];
       if (!links[l]) continue;
-      const Eigen::Isometry3d X_WL = X_WH * X_HL[l];
-      boxes[k] = PiecesBox(l, X_WL);
-      if (MeshCollides(l, X_WL, boxes[k], *object_obb) ||
-          ObstaclesCollide(l, X_WL, boxes[k], trace, true)) {
+      X_WL[k] = X_WH * X_HL[l];
+      queries[k].emplace(*this, l, X_WL[k], memo);
+      if (queries[k]->Object() || queries[k]->Obstacles(trace, true)) {
+        if (last_hit) *last_hit = l;
         return true;
       }
     }
     if (!trace || (!trace->left_out && !trace->voxels_left_out)) return false;
     for (size_t k = 0; k < which.size(); ++k) {
-      const int l = which[k];
-      if (links[l] && ObstaclesCollide(l, X_WH * X_HL[l], boxes[k], trace, false)) {
-        return trace->relied = true;
-      }
+      if (queries[k] && queries[k]->Obstacles(trace, false)) return trace->relied = true;
     }
     return false;
   }
@@ -519,6 +611,13 @@ GraspTester::GraspTester(const hand::HandModel& hand, GraspScene scene, TesterOp
       distal_norm = std::max(distal_norm, v.norm());
     }
     info.r_distal_from_proximal = jd.X_PJ.translation().norm() + distal_norm;
+    info.chain_base = jp.parent_link;
+    for (int link = info.distal_link; link != info.chain_base && link > 0;) {
+      const int j = hand_.links()[link].parent_joint;
+      info.chain.insert(info.chain.begin(), j);
+      link = hand_.joints()[j].parent_link;
+    }
+    if (info.chain.empty() || info.chain.front() != f.proximal_joint) info.chain.clear();
     impl_->fingers.push_back(info);
   }
 }
@@ -596,10 +695,16 @@ GraspResult GraspTester::Run(const GraspCandidate& candidate, internal::Trace* t
 
   std::vector<int> all_links;
   for (int l = 0; l < num_links; ++l) all_links.push_back(l);
+  // With shortcuts, each link's answers at its latest pose (Impl::LinkMemo).
+  std::vector<Impl::LinkMemo> memo_storage(options_.shortcuts ? num_links : 0);
+  std::vector<Impl::LinkMemo>* memo = options_.shortcuts ? &memo_storage : nullptr;
+  // With shortcuts, the link whose collision answered the latest check that hit.
+  int last_hit_storage = -1;
+  int* last_hit = options_.shortcuts ? &last_hit_storage : nullptr;
 
   // 1. The start pose must be free.
   const std::vector<Eigen::Isometry3d> X_HL_open = hand::LinkPoses(hand_, open);
-  if (im.HandCollides(X_WH, X_HL_open, all_links, trace)) {
+  if (im.HandCollides(X_WH, X_HL_open, all_links, trace, memo, last_hit)) {
     return finish(Outcome::kCollisionAtStart, open);
   }
   // With an arm, every palm pose must be reachable; each answer seeds the next (continuity).
@@ -623,7 +728,7 @@ GraspResult GraspTester::Run(const GraspCandidate& candidate, internal::Trace* t
     double free = 0, hit = -1;
     while (free < options_.max_travel) {
       const double next = free + options_.max_step;
-      if (im.HandCollides(at(next), X_HL_open, all_links, trace)) {
+      if (im.HandCollides(at(next), X_HL_open, all_links, trace, memo, last_hit)) {
         hit = next;
         break;
       }
@@ -632,7 +737,7 @@ GraspResult GraspTester::Run(const GraspCandidate& candidate, internal::Trace* t
     if (hit < 0) return finish(Outcome::kNoContact, open);
     while (hit - free > tol) {
       const double mid = 0.5 * (free + hit);
-      (im.HandCollides(at(mid), X_HL_open, all_links, trace) ? hit : free) = mid;
+      (im.HandCollides(at(mid), X_HL_open, all_links, trace, memo, last_hit) ? hit : free) = mid;
     }
     // The arm follows the approach in the same steps.
     if (scene_.arm) {
@@ -661,6 +766,20 @@ GraspResult GraspTester::Run(const GraspCandidate& candidate, internal::Trace* t
       // colliding step to the tolerance. Returns what stopped it (nothing: a joint limit).
       auto close = [&](double vp, double vd, internal::Hit* proximal, internal::Hit* distal) {
         const std::vector<int> links{f.proximal_link, f.distal_link};
+        // The link poses at a state of this phase. Only the finger's two joints move, so with
+        // shortcuts only its chain is posed again, from its base's pose at the phase's start
+        // (the very products LinkPoses forms, so the same transforms bit for bit).
+        std::vector<Eigen::Isometry3d> X_HL_at = hand::LinkPoses(hand_, s);
+        const bool chain = options_.shortcuts && !f.chain.empty();
+        auto poses = [&](const hand::HandState& at) -> const std::vector<Eigen::Isometry3d>& {
+          if (!chain) return X_HL_at = hand::LinkPoses(hand_, at);
+          for (const int j : f.chain) {
+            const hand::Joint& joint = hand_.joints()[j];
+            X_HL_at[joint.child_link] =
+                X_HL_at[joint.parent_link] * hand::JointTransform(joint, at.q[j]);
+          }
+          return X_HL_at;
+        };
         while (true) {
           const double room_p = vp > 0 ? (jp.upper - s.q[f.proximal_joint]) / vp : 1e9;
           const double room_d = vd > 0 ? (jd.upper - s.q[f.distal_joint]) / vd : 1e9;
@@ -668,7 +787,7 @@ GraspResult GraspTester::Run(const GraspCandidate& candidate, internal::Trace* t
           if (room <= 1e-12) return;  // a joint limit stops this phase
           const double step = std::min(options_.max_step, room);
           const hand::HandState next = moved(s, vp * step, vd * step);
-          if (!im.HandCollides(X_WH, hand::LinkPoses(hand_, next), links, trace)) {
+          if (!im.HandCollides(X_WH, poses(next), links, trace, memo, last_hit)) {
             s = next;
             continue;
           }
@@ -676,12 +795,12 @@ GraspResult GraspTester::Run(const GraspCandidate& candidate, internal::Trace* t
           while (hi - lo > tol) {
             const double mid = 0.5 * (lo + hi);
             const hand::HandState at_mid = moved(s, vp * mid, vd * mid);
-            (im.HandCollides(X_WH, hand::LinkPoses(hand_, at_mid), links, trace) ? hi : lo) = mid;
+            (im.HandCollides(X_WH, poses(at_mid), links, trace, memo, last_hit) ? hi : lo) = mid;
           }
           const hand::HandState touching = moved(s, vp * hi, vd * hi);
-          const auto X_HL = hand::LinkPoses(hand_, touching);
-          *proximal = im.LinkHit(f.proximal_link, X_WH * X_HL[f.proximal_link], trace);
-          *distal = im.LinkHit(f.distal_link, X_WH * X_HL[f.distal_link], trace);
+          const auto& X_HL = poses(touching);
+          *proximal = im.LinkHit(f.proximal_link, X_WH * X_HL[f.proximal_link], trace, memo);
+          *distal = im.LinkHit(f.distal_link, X_WH * X_HL[f.distal_link], trace, memo);
           s = moved(s, vp * lo, vd * lo);
           return;
         }
@@ -743,6 +862,11 @@ GraspResult GraspTester::Run(const GraspCandidate& candidate, internal::Trace* t
         Eigen::Isometry3d X_WV = Eigen::Isometry3d::Identity();
         X_WV.translation() = X_WL * v_L;
         // A cheap collision test of the touch ball first: most vertices are far from the object.
+        // With shortcuts, a vertex whose ball misses the tree's boxes is not asked of FCL.
+        if (options_.shortcuts &&
+            !im.BallMayTouch(X_WV.translation(), options_.touch_distance + internal::kBallMargin)) {
+          continue;
+        }
         fcl::CollisionResultd near;
         fcl::collide(&shell, X_WV, im.object_obb.get(), Eigen::Isometry3d::Identity(),
                      fcl::CollisionRequestd(), near);
