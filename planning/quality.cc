@@ -40,6 +40,11 @@ constexpr double kRankTol = 1e-10;
 constexpr double kMergeTol = 1e-12;
 // Barycentric weights below this are zero in the minimum-norm-point search.
 constexpr double kWeightTol = 1e-12;
+// HasForceClosure() answers "closure" early once the expanding polytope's
+// nearest facet is farther than this from the origin: a thousand times the
+// boundary tolerance, so that round-off (~1e-15) in the facets' offsets can
+// never carry a grasp whose converged epsilon is <= kBoundaryTol across it.
+constexpr double kHoldsMargin = 1e-9;
 
 // 17 significant digits, as an ostream with precision(17) prints a double
 // (both are printf's "%.17g"), without the stream's cost: the reasons of
@@ -70,6 +75,10 @@ std::string CheckContacts(const std::vector<Contact>& contacts) {
   }
   for (size_t i = 0; i < contacts.size(); ++i) {
     const Contact& c = contacts[i];
+    if (IsFinite(c.p_W) && IsFinite(c.nhat_W) && c.nhat_W.norm() > 1e-12 &&
+        std::isfinite(c.friction) && c.friction >= 0) {
+      continue;  // usable: no text to make
+    }
     const std::string head = "contact " + std::to_string(i) + ": ";
     if (!IsFinite(c.p_W)) return head + "position is not finite: " + Vec(c.p_W);
     if (!IsFinite(c.nhat_W))
@@ -445,12 +454,16 @@ double AbsDeterminantInPlace(double (&a)[6][6]) {
 
 class ExpandingPolytope {
  public:
-  enum class Status { kConverged, kNoClosure, kFailed };
+  // kHolds: Q's nearest facet is farther than `holds_above` from the origin
+  // (HasForceClosure()'s early stop), so eps(P) >= eps(Q) > holds_above.
+  enum class Status { kConverged, kNoClosure, kFailed, kHolds };
 
   // Storage is kept between runs (one polytope per thread), so that a warm run
-  // allocates nothing.
+  // allocates nothing. With `holds_above` (an offset) finite, the run stops
+  // with kHolds as soon as the nearest facet of Q is farther than that.
   Status Run(const WrenchMatrix& W, double scale,
-             const std::vector<int>& simplex, double* epsilon, Wrench* normal) {
+             const std::vector<int>& simplex, double* epsilon, Wrench* normal,
+             double holds_above = std::numeric_limits<double>::infinity()) {
     W_ = &W;
     scale_ = scale;
     facets_.clear();
@@ -491,6 +504,7 @@ class ExpandingPolytope {
       }
       if (id < 0) return Fail("no facet left");
       const Facet& f = facets_[id];
+      if (f.d > holds_above) return Status::kHolds;
       int j = 0;
       support_.noalias() = f.n.transpose() * W;
       const double h = support_.maxCoeff(&j);
@@ -844,6 +858,68 @@ HullOut VolumeHull(const WrenchMatrix& W) {
   return out;
 }
 
+// EvaluateQuality()'s steps before the expanding polytope: the input check,
+// the frame, the merged wrenches and the minimum-norm-point test, which may
+// decide "no closure" (ready = false) or give the initial 6-simplex. With
+// `explain`, `reason` (for no closure) and `method` say why and how; without,
+// they stay empty (HasForceClosure() makes no text).
+struct Prepared {
+  bool ready = false;
+  WrenchMatrix W;
+  double scale = 0;
+  std::vector<int> simplex;
+  std::string reason;
+  std::string method;
+};
+
+void Prepare(const std::vector<Contact>& contacts,
+             const QualityOptions& options, bool explain, Prepared* out) {
+  if (explain) out->method = "fast: input check";
+  out->reason = CheckContacts(contacts);
+  if (!out->reason.empty()) return;
+  const Frame frame = ResolveFrame(contacts, options);
+  if (!frame.reason.empty()) {
+    out->reason = frame.reason;
+    return;
+  }
+  int distinct = 0;
+  out->W = BuildWrenches(contacts, options.edges, frame, true, &distinct);
+  if (distinct < 2) {
+    if (explain) out->reason = "all contacts coincide";
+    return;
+  }
+  const WrenchMatrix& W = out->W;
+  out->scale = W.colwise().norm().maxCoeff();
+  const MinNorm mn = MinNormPoint(W, out->scale);
+  if (mn.kind == MinNorm::kOutside) {
+    if (explain) {
+      out->method = "fast: minimum-norm-point test, no hull";
+      out->reason =
+          "the origin is outside the wrench hull: every wrench has a "
+          "component >= " +
+          Num(mn.separation) + " along " + Vec(mn.u);
+    }
+    return;
+  }
+  out->simplex = mn.corral;
+  const int dim = ExtendToSimplex(W, out->scale, &out->simplex);
+  if (dim < 6) {
+    if (explain) {
+      out->method = "fast: minimum-norm-point test, no hull";
+      out->reason = "the wrenches span only a " + std::to_string(dim) +
+                    "-dimensional subspace";
+    }
+    return;
+  }
+  out->ready = true;
+}
+
+// One polytope per thread: its storage is kept between runs.
+ExpandingPolytope& ThreadPolytope() {
+  thread_local ExpandingPolytope polytope;
+  return polytope;
+}
+
 }  // namespace
 
 double AbsDeterminant(const Eigen::Matrix<double, 6, 6>& A) {
@@ -967,37 +1043,16 @@ QualityResult EvaluateQuality(const std::vector<Contact>& contacts,
                               const QualityOptions& options) {
   internal::CheckOptions(options);
   QualityResult r;
-  r.method = "fast: input check";
-  const std::string why = internal::CheckContacts(contacts);
-  if (!why.empty()) return internal::NoClosure(r, why);
-  const internal::Frame frame = internal::ResolveFrame(contacts, options);
-  if (!frame.reason.empty()) return internal::NoClosure(r, frame.reason);
-  int distinct = 0;
-  const internal::WrenchMatrix W =
-      internal::BuildWrenches(contacts, options.edges, frame, true, &distinct);
-  if (distinct < 2) return internal::NoClosure(r, "all contacts coincide");
-  const double scale = W.colwise().norm().maxCoeff();
-
-  const internal::MinNorm mn = internal::MinNormPoint(W, scale);
-  if (mn.kind == internal::MinNorm::kOutside) {
-    r.method = "fast: minimum-norm-point test, no hull";
-    return internal::NoClosure(r,
-                               "the origin is outside the wrench hull: every "
-                               "wrench has a component >= " +
-                                   Num(mn.separation) + " along " + Vec(mn.u));
-  }
-  std::vector<int> simplex = mn.corral;
-  const int dim = internal::ExtendToSimplex(W, scale, &simplex);
-  if (dim < 6) {
-    r.method = "fast: minimum-norm-point test, no hull";
-    return internal::NoClosure(r, "the wrenches span only a " +
-                                      std::to_string(dim) +
-                                      "-dimensional subspace");
-  }
-  thread_local internal::ExpandingPolytope polytope;
+  internal::Prepared s;
+  internal::Prepare(contacts, options, true, &s);
+  r.method = s.method;
+  if (!s.ready) return internal::NoClosure(r, s.reason);
+  const internal::WrenchMatrix& W = s.W;
+  const double scale = s.scale;
+  internal::ExpandingPolytope& polytope = internal::ThreadPolytope();
   double epsilon = 0;
   Wrench normal = Wrench::Zero();
-  const auto status = polytope.Run(W, scale, simplex, &epsilon, &normal);
+  const auto status = polytope.Run(W, scale, s.simplex, &epsilon, &normal);
   if (status == internal::ExpandingPolytope::Status::kFailed) {
     QualityResult ref = EvaluateQualityReference(contacts, options);
     ref.method = "fast: fell back to the reference (" + polytope.failure() +
@@ -1035,6 +1090,31 @@ QualityResult EvaluateQuality(const std::vector<Contact>& contacts,
     }
   }
   return r;
+}
+
+bool HasForceClosure(const std::vector<Contact>& contacts,
+                     const QualityOptions& options) {
+  internal::CheckOptions(options);
+  internal::Prepared s;
+  internal::Prepare(contacts, options, false, &s);
+  if (!s.ready) return false;
+  double epsilon = 0;
+  Wrench normal = Wrench::Zero();
+  const auto status =
+      internal::ThreadPolytope().Run(s.W, s.scale, s.simplex, &epsilon, &normal,
+                                     internal::kHoldsMargin * s.scale);
+  switch (status) {
+    case internal::ExpandingPolytope::Status::kHolds:
+      return true;
+    case internal::ExpandingPolytope::Status::kConverged:
+      return epsilon > internal::kBoundaryTol * s.scale;
+    case internal::ExpandingPolytope::Status::kNoClosure:
+      return false;
+    case internal::ExpandingPolytope::Status::kFailed:
+      break;
+  }
+  // As EvaluateQuality() does when the polytope fails.
+  return EvaluateQualityReference(contacts, options).force_closure;
 }
 
 }  // namespace planning

@@ -115,6 +115,19 @@ std::vector<Wrench> GraspWrenches(const std::vector<Contact>& contacts,
 QualityResult EvaluateQuality(const std::vector<Contact>& contacts,
                               const QualityOptions& options);
 
+/// EvaluateQuality(contacts, options).force_closure, without the measures and
+/// without making any text: the planner's friction search and critical-contact
+/// counts ask only this. The expanding polytope stops as soon as its nearest
+/// facet is farther than 1e-9 times the largest wrench norm from the origin
+/// (the inner polytope then proves closure); otherwise every step, and the
+/// qhull fallback, is EvaluateQuality()'s. The answers differ only when
+/// EvaluateQuality()'s polytope proves closure, fails later, and its qhull
+/// fallback says "no closure": this says "closure" (docs/quality.md).
+/// `options.compute_volume` matters only where EvaluateQuality()'s does: in
+/// the fallback. Throws std::invalid_argument only for invalid `options`.
+bool HasForceClosure(const std::vector<Contact>& contacts,
+                     const QualityOptions& options);
+
 /// The same measures from the plain qhull hull of all wrenches (the reference;
 /// ~15 ms for 7 contacts x 8 edges). Throws std::invalid_argument only for
 /// invalid `options`.

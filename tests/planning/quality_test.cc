@@ -6,6 +6,7 @@
 #include <Eigen/LU>
 #include <cmath>
 #include <cstdint>
+#include <cstdio>
 #include <cstring>
 #include <optional>
 #include <random>
@@ -570,6 +571,118 @@ TEST(QualityTest, CompletedHullVolumeMatchesReferenceOnLargeHulls) {
     ++checked;
   }
   EXPECT_GT(checked, 6);
+}
+
+// x as printf's "%.17g": enough digits to paste into a test.
+std::string Num17(double x) {
+  char text[32];
+  std::snprintf(text, sizeof text, "%.17g", x);
+  return text;
+}
+
+// HasForceClosure() must say what EvaluateQuality() says: the planner's
+// friction search and critical-contact counts rest on it. Checked on random
+// grasps (with and without a given frame, several edge counts), at frictions a
+// bisection drives to the edge of closure (epsilon within ~1e-12 of 0, where
+// an early stop that trusted round-off would answer wrongly), on subsets of
+// the contacts (as CriticalContacts asks), and on degenerate input. The one
+// exception (docs/quality.md): EvaluateQuality()'s polytope proves closure,
+// then fails, and its qhull fallback says "no closure"; HasForceClosure()
+// stopped at the proof.
+TEST(QualityTest, HasForceClosureIsEvaluateQualitysForceClosure) {
+  int holds = 0, fails = 0, near_edge = 0, proven_over_fallback = 0;
+  const auto check = [&](const std::vector<Contact>& cs,
+                         const QualityOptions& o, const std::string& what) {
+    const QualityResult full = EvaluateQuality(cs, o);
+    std::string text = what + "\n" + full.ToString();
+    for (const Contact& c : cs) text += c.ToString() + "\n";
+    const bool fast = HasForceClosure(cs, o);
+    if (fast != full.force_closure) {
+      EXPECT_TRUE(fast && full.method.find("fell back") != std::string::npos)
+          << text;
+      ++proven_over_fallback;
+    }
+    ++(full.force_closure ? holds : fails);
+    if (full.force_closure && full.epsilon < 1e-9) ++near_edge;
+  };
+  const auto with_friction = [](std::vector<Contact> cs, double mu) {
+    for (Contact& c : cs) c.friction = mu;
+    return cs;
+  };
+  std::mt19937 rng(29);
+  std::uniform_real_distribution<double> mu_dist(0, 1.2);
+  for (int trial = 0; trial < 120; ++trial) {
+    const std::string name = "trial " + std::to_string(trial);
+    const std::vector<Contact> cs = RandomGrasp(rng, 2 + trial % 9, 0);
+    QualityOptions o;
+    o.edges = (trial % 4 == 0) ? 3 + trial % 7 : 8;
+    if (trial % 3 == 0) {
+      o.center = Vector3d(0.01, -0.005, 0.002);
+      o.torque_scale = 0.07;
+    }
+    for (double mu : {0.0, 0.2, mu_dist(rng), 1.0}) {
+      check(with_friction(cs, mu), o, name + ", mu " + std::to_string(mu));
+    }
+    // The friction at which closure starts, to ~1e-13, and both sides of it.
+    if (!EvaluateQuality(with_friction(cs, 2.0), o).force_closure) continue;
+    double lo = 0, hi = 2.0;
+    for (int step = 0; step < 44; ++step) {
+      const double mid = 0.5 * (lo + hi);
+      (EvaluateQuality(with_friction(cs, mid), o).force_closure ? hi : lo) =
+          mid;
+    }
+    for (double mu : {lo, hi, std::nextafter(hi, 3.0), hi * (1 + 1e-9)}) {
+      check(with_friction(cs, mu), o, name + ", edge mu " + Num17(mu));
+    }
+    // Every contact left out in turn, at the edge and well above it.
+    for (double mu : {hi, std::min(2.0, 1.5 * hi)}) {
+      const std::vector<Contact> all = with_friction(cs, mu);
+      for (size_t k = 0; k < all.size(); ++k) {
+        std::vector<Contact> others = all;
+        others.erase(others.begin() + static_cast<long>(k));
+        check(others, o, name + ", without contact " + std::to_string(k));
+      }
+    }
+  }
+  // Degenerate and analytic grasps.
+  const double nan = std::nan("");
+  const Contact good{Vector3d(1, 0, 0), Vector3d(-1, 0, 0), 0.5};
+  const std::vector<std::vector<Contact>> odd = {
+      {},
+      {good},
+      {good, {Vector3d(0, 1, 0), Vector3d(nan, 0, 0), 0.5}},
+      {good, {Vector3d(0, 1, 0), Vector3d::Zero(), 0.5}},
+      {{Vector3d(nan, 1, 0), Vector3d(0, 1, 0), 0.5}, good},
+      {good, {Vector3d(0, 1, 0), Vector3d(0, -1, 0), -0.1}},
+      {good, good},
+      {{Vector3d(1, 0, 0), Vector3d(-1, 0, 0), 0},
+       {Vector3d(-1, 0, 0), Vector3d(1, 0, 0), 0}},
+      {{Vector3d(1, 0, 0), Vector3d(-1, 0, 0), 0.5},
+       {Vector3d(-1, 0, 0), Vector3d(1, 0, 0), 0.5},
+       {Vector3d(0.2, 0, 0), Vector3d(0, 1, 0), 0.5}},
+      SphereContacts6(0),
+      SphereContacts6(0.5),
+  };
+  for (size_t i = 0; i < odd.size(); ++i) {
+    check(odd[i], QualityOptions{}, "odd case " + std::to_string(i));
+    check(odd[i], UnitFrame(), "odd case " + std::to_string(i) + ", unit frame");
+  }
+  for (double mu : {0.3, 0.7071067811865, 0.70710678118655, 0.7071067811866,
+                    0.72, 1.5}) {
+    std::vector<Contact> octant;
+    for (int a = 0; a < 3; ++a)
+      octant.push_back({Vector3d::Unit(a), -Vector3d::Unit(a), mu});
+    check(octant, UnitFrame(), "octant, mu " + Num17(mu));
+  }
+  // The comparison saw both answers, and grasps at the edge of closure.
+  EXPECT_GT(holds, 400);
+  EXPECT_GT(fails, 400);
+  EXPECT_GT(near_edge, 20);
+  EXPECT_LE(proven_over_fallback * 1000, holds + fails);
+  QualityOptions bad;
+  bad.edges = 2;
+  EXPECT_THROW_MESSAGE(HasForceClosure(SphereContacts6(0.5), bad),
+                       "edges must be in \\[3, 1024\\]; got 2");
 }
 
 }  // namespace
