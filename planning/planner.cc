@@ -109,7 +109,7 @@ bool Holds(const std::vector<Contact>& contacts) {
   if (contacts.size() < 2) return false;
   QualityOptions q;
   q.compute_volume = false;
-  return EvaluateQuality(contacts, q).force_closure;
+  return HasForceClosure(contacts, q);
 }
 
 // Force closure of `contacts` with every friction set to `mu`.

@@ -435,6 +435,39 @@ ObjectPlan PlanCan(const PlannerOptions& options) {
   return PlanObject("can", {body}, Barrett(), CylinderScene(0.035, 0.15), options);
 }
 
+// The friction search and the critical-contact counts ask HasForceClosure(); on the contacts a plan
+// finds (each grasp's, at frictions from none to rubber's, with every contact left out in turn, in
+// the default frame and the object's) it answers as EvaluateQuality() does.
+TEST(PlannerTest, HasForceClosureAgreesWithEvaluateQualityOnPlannedContacts) {
+  const ObjectPlan plan = PlanCan(PlannerOptions{});
+  const GraspScene scene = CylinderScene(0.035, 0.15);
+  QualityOptions object_frame;
+  object_frame.compute_volume = false;
+  object_frame.center = scene.center_W;
+  object_frame.torque_scale = scene.torque_scale;
+  int holds = 0, fails = 0;
+  for (size_t i = 0; i < plan.ranked.size(); ++i) {
+    std::vector<Contact> all;
+    for (const auto& c : plan.ranked[i].contacts) all.push_back(c.contact);
+    for (double mu : {0.0, 0.1, 0.2, 0.3, 0.5, 1.0}) {
+      for (auto& c : all) c.friction = mu;
+      for (size_t left_out = 0; left_out <= all.size(); ++left_out) {
+        std::vector<Contact> cs = all;
+        if (left_out < all.size()) cs.erase(cs.begin() + static_cast<long>(left_out));
+        for (const QualityOptions& o : {QualityOptions{}, object_frame}) {
+          const QualityResult full = EvaluateQuality(cs, o);
+          EXPECT_EQ(HasForceClosure(cs, o), full.force_closure)
+              << "grasp " << i << ", mu " << mu << ", without contact " << left_out << "\n"
+              << full.ToString();
+          ++(full.force_closure ? holds : fails);
+        }
+      }
+    }
+  }
+  EXPECT_GT(holds, 50);
+  EXPECT_GT(fails, 50);
+}
+
 TEST(PlannerTest, AmongGraspsHoldingOnTheCheckThoseHoldingInTheBareSceneComeFirst) {
   PlannerOptions options;
   options.tester.compute_volume = false;
