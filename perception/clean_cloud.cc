@@ -362,6 +362,7 @@ std::vector<double> CloudNeighbours::MeanNeighbourDistances(
                                 std::to_string(k));
   }
   CheckIndices(indices, "MeanNeighbourDistances");
+  internal::Chunks(indices.size(), threads);  // throws for threads < 1
   std::vector<double> out(indices.size(), 0.0);
   if (points_.size() < 2 || indices.empty()) {
     if (beside) beside();

@@ -49,7 +49,8 @@ struct CleanResult {
   size_t after_outliers = 0;
   /// Points dropped at the end because their neighbourhood gave no normal (too few neighbours).
   size_t without_normal = 0;
-  /// Wall time of each step, s (FitCloud adds the normals it estimates itself).
+  /// Wall time of each step, s (FitCloud adds the normals it estimates itself; its
+  /// seconds_outliers include stage 3 on the sample, which runs beside the outlier statistics).
   double seconds_crop = 0, seconds_voxel = 0, seconds_outliers = 0, seconds_normals = 0;
   /// One line for people: the counts, or why the result is empty.
   std::string message;
@@ -78,8 +79,8 @@ class CloudNeighbours {
   /// pcl::StatisticalOutlierRemoval compares); 0 when the cloud has no other point. Found on a
   /// grid of cubes where the 27 cells around a point settle it, by the tree elsewhere: the same
   /// values to the bit. Throws std::invalid_argument for k < 1 or an index that is no point's.
-  /// `beside`, if given, is called once, as a task of its own beside the grid's, after the tree
-  /// is built (so it may call Normals()).
+  /// `beside`, if given, is called once: as a task of its own beside the grid's, after the tree
+  /// is built, or (no query, or fewer than two points) right away. It may call Normals().
   std::vector<double> MeanNeighbourDistances(const std::vector<int>& indices, int k,
                                              int threads = 1,
                                              const std::function<void()>& beside = {}) const;

@@ -345,6 +345,7 @@ void Residuals(const Model& m, bool finite, const Points& pts, const std::vector
     case Type::kBox:
       return ResidualsOf<Type::kBox>(m, finite, pts, idx, sqrt_w, r);
   }
+  r->setConstant(kInf);  // no other type
 }
 
 // Levenberg-Marquardt with a forward-difference Jacobian on the true point-to-surface distance.

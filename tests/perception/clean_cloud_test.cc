@@ -120,6 +120,8 @@ TEST(CloudNeighboursTest, SubsetStatisticsAreTheWholeCloudsOnAnyThreads) {
   EXPECT_THROW_MESSAGE(nb.Normals({0}, 0.015, 0, 0), "threads");
   EXPECT_THROW_MESSAGE(nb.MeanNeighbourDistances({-1}, k), "index");
   EXPECT_THROW_MESSAGE(nb.MeanNeighbourDistances({0}, 0), "k");
+  EXPECT_THROW_MESSAGE(nb.MeanNeighbourDistances({0}, k, 0), "threads");
+  EXPECT_THROW_MESSAGE(nb.MeanNeighbourDistances({}, k, 0), "threads");
   EXPECT_TRUE(CloudNeighbours({}).Normals({}, 0.015).empty());
 }
 
