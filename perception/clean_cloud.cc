@@ -282,14 +282,14 @@ struct CloudNeighbours::Impl {
   // one task beside their grid's.
   mutable std::once_flag built;
   mutable pcl::search::KdTree<pcl::PointXYZ>::Ptr tree;
-  const pcl::search::KdTree<pcl::PointXYZ>& Tree() const {
+  const pcl::search::KdTree<pcl::PointXYZ>::Ptr& Tree() const {
     std::call_once(built, [this] {
       // Unsorted neighbours: neither a covariance nor a mean needs them in order, and sorting
       // them is costly.
       tree = std::make_shared<pcl::search::KdTree<pcl::PointXYZ>>(/*sorted=*/false);
       if (!cloud->empty()) tree->setInputCloud(cloud);
     });
-    return *tree;
+    return tree;
   }
 };
 
@@ -331,8 +331,7 @@ std::vector<Eigen::Vector3f> CloudNeighbours::Normals(const std::vector<int>& in
     pcl::NormalEstimation<pcl::PointXYZ, pcl::Normal> ne;
     ne.setInputCloud(impl_->cloud);
     ne.setIndices(std::make_shared<pcl::Indices>(indices.begin() + begin, indices.begin() + end));
-    impl_->Tree();
-    ne.setSearchMethod(impl_->tree);  // its input is the cloud already: not rebuilt
+    ne.setSearchMethod(impl_->Tree());  // its input is the cloud already: not rebuilt
     if (k > 0) {
       ne.setKSearch(k);
     } else {
@@ -372,7 +371,7 @@ std::vector<double> CloudNeighbours::MeanNeighbourDistances(
   // By the tree: its `want` nearest, sorted by distance; the point itself left out wherever it
   // comes, the first k others summed in order.
   auto by_tree = [&](size_t j, pcl::Indices* found, std::vector<float>* d2) {
-    const int got = impl_->Tree().nearestKSearch((*impl_->cloud)[indices[j]], want, *found, *d2);
+    const int got = impl_->Tree()->nearestKSearch((*impl_->cloud)[indices[j]], want, *found, *d2);
     double sum = 0;
     int others = 0;
     for (int q = 0; q < got; ++q) {

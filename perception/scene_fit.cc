@@ -264,7 +264,6 @@ SceneFitResult FitCloud(const PointCloud& input, const SceneFitOptions& options)
   // is then dropped, so the indices move), both stages run again on the final cloud.
   const std::string sampled = "RANSAC on " + std::to_string(sample_cloud.size()) + " of " +
                               std::to_string(n) + " points: " + on_sample.message;
-  ClusterOptions cluster = options.cluster;
   auto split_and_cluster = [&](const PointCloud& cloud) {
     auto t = std::chrono::steady_clock::now();
     if (on_sample.found) {
@@ -279,7 +278,7 @@ SceneFitResult FitCloud(const PointCloud& input, const SceneFitOptions& options)
     }
     r.seconds_support += internal::Since(t);
     t = std::chrono::steady_clock::now();
-    ClusterOptions c = cluster;
+    ClusterOptions c = options.cluster;
     if (!c.view_bounds && options.border_rule) c.view_bounds = ViewBounds(cloud);
     r.clusters = ClusterObjects(r.support.above, c);
     r.seconds_cluster = internal::Since(t);
