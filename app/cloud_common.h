@@ -13,10 +13,11 @@ struct CloudSettings {
   std::string units = "auto";  ///< m, mm or auto.
   double max_range = 2.0;      ///< m from the sensor.
   double voxel_size = 0.003;   ///< m.
-  std::vector<double> up;      ///< Rough up direction in the sensor frame; empty: (0, -1, 0).
+  std::vector<double> up;      ///< Rough up direction in the cloud's frame; empty: from the data.
+  std::vector<double> sensor;  ///< The sensor's position in the cloud's frame; empty: the file's.
 };
 
-/// Adds --units, --max-range, --voxel-size, --up to `sub`.
+/// Adds --units, --max-range, --voxel-size, --up, --sensor to `sub`.
 void AddCloudSettings(CLI::App* sub, CloudSettings* settings);
 
 /// The perception options for `settings` and `seed`; throws std::invalid_argument naming the

@@ -298,6 +298,7 @@ int PlanCloud(const std::string& path, const PlanSettings& s, const CloudPlanSet
 
   perception::SceneFitResult fit = perception::FitSceneFile(path, fit_options);
   std::cout << fit.message << "\n";
+  map_options.sensor_C = fit.sensor_C;  // the rays start where the sensor was
   if (fit.scene.objects.empty()) {
     throw std::runtime_error(path + ": no graspable object found (" + fit.clusters.message + ")");
   }

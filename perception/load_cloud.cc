@@ -134,7 +134,8 @@ void ReadPcd(const std::string& path, LoadResult* r) {
   const size_t expected = static_cast<size_t>(header.width) * header.height;
   if (header.fields.empty()) Fail(path, "not a PCD file: the header has no FIELDS line");
   if (expected == 0) Fail(path, "the PCD header declares no points (WIDTH x HEIGHT = 0)");
-  // The VIEWPOINT (origin, orientation) is deliberately not applied: files are in the sensor frame.
+  // The VIEWPOINT is not applied to the points (they stay in the file's frame); its origin is
+  // where the sensor was in that frame (the PCD specification's sensor acquisition pose).
   pcl::PCLPointCloud2 cloud;
   if (reader.read(path, cloud, origin, orientation, version) < 0) {
     Fail(path, "PCL could not read the PCD data (truncated or corrupt " +
@@ -151,6 +152,10 @@ void ReadPcd(const std::string& path, LoadResult* r) {
   r->width = static_cast<int>(cloud.width);
   r->height = static_cast<int>(cloud.height);
   r->organized = cloud.height > 1;
+  const Eigen::Vector3d o = origin.head<3>().cast<double>();
+  if (!o.allFinite()) Fail(path, "VIEWPOINT: the origin is not finite");
+  if (!o.isZero()) r->sensor_origin = o;
+  r->sensor_orientation = orientation.cast<double>();
   ExtractXyz(path, cloud, r);
 }
 
@@ -280,11 +285,17 @@ LoadResult LoadCloud(const std::string& path, const LoadOptions& options) {
   }
   if (r.units_detected == "mm") {
     for (auto& p : r.cloud.points) p = (p.cast<double>() * 1e-3).cast<float>();
+    if (r.sensor_origin) *r.sensor_origin *= 1e-3;
   }
   r.message = path + ": " + std::to_string(r.points_read) + " points (" + std::to_string(r.width) +
               "x" + std::to_string(r.height) + (r.organized ? ", organized" : "") + "), " +
               std::to_string(r.non_finite_dropped) + " non-finite dropped, " +
               std::to_string(r.cloud.size()) + " kept; units " + r.units_detected + why;
+  if (r.sensor_origin) {
+    r.message += "; VIEWPOINT origin [" + std::to_string(r.sensor_origin->x()) + ", " +
+                 std::to_string(r.sensor_origin->y()) + ", " +
+                 std::to_string(r.sensor_origin->z()) + "] m (the sensor)";
+  }
   return r;
 }
 

@@ -2,7 +2,9 @@
 /// @file
 /// Stage 1 of perception: read a recorded cloud (PCD or PLY) into a PointCloud in metres.
 
+#include <Eigen/Geometry>
 #include <cstddef>
+#include <optional>
 #include <string>
 
 #include "perception/point_cloud.h"
@@ -22,8 +24,14 @@ struct LoadOptions {
 /// What LoadCloud read and what it did to it.
 struct LoadResult {
   /// The finite points, in metres, in the frame the file was recorded in (the sensor frame C for
-  /// camera clouds; a PCD VIEWPOINT is reported nowhere and never applied).
+  /// camera clouds, or e.g. a robot's z-up world frame; a PCD VIEWPOINT is never applied).
   PointCloud cloud;
+  /// The PCD VIEWPOINT's origin in metres: where the sensor was in the points' frame. Not set for
+  /// PLY files and for the origin itself (every PCD writer's default, "0 0 0 1 0 0 0").
+  std::optional<Eigen::Vector3d> sensor_origin;
+  /// The VIEWPOINT's orientation as written (identity for PLY). Not used: writers disagree on
+  /// its convention (the PCL mug scene's is 180 degrees about x for points in the optical frame).
+  Eigen::Quaterniond sensor_orientation = Eigen::Quaterniond::Identity();
   /// "m" or "mm": the unit the file was read as (given, or detected when units == "auto").
   std::string units_detected;
   /// Points in the file (PCD: width * height; PLY: vertices), finite or not.

@@ -285,6 +285,9 @@ bool ObstacleMapOptions::IsValid(std::string* error) const {
   } else if (roi_C) {
     e = internal::RoiError("ObstacleMapOptions", *roi_C);
   }
+  if (e.empty() && !sensor_C.allFinite()) {
+    e = "ObstacleMapOptions: sensor_C must be finite";
+  }
   if (e.empty() && threads < 1) {
     e = "ObstacleMapOptions: threads must be >= 1; got " + std::to_string(threads);
   }
@@ -351,7 +354,8 @@ SceneObstacleMap::SceneObstacleMap(const PointCloud& scene_C, std::vector<int> o
   octomap::OcTree& tree = ObstacleMapBuilder::Tree(m.base);
 
   // The end voxels, and the voxels the clipped rays of far points end in.
-  const octomap::point3d origin(0, 0, 0);
+  const Eigen::Vector3d sensor = options.sensor_C;
+  const octomap::point3d origin = internal::ToOcto(sensor);
   octomap::OcTreeKey lo, hi;
   if (!tree.coordToKeyChecked(origin, lo)) throw std::logic_error("origin off the octree");
   hi = lo;
@@ -360,12 +364,13 @@ SceneObstacleMap::SceneObstacleMap(const PointCloud& scene_C, std::vector<int> o
     const int owner = m.owners[i];
     m.support_points += owner == kSupportOwner;
     const Eigen::Vector3d p = m.points_C[i].cast<double>();
-    const double range = p.norm();
+    const double range = (p - sensor).norm();
     if (!(range > 0)) continue;
     const bool beyond = range > options.max_range;
     octomap::OcTreeKey key;
-    if (!tree.coordToKeyChecked(internal::ToOcto(beyond ? p * (options.max_range / range) : p),
-                                key)) {
+    if (!tree.coordToKeyChecked(
+            internal::ToOcto(beyond ? sensor + (p - sensor) * (options.max_range / range) : p),
+            key)) {
       continue;
     }
     for (int a = 0; a < 3; ++a) {
@@ -515,13 +520,14 @@ ObstacleMapResult SceneObstacleMap::For(int target, const std::optional<Eigen::A
       const Eigen::Vector3d start = m.points_C[i].cast<double>();  // the hit
       // A shadow cannot reach an ROI farther than shadow_depth.
       if (roi_C && roi_C->squaredExteriorDistance(start) > reach2) continue;
-      const double range = start.norm();
+      const Eigen::Vector3d ray_C = start - options.sensor_C;
+      const double range = ray_C.norm();
       octomap::OcTreeKey key;
       if (!(range > 0) || range > options.max_range ||
           !tree.coordToKeyChecked(internal::ToOcto(start), key)) {
         continue;
       }
-      const Eigen::Vector3d stop = start + (options.shadow_depth / range) * start;
+      const Eigen::Vector3d stop = start + (options.shadow_depth / range) * ray_C;
       if (!tree.computeRayKeys(internal::ToOcto(start), internal::ToOcto(stop), ray)) continue;
       const bool starts_in_roi = !roi_C || roi_C->contains(start);
       for (const auto& k : ray) {

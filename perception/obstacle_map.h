@@ -41,6 +41,8 @@ struct ObstacleMapOptions {
   std::optional<Eigen::AlignedBox3d> roi_C;
   /// Threads that cast the rays (the map is the same for any count).
   int threads = 1;
+  /// Where the sensor was (the rays' origin), in the cloud's frame.
+  Eigen::Vector3d sensor_C = Eigen::Vector3d::Zero();
 
   /// False (with the field and the bad value in `error`, if not null) unless resolution, max_range
   /// are finite and > 0, shadow_depth finite and >= 0, the ROI (if set) finite and not empty, and

@@ -22,8 +22,46 @@ double Since(std::chrono::steady_clock::time_point t0) {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
 }
 
+// Every position of `r` moved by `t` (the fit ran with the sensor at the origin; the results go
+// back to the cloud's frame).
+void Translate(const Eigen::Vector3d& t, SceneFitResult* r) {
+  const Eigen::Vector3f tf = t.cast<float>();
+  auto points = [&](std::vector<Eigen::Vector3f>* v) {
+    for (auto& p : *v) p += tf;
+  };
+  auto primitives = [&](std::vector<model::Primitive>* v) {
+    for (auto& p : *v) p.X_WP.pretranslate(t);
+  };
+  for (auto* list : {&r->scene.objects, &r->scene.obstacles}) {
+    for (auto& o : *list) primitives(&o.primitives);
+  }
+  for (auto& o : r->objects) {
+    points(&o.cloud.points);
+    primitives(&o.fit.primitives);
+    for (auto& v : o.mesh.mesh_C.vertices) v += t;
+  }
+  points(&r->cloud.points);
+  if (r->support.found) r->support.plane[3] -= r->support.plane.head<3>().dot(t);
+}
+
 }  // namespace
 }  // namespace internal
+
+bool LooksLikeCameraImage(const std::vector<Eigen::Vector3f>& points) {
+  if (points.empty()) return false;
+  size_t behind = 0;
+  std::vector<double> angles;
+  angles.reserve(points.size());
+  for (const auto& p : points) {
+    if (!(p.z() > 0)) ++behind;
+    angles.push_back(std::atan2(std::hypot(static_cast<double>(p.x()), static_cast<double>(p.y())),
+                                static_cast<double>(p.z())));
+  }
+  if (static_cast<double>(behind) > 0.01 * static_cast<double>(points.size())) return false;
+  const size_t k = angles.size() * 95 / 100;
+  std::nth_element(angles.begin(), angles.begin() + k, angles.end());
+  return angles[k] <= 50.0 * M_PI / 180.0;
+}
 
 bool SceneFitOptions::IsValid(std::string* error) const {
   std::string e;
@@ -119,9 +157,12 @@ model::Primitive SupportBox(const PointCloud& cloud, const std::vector<int>& inl
 // The labels are SceneObstacleMap's owners as they are.
 static_assert(kSupport == kSupportOwner && kUnassigned < 0 && kObstacle < 0);
 
-SceneFitResult FitCloud(const PointCloud& input, const SceneFitOptions& options) {
-  std::string error;
-  if (!options.IsValid(&error)) throw std::invalid_argument("SceneFitOptions: " + error);
+namespace internal {
+namespace {
+
+// FitCloud with the sensor at the origin of `input`'s frame (`sensor_known`: given, not assumed).
+SceneFitResult FitAtOrigin(const PointCloud& input, const SceneFitOptions& options,
+                           bool sensor_known) {
   SceneFitResult r;
   std::ostringstream msg;
   // Stage 2 without outlier removal and normals: both are per-point statistics of the
@@ -134,6 +175,29 @@ SceneFitResult FitCloud(const PointCloud& input, const SceneFitOptions& options)
   r.clean = CleanCloud(input, clean);
   std::vector<Eigen::Vector3f> points = std::move(r.clean.cloud.points);
   r.clean.cloud = PointCloud{};
+  // How up is decided (SceneFitOptions::up_C): a camera image keeps the support options given.
+  r.camera_image = LooksLikeCameraImage(points);
+  SupportOptions support = options.support;
+  std::string up_rule = "up: the sensor's side (a camera image)";
+  if (options.up_C) {
+    support.up_C = *options.up_C;
+    support.max_tilt = options.up_hint_tilt;
+    support.up_side = SupportOptions::UpSide::kObjects;
+    support.sensor_sees_top = sensor_known;
+    up_rule = "up: the objects' side, within " + std::to_string(options.up_hint_tilt * 180 / M_PI) +
+              " deg of --up";
+  } else if (!r.camera_image) {
+    support.max_tilt = M_PI;
+    support.up_side = SupportOptions::UpSide::kObjects;
+    support.sensor_sees_top = sensor_known;
+    support.max_planes = std::max(support.max_planes, 6);
+    support.normal_distance_weight = std::min(support.normal_distance_weight, 0.03);
+    // Feet keep walls and lone faces out, so a smaller table qualifies (a bin's floor among its
+    // walls, a table seen past a floor).
+    support.min_inlier_fraction = std::min(support.min_inlier_fraction, 0.03);
+    up_rule = std::string("up: the objects' side") + (sensor_known ? ", facing the sensor" : "") +
+              " (not a camera image from the sensor)";
+  }
   model::Stopwatch watch;
   auto neighbours = std::make_unique<CloudNeighbours>(points);
   size_t n = points.size();
@@ -167,7 +231,7 @@ SceneFitResult FitCloud(const PointCloud& input, const SceneFitOptions& options)
       sample_cloud.normals.push_back(sample_normals[j]);
     }
     r.clean.seconds_normals = lap.Lap();
-    on_sample = FindSupport(sample_cloud, options.support);
+    on_sample = FindSupport(sample_cloud, support);
     if (on_sample.found) {
       // The sample's plane refined by least squares on every point near it and not above it (as
       // PCL refines a plane on its inliers): a sample's few thousand inliers leave it off by a
@@ -262,12 +326,12 @@ SceneFitResult FitCloud(const PointCloud& input, const SceneFitOptions& options)
   // at normals; they only carry them), as one task beside the normals' (whose tree is built on
   // one thread): the normals are put in afterwards, by index. Should a point have no normal (it
   // is then dropped, so the indices move), both stages run again on the final cloud.
-  const std::string sampled = "RANSAC on " + std::to_string(sample_cloud.size()) + " of " +
-                              std::to_string(n) + " points: " + on_sample.message;
+  const std::string sampled = up_rule + "; RANSAC on " + std::to_string(sample_cloud.size()) +
+                              " of " + std::to_string(n) + " points: " + on_sample.message;
   auto split_and_cluster = [&](const PointCloud& cloud) {
     auto t = std::chrono::steady_clock::now();
     if (on_sample.found) {
-      r.support = SplitBySupport(cloud, on_sample.plane, options.support);
+      r.support = SplitBySupport(cloud, on_sample.plane, support);
       r.support.message = sampled + "; in all " + r.support.message;
     } else {
       r.support = SupportResult{};
@@ -279,7 +343,7 @@ SceneFitResult FitCloud(const PointCloud& input, const SceneFitOptions& options)
     r.seconds_support += internal::Since(t);
     t = std::chrono::steady_clock::now();
     ClusterOptions c = options.cluster;
-    if (!c.view_bounds && options.border_rule) c.view_bounds = ViewBounds(cloud);
+    if (!c.view_bounds && options.border_rule && r.camera_image) c.view_bounds = ViewBounds(cloud);
     r.clusters = ClusterObjects(r.support.above, c);
     r.seconds_cluster = internal::Since(t);
   };
@@ -448,6 +512,49 @@ SceneFitResult FitCloud(const PointCloud& input, const SceneFitOptions& options)
   return r;
 }
 
+// FitAtOrigin of `input` moved so that `sensor` is at the origin, its results moved back.
+SceneFitResult FitWithSensor(const PointCloud& input, const SceneFitOptions& options,
+                             const Eigen::Vector3d& sensor, bool sensor_known) {
+  if (sensor.isZero()) return FitAtOrigin(input, options, sensor_known);
+  PointCloud moved = input;
+  const Eigen::Vector3f s = sensor.cast<float>();
+  for (auto& p : moved.points) p -= s;
+  SceneFitResult r = FitAtOrigin(moved, options, sensor_known);
+  Translate(sensor, &r);
+  r.sensor_C = sensor;
+  return r;
+}
+
+}  // namespace
+}  // namespace internal
+
+SceneFitResult FitCloud(const PointCloud& input, const SceneFitOptions& options) {
+  std::string error;
+  if (!options.IsValid(&error)) throw std::invalid_argument("SceneFitOptions: " + error);
+  const Eigen::Vector3d sensor = options.sensor_C.value_or(Eigen::Vector3d::Zero());
+  SceneFitResult r = internal::FitWithSensor(input, options, sensor, options.sensor_C.has_value());
+  r.sensor_source = options.sensor_C ? "given" : "origin";
+  // A support whose top the sensor could not have seen (the sensor below it): the cloud is in
+  // another frame (a robot's base, a world), and the sensor was above the table.
+  if (!options.sensor_C && r.support.found &&
+      r.support.plane.head<3>().dot(sensor) + r.support.plane[3] < 0) {
+    Eigen::Vector3d centre = Eigen::Vector3d::Zero();
+    for (int i : r.support.inliers) centre += r.cloud.points[i].cast<double>();
+    centre /= static_cast<double>(r.support.inliers.size());
+    const Eigen::Vector3d estimate =
+        centre + options.sensor_estimate_height * r.support.plane.head<3>();
+    const std::string why = "the support lies above the sensor at [" + std::to_string(sensor.x()) +
+                            ", " + std::to_string(sensor.y()) + ", " + std::to_string(sensor.z()) +
+                            "]";
+    r = internal::FitWithSensor(input, options, estimate, true);
+    r.sensor_source = "estimated";
+    r.message = "sensor: estimated at [" + std::to_string(estimate.x()) + ", " +
+                std::to_string(estimate.y()) + ", " + std::to_string(estimate.z()) + "] (" + why +
+                ")\n" + r.message;
+  }
+  return r;
+}
+
 SceneFitResult FitSceneFile(const std::string& path, const SceneFitOptions& options) {
   std::string error;
   if (!options.IsValid(&error)) throw std::invalid_argument("SceneFitOptions: " + error);
@@ -458,11 +565,13 @@ SceneFitResult FitSceneFile(const std::string& path, const SceneFitOptions& opti
   // bounds everywhere.
   SceneFitOptions o = options;
   o.border_rule = options.border_rule && load.organized;
+  if (!o.sensor_C && load.sensor_origin) o.sensor_C = load.sensor_origin;
   SceneFitResult r = FitCloud(load.cloud, o);
   r.scene.source_path = path;
   load.cloud = PointCloud{};
   r.load = std::move(load);
   r.seconds_load = seconds_load;
+  if (!options.sensor_C && r.load.sensor_origin) r.sensor_source = "VIEWPOINT";
   r.message = "load: " + r.load.message + "\n" + r.message;
   return r;
 }

@@ -5,6 +5,7 @@
 /// stage said. The obstacle map (stage 7) is built per target from its `cloud` and `labels`
 /// (perception/obstacle_map.h).
 
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -50,6 +51,22 @@ struct SceneFitOptions {
   int threads = 1;
   /// Skip the meshes (stage 6), e.g. for `primgrasp fit`, which does not need them.
   bool build_meshes = true;
+  /// Where the sensor was, in the cloud's frame (m). Not set: FitSceneFile takes the file's PCD
+  /// VIEWPOINT origin, FitCloud the frame's origin; and when the support found lies above that
+  /// point (so the sensor could not have seen its top), a point sensor_estimate_height above the
+  /// support's inliers' centroid. The cloud is fitted with the sensor at the origin (normals,
+  /// range crop and view-dependent tests are relative to it) and the results moved back.
+  std::optional<Eigen::Vector3d> sensor_C;
+  double sensor_estimate_height = 1.0;
+  /// A rough up direction in the cloud's frame given by the user (need not be unit), which may be
+  /// wrong by up to up_hint_tilt: planes are oriented toward the objects standing on them and
+  /// qualify within up_hint_tilt of it. Not set: a camera image seen from the sensor at the
+  /// origin (LooksLikeCameraImage) keeps `support` as it is (up toward the sensor, within its
+  /// max_tilt of its up_C); any other cloud (a z-up world frame, a laser scan, a lone object
+  /// seen from anywhere) takes up from the data alone (SupportOptions::UpSide::kObjects, any
+  /// tilt, at least four planes tried).
+  std::optional<Eigen::Vector3d> up_C;
+  double up_hint_tilt = 40.0 * 3.14159265358979323846 / 180.0;
 
   /// False (with the stage, the field and the bad value in `error`, if not null) unless every
   /// stage's options are valid and table_thickness is finite and > 0.
@@ -90,6 +107,13 @@ struct SceneFitResult {
   CleanResult clean;       ///< Its cloud moved into `cloud`.
   SupportResult support;   ///< `above` emptied (see labels).
   ClusterResult clusters;  ///< Clouds emptied (see objects).
+  /// The sensor position the cloud was fitted with (SceneFitOptions::sensor_C), in the cloud's
+  /// frame, and where it came from: "given", "VIEWPOINT", "origin" or "estimated".
+  Eigen::Vector3d sensor_C = Eigen::Vector3d::Zero();
+  std::string sensor_source = "origin";
+  /// Whether the cloud was taken as a camera image seen from the sensor (LooksLikeCameraImage):
+  /// then up is the sensor's side and clusters cut by the image border are obstacles.
+  bool camera_image = false;
   /// Wall time of each stage, s.
   double seconds_load = 0, seconds_clean = 0, seconds_support = 0, seconds_cluster = 0,
          seconds_fit = 0, seconds_mesh = 0;
@@ -97,7 +121,13 @@ struct SceneFitResult {
   std::string message;
 };
 
-/// Runs stages 2-6 on a loaded cloud (LoadResult::cloud, sensor frame, metres).
+/// Whether `points` (relative to the sensor) look like one camera image taken by that sensor in
+/// its optical frame: at least 99% in front of it (z > 0) and 95% within 50 degrees of its +z
+/// axis (a depth camera's half-diagonal field of view is 35-45 degrees). A z-up world frame, a
+/// laser scan around its scanner or a scan centred on its object does not.
+bool LooksLikeCameraImage(const std::vector<Eigen::Vector3f>& points);
+
+/// Runs stages 2-6 on a loaded cloud (LoadResult::cloud, metres, in the frame it was recorded in).
 /// Deterministic. Throws std::invalid_argument for invalid options.
 SceneFitResult FitCloud(const PointCloud& cloud, const SceneFitOptions& options = {});
 

@@ -26,11 +26,72 @@ struct Candidate {
   std::vector<int> inliers;  // indices into the input cloud
   double tilt = 0;
   size_t above = 0;
+  size_t feet = 0;
   bool qualifies = false;
 };
 
 double Height(const Eigen::Vector4d& plane, const Eigen::Vector3f& p) {
   return plane.head<3>().dot(p.cast<double>()) + plane[3];
+}
+
+double Cross(const Eigen::Vector2d& o, const Eigen::Vector2d& a, const Eigen::Vector2d& b) {
+  return (a - o).x() * (b - o).y() - (a - o).y() * (b - o).x();
+}
+
+// The convex hull of `p`, counter-clockwise, without collinear points (Andrew's monotone chain).
+std::vector<Eigen::Vector2d> ConvexHull(std::vector<Eigen::Vector2d> p) {
+  std::sort(p.begin(), p.end(), [](const Eigen::Vector2d& a, const Eigen::Vector2d& b) {
+    return a.x() < b.x() || (a.x() == b.x() && a.y() < b.y());
+  });
+  if (p.size() < 3) return p;
+  std::vector<Eigen::Vector2d> h(2 * p.size());
+  size_t k = 0;
+  for (size_t i = 0; i < p.size(); ++i) {
+    while (k >= 2 && Cross(h[k - 2], h[k - 1], p[i]) <= 0) --k;
+    h[k++] = p[i];
+  }
+  for (size_t i = p.size() - 1, t = k + 1; i > 0; --i) {
+    while (k >= t && Cross(h[k - 2], h[k - 1], p[i - 1]) <= 0) --k;
+    h[k++] = p[i - 1];
+  }
+  h.resize(k - 1);
+  return h;
+}
+
+// The points standing on `plane` on each side (first: its positive side): points of `cloud` that
+// are no plane's inlier, at height in (min_height, foot_height], whose projection is inside the
+// plane's inliers' convex hull by at least foot_margin.
+std::pair<size_t, size_t> CountFeet(const PointCloud& cloud, const Candidate& c,
+                                    const std::vector<bool>& on_a_plane, const SupportOptions& o) {
+  const Eigen::Vector3d n = c.plane.head<3>();
+  const Eigen::Vector3d u = n.unitOrthogonal(), v = n.cross(u);
+  auto in_plane = [&](const Eigen::Vector3f& p) {
+    const Eigen::Vector3d q = p.cast<double>();
+    return Eigen::Vector2d(q.dot(u), q.dot(v));
+  };
+  std::vector<Eigen::Vector2d> projected;
+  projected.reserve(c.inliers.size());
+  for (int i : c.inliers) projected.push_back(in_plane(cloud.points[i]));
+  const std::vector<Eigen::Vector2d> hull = ConvexHull(std::move(projected));
+  if (hull.size() < 3) return {0, 0};
+  auto inside = [&](const Eigen::Vector2d& q) {
+    for (size_t k = 0; k < hull.size(); ++k) {
+      const Eigen::Vector2d& a = hull[k];
+      const Eigen::Vector2d& b = hull[(k + 1) % hull.size()];
+      if (Cross(a, b, q) < o.foot_margin * (b - a).norm()) return false;
+    }
+    return true;
+  };
+  std::pair<size_t, size_t> feet{0, 0};
+  for (size_t i = 0; i < cloud.size(); ++i) {
+    if (on_a_plane[i]) continue;
+    const double h = Height(c.plane, cloud.points[i]);
+    const double a = std::abs(h);
+    if (!(a > o.min_height && a <= o.foot_height)) continue;
+    if (!inside(in_plane(cloud.points[i]))) continue;
+    ++(h > 0 ? feet.first : feet.second);
+  }
+  return feet;
 }
 
 }  // namespace
@@ -49,8 +110,8 @@ bool SupportOptions::IsValid(std::string* error) const {
     e = Bad("max_planes", max_planes, ">= 1");
   } else if (!(min_inlier_fraction > 0 && min_inlier_fraction <= 1)) {
     e = Bad("min_inlier_fraction", min_inlier_fraction, "in (0, 1]");
-  } else if (!(max_tilt >= 0 && max_tilt <= M_PI / 2)) {
-    e = Bad("max_tilt", max_tilt, "in [0, pi/2] rad");
+  } else if (!(max_tilt >= 0 && max_tilt <= M_PI)) {
+    e = Bad("max_tilt", max_tilt, "in [0, pi] rad");
   } else if (!up_C.allFinite() || up_C.norm() < 1e-12) {
     e = "SupportOptions: up_C must be finite and non-zero; got [" + std::to_string(up_C.x()) +
         ", " + std::to_string(up_C.y()) + ", " + std::to_string(up_C.z()) + "]";
@@ -59,6 +120,15 @@ bool SupportOptions::IsValid(std::string* error) const {
   } else if (!std::isfinite(max_height) || max_height <= min_height) {
     e = Bad("max_height", max_height,
             "finite and > min_height (" + std::to_string(min_height) + ")");
+  } else if (min_feet < 0) {
+    e = Bad("min_feet", min_feet, ">= 0");
+  } else if (!std::isfinite(foot_height) || foot_height <= min_height) {
+    e = Bad("foot_height", foot_height,
+            "finite and > min_height (" + std::to_string(min_height) + ")");
+  } else if (!std::isfinite(foot_margin) || foot_margin < 0) {
+    e = Bad("foot_margin", foot_margin, "finite and >= 0");
+  } else if (!(parallel_tolerance >= 0 && parallel_tolerance <= M_PI / 2)) {
+    e = Bad("parallel_tolerance", parallel_tolerance, "in [0, pi/2] rad");
   }
   if (e.empty()) return true;
   if (error != nullptr) *error = e;
@@ -116,14 +186,6 @@ SupportResult FindSupport(const PointCloud& cloud, const SupportOptions& options
     if (c.plane[3] < 0) c.plane = -c.plane;  // the sensor origin on the positive side
     c.inliers.assign(found.indices.begin(), found.indices.end());
     std::sort(c.inliers.begin(), c.inliers.end());
-    c.tilt = std::acos(std::clamp(c.plane.head<3>().dot(up), -1.0, 1.0));
-    c.qualifies = c.tilt <= options.max_tilt;
-    if (c.qualifies) {
-      for (const auto& p : cloud.points) {
-        const double h = internal::Height(c.plane, p);
-        if (h > options.min_height && h <= options.max_height) ++c.above;
-      }
-    }
     // Remove this plane's inliers from the points the next plane is searched in.
     auto next = std::make_shared<pcl::Indices>();
     std::set_difference(remaining->begin(), remaining->end(), c.inliers.begin(), c.inliers.end(),
@@ -132,18 +194,69 @@ SupportResult FindSupport(const PointCloud& cloud, const SupportOptions& options
     tried.push_back(std::move(c));
   }
 
+  // Each plane oriented up, and whether objects stand on it.
+  const bool by_objects = options.up_side == SupportOptions::UpSide::kObjects;
+  std::vector<bool> on_a_plane(n, false);
+  for (const auto& c : tried) {
+    for (int i : c.inliers) on_a_plane[i] = true;
+  }
   std::string summary;
-  const internal::Candidate* best = nullptr;
   for (size_t k = 0; k < tried.size(); ++k) {
-    const auto& c = tried[k];
+    auto& c = tried[k];
+    const auto [feet_up, feet_down] = internal::CountFeet(cloud, c, on_a_plane, options);
+    c.feet = feet_up;
+    if (by_objects && !options.sensor_sees_top && feet_down > feet_up) {
+      c.plane = -c.plane;
+      c.feet = feet_down;
+    }
+    c.tilt = std::acos(std::clamp(c.plane.head<3>().dot(up), -1.0, 1.0));
+    const bool level = options.max_tilt >= M_PI || c.tilt <= options.max_tilt;
+    const bool carries = c.feet >= static_cast<size_t>(options.min_feet);
+    c.qualifies = level && carries;
+    if (c.qualifies && !by_objects) {
+      for (const auto& p : cloud.points) {
+        const double h = internal::Height(c.plane, p);
+        if (h > options.min_height && h <= options.max_height) ++c.above;
+      }
+    }
     summary += (k == 0 ? "" : "; ") + std::string("plane ") + std::to_string(k) + ": " +
                std::to_string(c.inliers.size()) + " inliers, tilt " +
-               std::to_string(c.tilt * 180.0 / M_PI) + " deg" +
-               (c.qualifies ? ", " + std::to_string(c.above) + " points above" : " (too tilted)");
+               std::to_string(c.tilt * 180.0 / M_PI) + " deg, " + std::to_string(c.feet) + " feet" +
+               (!level       ? " (too tilted)"
+                : !carries   ? " (nothing stands on it)"
+                : by_objects ? ""
+                             : ", " + std::to_string(c.above) + " points above");
+  }
+  const internal::Candidate* best = nullptr;
+  for (const auto& c : tried) {
     if (!c.qualifies) continue;
-    if (best == nullptr || c.above > best->above ||
-        (c.above == best->above && c.inliers.size() > best->inliers.size())) {
+    const size_t score = by_objects ? c.feet : c.above;
+    const size_t best_score = best == nullptr ? 0 : by_objects ? best->feet : best->above;
+    if (best == nullptr || score > best_score ||
+        (score == best_score && c.inliers.size() > best->inliers.size())) {
       best = &c;
+    }
+  }
+  std::string why = by_objects ? "most feet" : "most points above";
+  if (best != nullptr && by_objects) {
+    // Of parallel planes that objects stand on, the highest: a table above a floor.
+    const internal::Candidate* top = best;
+    int parallel = 1;
+    for (const auto& c : tried) {
+      if (!c.qualifies || &c == best) continue;
+      if (c.plane.head<3>().dot(best->plane.head<3>()) < std::cos(options.parallel_tolerance)) {
+        continue;
+      }
+      ++parallel;
+      // The height of c's inliers' centroid above the current top plane.
+      Eigen::Vector3d mean = Eigen::Vector3d::Zero();
+      for (int i : c.inliers) mean += cloud.points[i].cast<double>();
+      mean /= static_cast<double>(c.inliers.size());
+      if (top->plane.head<3>().dot(mean) + top->plane[3] > 0) top = &c;
+    }
+    if (parallel > 1) {
+      why = "the highest of " + std::to_string(parallel) + " parallel planes with feet";
+      best = top;
     }
   }
 
@@ -153,8 +266,9 @@ SupportResult FindSupport(const PointCloud& cloud, const SupportOptions& options
     for (size_t i = 0; i < n; ++i) r.above_indices[i] = static_cast<int>(i);
     r.message = "no supporting plane among " + std::to_string(n) +
                 " points (need >= " + std::to_string(min_inliers) +
-                " inliers and tilt <= " + std::to_string(options.max_tilt * 180.0 / M_PI) +
-                " deg)" + (summary.empty() ? "" : ": " + summary) + "; all points kept as above";
+                " inliers, tilt <= " + std::to_string(options.max_tilt * 180.0 / M_PI) +
+                " deg and >= " + std::to_string(options.min_feet) + " feet)" +
+                (summary.empty() ? "" : ": " + summary) + "; all points kept as above";
     return r;
   }
   r.found = true;
@@ -170,7 +284,7 @@ SupportResult FindSupport(const PointCloud& cloud, const SupportOptions& options
       r.above_indices.push_back(static_cast<int>(i));
     }
   }
-  r.message = "support plane " + std::to_string(best - tried.data()) + " (most points above) of " +
+  r.message = "support plane " + std::to_string(best - tried.data()) + " (" + why + ") of " +
               std::to_string(tried.size()) + ": " + summary;
   return r;
 }
@@ -191,7 +305,8 @@ SupportResult SplitBySupport(const PointCloud& cloud, const Eigen::Vector4d& pla
   SupportResult r;
   r.found = true;
   r.plane = plane / norm;
-  if (r.plane[3] < 0) r.plane = -r.plane;  // the sensor origin on the positive side
+  // Up: the sensor origin on the positive side, or as given (toward the objects).
+  if (options.up_side == SupportOptions::UpSide::kSensor && r.plane[3] < 0) r.plane = -r.plane;
   for (size_t i = 0; i < cloud.size(); ++i) {
     const double h = internal::Height(r.plane, cloud.points[i]);
     if (std::abs(h) <= options.distance_threshold) r.inliers.push_back(static_cast<int>(i));

@@ -2,10 +2,14 @@
 
 #include <gtest/gtest.h>
 
+#include <Eigen/Geometry>
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <random>
 #include <string>
+#include <utility>
+#include <vector>
 
 #include "perception/clean_cloud.h"
 #include "perception/load_cloud.h"
@@ -206,6 +210,117 @@ TEST(SupportPlaneTest, SingleSphereHasNoSupportAndEverythingIsAbove) {
   EXPECT_TRUE(none.above.empty());
 }
 
+// The three faces of a 20 x 15 x 10 cm box that a sensor sees from beside its corner, alone: its
+// largest face has no feet inside it (the other faces touch it only at its edge), so it is no
+// support, with the sensor's up rule or the objects'.
+TEST(SupportPlaneTest, ALoneBoxsLargestFaceIsNoSupport) {
+  Builder b(17);
+  PointCloud c;
+  const Eigen::Vector3f corner(-0.05f, 0.05f, 0.7f);
+  const Eigen::Vector3f ex = Eigen::Vector3f(1, 0, 0.4f).normalized();
+  const Eigen::Vector3f ey = Eigen::Vector3f(0, -1, 0.3f).normalized();
+  const Eigen::Vector3f ez = ex.cross(ey).normalized();
+  const Eigen::Vector3f ey2 = ez.cross(ex);
+  const Eigen::Vector3f sides(0.20f, 0.15f, 0.10f);
+  // The box spans corner + [0, sides] along (ex, ey2, -ez); its faces at the corner face the
+  // sensor (their outward normals -ex, -ey2 and ez point back toward the origin or not: Add
+  // keeps only the faces that do).
+  for (float u = 0; u <= sides.x(); u += 0.003f) {
+    for (float v = 0; v <= sides.y(); v += 0.003f) {
+      b.Add(corner + u * ex + v * ey2, ez, &c);
+      b.Add(corner + u * ex + v * ey2 - sides.z() * ez, -ez, &c);
+    }
+    for (float w = 0; w <= sides.z(); w += 0.003f) {
+      b.Add(corner + u * ex - w * ez, -ey2, &c);
+      b.Add(corner + u * ex + sides.y() * ey2 - w * ez, ey2, &c);
+    }
+  }
+  for (float v = 0; v <= sides.y(); v += 0.003f) {
+    for (float w = 0; w <= sides.z(); w += 0.003f) {
+      b.Add(corner + v * ey2 - w * ez, -ex, &c);
+      b.Add(corner + sides.x() * ex + v * ey2 - w * ez, ex, &c);
+    }
+  }
+  ASSERT_GT(c.size(), 3000u);
+  for (const auto side : {SupportOptions::UpSide::kSensor, SupportOptions::UpSide::kObjects}) {
+    SupportOptions o;
+    o.up_side = side;
+    o.max_tilt = side == SupportOptions::UpSide::kObjects ? M_PI : o.max_tilt;
+    const SupportResult r = FindSupport(c, o);
+    EXPECT_FALSE(r.found) << r.message;
+    EXPECT_EQ(r.above.size(), c.size());
+    EXPECT_NE(r.message.find("nothing stands on it"), std::string::npos) << r.message;
+  }
+}
+
+// Points and normals moved by X (e.g. from the sensor frame into a z-up world frame).
+PointCloud Moved(const PointCloud& c, const Eigen::Isometry3f& X) {
+  PointCloud out;
+  for (size_t i = 0; i < c.size(); ++i) {
+    out.points.push_back(X * c.points[i]);
+    out.normals.push_back(X.linear() * c.normals[i]);
+  }
+  return out;
+}
+
+// With up from the data, the table is found in any frame and turned toward what stands on it,
+// also when the frame's origin lies below the table (a robot's base) and the table is vertical in
+// the frame's axes.
+TEST(SupportPlaneTest, UpFromTheObjectsFindsTheTableInAnyFrame) {
+  const Table t = MakeTable(35.0 * kDeg);
+  Builder b(19);
+  const Scene s = MakeScene(t, true, &b);
+  SupportOptions o;
+  o.up_side = SupportOptions::UpSide::kObjects;
+  o.max_tilt = M_PI;
+  for (const auto& [name, X] : std::vector<std::pair<std::string, Eigen::Isometry3f>>{
+           {"sensor frame", Eigen::Isometry3f::Identity()},
+           {"origin 1.4 m below the table",
+            Eigen::Translation3f(1.4f * t.ez) * Eigen::Isometry3f::Identity()},
+           {"turned and moved",
+            Eigen::Translation3f(0.3f, -2.f, 0.5f) *
+                Eigen::AngleAxisf(2.1f, Eigen::Vector3f(0.2f, 1.f, -0.4f).normalized())}}) {
+    SCOPED_TRACE(name);
+    const PointCloud cloud = Moved(s.cloud, X);
+    const SupportResult r = FindSupport(cloud, o);
+    ASSERT_TRUE(r.found) << r.message;
+    const Eigen::Vector3d up = (X.linear() * t.ez).cast<double>();
+    EXPECT_LT(std::acos(std::clamp(r.plane.head<3>().dot(up), -1.0, 1.0)), kNormalTolRad)
+        << r.message;
+    const Eigen::Vector3d on = (X * t.p_CT).cast<double>();
+    EXPECT_NEAR(r.plane.head<3>().dot(on) + r.plane[3], 0.0, kOffsetTol);
+    EXPECT_GE(r.above.size(), s.object_points_over_1cm);
+    EXPECT_LE(r.above.size(), s.object_points);
+  }
+}
+
+// A floor 0.72 m below the table with a box standing on it is larger than the table and has
+// feet too: of the parallel planes that carry objects, the higher one is the support.
+TEST(SupportPlaneTest, UpFromTheObjectsPrefersTheTableOverTheFloorBelowIt) {
+  const Table t = MakeTable(35.0 * kDeg);
+  Builder b(23);
+  Scene s = MakeScene(t, true, &b);
+  for (int i = 0; i <= 300; ++i)
+    for (int j = 0; j <= 300; ++j)
+      b.Add(t.At(-1.2f + 0.008f * i, -1.2f + 0.008f * j, -0.72f), t.ez, &s.cloud);
+  // A 30 cm cube on the floor beside the table.
+  for (float u = 0; u <= 0.3f; u += 0.004f)
+    for (float w = 0; w <= 0.3f; w += 0.004f) {
+      b.Add(t.At(0.6f + u, -0.9f, -0.72f + w), -t.ey, &s.cloud);
+      b.Add(t.At(0.6f, -0.9f + u, -0.72f + w), -t.ex, &s.cloud);
+      b.Add(t.At(0.6f + u, -0.9f + w, -0.42f), t.ez, &s.cloud);
+    }
+  SupportOptions o;
+  o.up_side = SupportOptions::UpSide::kObjects;
+  o.max_tilt = M_PI;
+  o.max_planes = 4;
+  const SupportResult r = FindSupport(s.cloud, o);
+  ASSERT_TRUE(r.found) << r.message;
+  EXPECT_LT(NormalAngle(r, t), kNormalTolRad) << r.message;
+  EXPECT_NEAR(r.plane[3], t.d(), kOffsetTol) << r.message;
+  EXPECT_NE(r.message.find("highest of"), std::string::npos) << r.message;
+}
+
 // A known plane splits the whole cloud by distance and height alone, whatever its sign and scale.
 TEST(SupportPlaneTest, SplitBySupportTakesInliersByDistanceAndAboveByHeight) {
   const Table t = MakeTable(35.0 * kDeg);
@@ -241,7 +356,7 @@ TEST(SupportPlaneTest, InvalidInputNamesTheField) {
     const char* field;
     SupportOptions options;
   };
-  std::vector<Case> cases(8);
+  std::vector<Case> cases(12);
   cases[0] = {"distance_threshold", {}};
   cases[0].options.distance_threshold = 0;
   cases[1] = {"normal_distance_weight", {}};
@@ -251,13 +366,21 @@ TEST(SupportPlaneTest, InvalidInputNamesTheField) {
   cases[3] = {"min_inlier_fraction", {}};
   cases[3].options.min_inlier_fraction = std::nan("");
   cases[4] = {"max_tilt", {}};
-  cases[4].options.max_tilt = 2.0;
+  cases[4].options.max_tilt = 3.5;  // past pi
   cases[5] = {"up_C", {}};
   cases[5].options.up_C = Eigen::Vector3d::Zero();
   cases[6] = {"max_height", {}};
   cases[6].options.max_height = 0.001;
   cases[7] = {"max_iterations", {}};
   cases[7].options.max_iterations = 0;
+  cases[8] = {"min_feet", {}};
+  cases[8].options.min_feet = -1;
+  cases[9] = {"foot_height", {}};
+  cases[9].options.foot_height = 0.004;  // not above min_height
+  cases[10] = {"foot_margin", {}};
+  cases[10].options.foot_margin = -0.01;
+  cases[11] = {"parallel_tolerance", {}};
+  cases[11].options.parallel_tolerance = 2.0;
   EXPECT_TRUE(SupportOptions{}.IsValid(nullptr));
   for (const auto& c : cases) {
     std::string error;
