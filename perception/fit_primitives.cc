@@ -88,8 +88,8 @@ Matrix3d FrameFromZ(const Vector3d& z) {
 }
 
 // cos, sin and tan of a cone's half-angle, memoized per thread: the fitter evaluates one model on
-// every point in a row, and the trigonometry was a third of the distance's cost. Keyed on the
-// bits of theta, so -0 and +0 (whose sines differ in sign) are not confused.
+// every point in a row, and the trigonometry is otherwise a third of the distance's cost. Keyed on
+// the bits of theta, so -0 and +0 (whose sines differ in sign) are not confused.
 struct HalfAngleTrig {
   bool set = false;
   uint64_t bits = 0;
@@ -112,7 +112,7 @@ const HalfAngleTrig& Trig(double theta) {
 // Signed distance of p to the surface (positive outside) and the outward normal there.
 // `finite` false: the infinite side surface (cylinder, cone) used while fitting.
 // kNormal false: the distance alone (the same value), *nhat untouched: least squares' residuals
-// need no normal, and the normal's divisions were a good part of the cost.
+// need no normal, and the normal's divisions are a good part of the cost.
 template <bool kNormal, Type kType>
 [[gnu::always_inline]] inline double DistanceOf(const Model& m, bool finite, const Vector3d& p,
                                                 Vector3d* nhat) {
@@ -1077,8 +1077,8 @@ void BoundHiddenFaces(Model* m, const Points& pts, const std::vector<int>& idx,
 // A part's face that no point holds (a box's side or a cylinder's end with fewer than
 // min_inliers / 3 inliers) and that faces the body within 2.5 thresholds is moved out to the
 // body's surface: the part's points next to the body were explained by it (within 1.5
-// thresholds), so the part was fitted without them, and it is attached there (a mug's handle
-// came out 7-10 mm short of the body, 25% of its length).
+// thresholds), so the part is fitted without them, and it is attached there (unattached, a mug's
+// handle comes out 7-10 mm short of the body, 25% of its length).
 void ReachBody(Model* m, const Model& body, const Points& pts, const std::vector<int>& idx,
                const FitOptions& o) {
   if (m->type != Type::kBox && m->type != Type::kCylinder) return;
@@ -1130,9 +1130,9 @@ void ReachBody(Model* m, const Model& body, const Points& pts, const std::vector
 // threshold beyond their distance to the part, as far as they run on without a gap wider than
 // leftover_cluster_tolerance. The part was fitted to the points no primitive explained, but the
 // body explains everything within 1.5 thresholds of it: a flask's neck (r 18 mm) rises out of a
-// cone whose apex lies inside it, so the neck's lower part was the body's and the neck came out
-// 10-45% short. Where the neck meets the body, the points lie on the body (inside it or near it
-// under noise, which the half-threshold margin leaves out) and the run stops.
+// cone whose apex lies inside it, so the neck's lower part is the body's and the neck, unextended,
+// comes out 10-45% short. Where the neck meets the body, the points lie on the body (inside it or
+// near it under noise, which the half-threshold margin leaves out) and the run stops.
 void ExtendOverBody(Model* m, const Model& body, const Points& pts, const std::vector<int>& idx,
                     const FitOptions& o) {
   if (m->type != Type::kCylinder) return;

@@ -201,9 +201,8 @@ SceneFitResult FitCloud(const PointCloud& input, const SceneFitOptions& options)
   std::vector<double> mean_distance;  // of every point, when outliers are removed
   if (mean_k > 0 && n > static_cast<size_t>(mean_k)) {
     // pcl::StatisticalOutlierRemoval's limit: mean + stddev_mul · σ of every point's mean
-    // distance to its mean_k nearest neighbours. (Estimated on the sample, the limit moved by
-    // enough to keep or drop a few edge points and flip fragile fits: eval's cylinder type
-    // accuracy fell from 81.8% to 72.7% on seed 1.)
+    // distance to its mean_k nearest neighbours (not estimated on the sample: there the limit
+    // moves by enough to keep or drop a few edge points, which flips fragile fits).
     std::vector<int> all(n);
     for (size_t i = 0; i < n; ++i) all[i] = static_cast<int>(i);
     mean_distance = neighbours->MeanNeighbourDistances(all, mean_k, options.threads,

@@ -95,7 +95,7 @@ Image Tile(const std::vector<Image>& panels, int columns, Color background, int 
 void WritePng(const std::string& path, const Image& image) {
   internal::CheckValid("WritePng: " + path, image);
   // libpng's simplified API, straight from the RGB rows (no OpenCV image codecs: they load some
-  // 120 more shared libraries, GDAL's among them, and took ~0.3 s of every start of primgrasp).
+  // 120 more shared libraries, GDAL's among them, which would take ~0.3 s of every start).
   png_image png{};
   png.version = PNG_IMAGE_VERSION;
   png.width = static_cast<png_uint_32>(image.width);

@@ -199,9 +199,9 @@ TEST(FitPrimitivesTest, ThinLyingConesAreConesWithTheirHalfAngle) {
     double r, h, yaw;
   };
   // Seen from its base (the first view of the first case), a cone's side is foreshortened and
-  // the flat base dominates: end_cone. The third case's second view, from its base too, was a
-  // box (the table band cuts the base's lowest part, so end_cone's centre and radius came out
-  // short); lying_end_cone, the base tilted by the half-angle with its rim on the table, is a cone.
+  // the flat base dominates: end_cone. In the third case's second view, from its base too, the
+  // table band cuts the base's lowest part, so end_cone's centre and radius come out short;
+  // lying_end_cone, the base tilted by the half-angle with its rim on the table, is the cone.
   for (const Case& c :
        {Case{0.022, 0.135, 0.3}, Case{0.034, 0.174, -0.5}, Case{0.03, 0.09, 1.2}}) {
     const model::Primitive truth = LyingCone(c.r, c.h, c.yaw);
@@ -369,7 +369,7 @@ TEST(FitPrimitivesTest, MugIsACylinderAndAHandle) {
       if (d < best) best = d, handle = k;
     }
     EXPECT_LE(best, kHandleTol) << r.message;
-    // As a box it is neither stood on the table (its bottom is 2 cm up: 40% too tall when it was)
+    // As a box it is neither stood on the table (its bottom is 2 cm up: it would be 40% too tall)
     // nor cut short where it meets the body (the body explains the points within 1.5
     // thresholds of it: 25% too short).
     if (handle > 0 && std::holds_alternative<model::Box>(r.primitives[handle].shape)) {
@@ -397,7 +397,7 @@ TEST(FitPrimitivesTest, FlaskIsAConeAndANeck) {
   body.Expect("flask body");
   // The neck's lower part is within 1.5 thresholds of the cone (whose apex lies inside it), so
   // the body explains it and the neck is fitted to its upper part; its end is then moved down
-  // over the points outside the cone that lie on it (16% short, centre 4.9 mm off before).
+  // over the points outside the cone that lie on it.
   neck.Expect("flask neck");
 }
 
