@@ -1,6 +1,8 @@
-// `primgrasp generate`: draws a synthetic tabletop scene (sim/scene_generator.h) and writes its
-// depth cloud (DIR/cloud.pcd, sensor frame) and ground truth (DIR/truth.yaml, frame "sensor").
+// `primgrasp generate`: draws a synthetic scene of a kind (sim/scene_generator.h; default a
+// tabletop) and writes its cloud (DIR/cloud.pcd) and ground truth (DIR/truth.yaml), both in the
+// cloud's own frame.
 
+#include <Eigen/Geometry>
 #include <algorithm>
 #include <cerrno>
 #include <cstdlib>
@@ -28,6 +30,8 @@ struct GenerateOptions {
   std::string seed = "1";
   std::string objects = "1-4";
   std::string kinds;  // empty: all
+  std::string scene = "tabletop";
+  bool wide_sizes = false;
   bool no_noise = false;
   bool no_clutter = false;
   std::string out;
@@ -56,8 +60,52 @@ std::vector<std::string> SplitComma(const std::string& text) {
   return items;
 }
 
+std::string Joined(const std::vector<std::string>& items, const std::string& separator) {
+  std::string text;
+  for (const auto& a : items) text += (text.empty() ? "" : separator) + a;
+  return text;
+}
+
+// The truth file's comment lines: how it was made and what the frames are.
+std::string TruthHeader(uint64_t seed, const sim::GeneratedScene& scene) {
+  std::string frame;
+  if (scene.scene == "world_frame") {
+    frame = "a z-up world frame W (frame: world; the table top level); the sensor pose X_WC " +
+            model::ToString(scene.X_FS) +
+            (scene.cloud.viewpoint.matrix() == Eigen::Matrix4d::Identity()
+                 ? " is not in cloud.pcd (VIEWPOINT identity)"
+                 : " is cloud.pcd's VIEWPOINT");
+  } else if (scene.scene == "laser") {
+    frame = "the laser scanner's own frame S (frame: sensor)";
+  } else {
+    frame = "the camera's optical frame (x right, y down, z forward)";
+  }
+  std::string resting;
+  for (size_t i = 0; i < scene.resting_on.size(); ++i) {
+    if (scene.resting_on[i] != "table" && !scene.resting_on[i].empty()) {
+      resting += "\n# " + scene.truth_C.objects[i].name + " rests on " + scene.resting_on[i] +
+                 " (its top face)";
+    }
+  }
+  const std::string kinds = Joined(scene.kinds, ", ");
+  return "# primgrasp generate --scene " + scene.scene + " --seed " + std::to_string(seed) +
+         ": ground truth of cloud.pcd, in " + frame + ".\n" +
+         "# Sensor pose in the table frame T (z up, table top z = 0): X_TC " +
+         model::ToString(scene.X_TC) + "\n# Object kinds: " + (kinds.empty() ? "none" : kinds) +
+         resting + "\n";
+}
+
 int RunGenerate(const GenerateOptions& o) {
   sim::GeneratorOptions g;
+  {
+    const auto& all = sim::SceneKinds();
+    if (std::find(all.begin(), all.end(), o.scene) == all.end()) {
+      throw std::invalid_argument("generate: --scene: unknown scene kind '" + o.scene +
+                                  "'; known: " + Joined(all, ","));
+    }
+    g.scene = o.scene;
+    g.wide_sizes = o.wide_sizes;
+  }
   // --seed: 0 .. 2^64 - 1.
   uint64_t seed = 0;
   {
@@ -90,10 +138,8 @@ int RunGenerate(const GenerateOptions& o) {
     for (const auto& k : g.kinds) {
       const auto& all = sim::ObjectKinds();
       if (std::find(all.begin(), all.end(), k) == all.end()) {
-        std::string known;
-        for (const auto& a : all) known += (known.empty() ? "" : ",") + a;
         throw std::invalid_argument("generate: --kinds: unknown kind '" + k + "' in '" + o.kinds +
-                                    "'; known: " + known);
+                                    "'; known: " + Joined(all, ","));
       }
     }
   }
@@ -109,14 +155,7 @@ int RunGenerate(const GenerateOptions& o) {
   }
 
   const sim::GeneratedScene scene = sim::GenerateScene(g, seed);
-  std::string kinds;
-  for (const auto& k : scene.kinds) kinds += (kinds.empty() ? "" : ", ") + k;
-  const std::string yaml =
-      "# primgrasp generate --seed " + std::to_string(seed) +
-      ": ground truth of cloud.pcd, in the camera's optical frame (x right, y down, z forward).\n" +
-      "# Camera pose in the table frame T (z up, table top z = 0): X_TC " +
-      model::ToString(scene.X_TC) + "\n# Object kinds: " + (kinds.empty() ? "none" : kinds) + "\n" +
-      model::SceneToYaml(scene.truth_C);
+  const std::string yaml = TruthHeader(seed, scene) + model::SceneToYaml(scene.truth_C);
 
   fs::create_directories(o.out, ec);
   if (ec) {
@@ -144,9 +183,14 @@ void AddGenerateCommand(CLI::App& app, Runner* runner) {
   auto o = std::make_shared<internal::GenerateOptions>();
   auto* sub = app.add_subcommand(
       "generate",
-      "Draw a synthetic tabletop scene of known primitives; write its depth cloud "
-      "(DIR/cloud.pcd, 640x480 organized, sensor frame) and ground truth (DIR/truth.yaml).");
+      "Draw a synthetic scene of known primitives (a tabletop by default); write its cloud "
+      "(DIR/cloud.pcd, in the cloud's own frame) and ground truth (DIR/truth.yaml, same frame).");
   sub->add_option("--seed", o->seed, "Random seed, a whole number (default 1)");
+  sub->add_option("--scene", o->scene,
+                  "Scene kind (default tabletop): " + internal::Joined(sim::SceneKinds(), ",") +
+                      " (docs/sim.md)");
+  sub->add_flag("--wide-sizes", o->wide_sizes,
+                "Wider object sizes, shapes and materials (the `wide` kind turns it on)");
   sub->add_option("--objects", o->objects,
                   "Number of objects: N or MIN-MAX, within 0..6 (default 1-4)");
   sub->add_option("--kinds", o->kinds,

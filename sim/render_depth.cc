@@ -59,6 +59,29 @@ std::vector<Prepared> Prepare(const model::Scene& scene, const Eigen::Isometry3d
   return out;
 }
 
+// The nearest hit of the ray t · d_C (t > 0) from the camera origin over `prims`: its parameter t
+// (+infinity for none) and the label hit (kNoHit for none) in *label.
+double NearestHit(const std::vector<Prepared>& prims, const Eigen::Vector3d& d_C, int* label) {
+  const double dd = d_C.squaredNorm();
+  double best = std::numeric_limits<double>::infinity();
+  *label = kNoHit;
+  for (const auto& q : prims) {
+    // Bounding sphere along the ray from the origin: skip it when missed, behind, or no
+    // nearer than the best hit so far.
+    const double b = q.p_CPo.dot(d_C);
+    const double disc = b * b - dd * (q.p_CPo.squaredNorm() - q.radius_sq);
+    if (disc < 0) continue;
+    const double s = std::sqrt(disc);
+    if (b + s <= 0 || (b - s) / dd >= best) continue;
+    const double t = IntersectRay(*q.shape, q.p_PCo, q.R_PC * d_C);
+    if (t < best) {
+      best = t;
+      *label = q.label;
+    }
+  }
+  return best;
+}
+
 }  // namespace
 }  // namespace internal
 
@@ -72,6 +95,12 @@ bool CameraIntrinsics::IsValid(std::string* error) const {
   if (!std::isfinite(fy) || fy <= 0) return Fail(error, Bad(w, "fy", fy, "finite and > 0"));
   if (!std::isfinite(cx)) return Fail(error, Bad(w, "cx", cx, "finite"));
   if (!std::isfinite(cy)) return Fail(error, Bad(w, "cy", cy, "finite"));
+  return true;
+}
+
+bool RangeNoise::IsValid(std::string* error) const {
+  if (!(std::isfinite(sigma) && sigma >= 0))
+    return internal::Fail(error, internal::Bad("RangeNoise", "sigma", sigma, "finite and >= 0"));
   return true;
 }
 
@@ -122,23 +151,8 @@ OrganizedCloud RenderDepth(const model::Scene& scene, const Eigen::Isometry3d& X
     for (int u = 0; u < cloud.width; ++u) {
       const Eigen::Vector3d d_C((u - intrinsics.cx) / intrinsics.fx,
                                 (v - intrinsics.cy) / intrinsics.fy, 1.0);
-      const double dd = d_C.squaredNorm();
-      double best = kInf;
-      int label = kNoHit;
-      for (const auto& q : prims) {
-        // Bounding sphere along the ray from the origin: skip it when missed, behind, or no
-        // nearer than the best hit so far.
-        const double b = q.p_CPo.dot(d_C);
-        const double disc = b * b - dd * (q.p_CPo.squaredNorm() - q.radius_sq);
-        if (disc < 0) continue;
-        const double s = std::sqrt(disc);
-        if (b + s <= 0 || (b - s) / dd >= best) continue;
-        const double t = IntersectRay(*q.shape, q.p_PCo, q.R_PC * d_C);
-        if (t < best) {
-          best = t;
-          label = q.label;
-        }
-      }
+      int label;
+      const double best = internal::NearestHit(prims, d_C, &label);
       if (label == kNoHit) continue;
       const size_t i = static_cast<size_t>(v) * cloud.width + u;
       depth[i] = best;  // d_C has z = 1: the ray parameter is the depth
@@ -164,6 +178,31 @@ OrganizedCloud RenderDepth(const model::Scene& scene, const Eigen::Isometry3d& X
       cloud.points[i] = (z_noisy * d_C).cast<float>();
     }
   }
+  return cloud;
+}
+
+OrganizedCloud RenderRays(const model::Scene& scene, const Eigen::Isometry3d& X_WS,
+                          const std::vector<Eigen::Vector3d>& directions_S, const RangeNoise& noise,
+                          uint64_t seed, std::vector<int>* ray_of_point) {
+  std::string error;
+  if (!noise.IsValid(&error)) throw std::invalid_argument("RenderRays: " + error);
+  if (!X_WS.matrix().allFinite()) throw std::invalid_argument("RenderRays: X_WS must be finite");
+  const std::vector<internal::Prepared> prims = internal::Prepare(scene, X_WS.inverse());
+  OrganizedCloud cloud;
+  if (ray_of_point) ray_of_point->clear();
+  Random random(seed);
+  for (size_t i = 0; i < directions_S.size(); ++i) {
+    const Eigen::Vector3d& d = directions_S[i];
+    int label;
+    double t = internal::NearestHit(prims, d, &label);
+    if (label == kNoHit) continue;
+    if (noise.enabled) t += noise.sigma * random.Normal() / d.norm();
+    cloud.points.push_back((t * d).cast<float>());
+    cloud.labels.push_back(label);
+    if (ray_of_point) ray_of_point->push_back(static_cast<int>(i));
+  }
+  cloud.width = static_cast<int>(cloud.points.size());
+  cloud.height = 1;
   return cloud;
 }
 

@@ -56,16 +56,20 @@ struct DepthNoise {
   bool IsValid(std::string* error) const;
 };
 
-/// An organized (image-shaped) cloud: points p_CQ in the camera frame C, row-major
-/// (index v · width + u), single precision as depth sensors record them. A pixel whose ray hits
-/// nothing holds (NaN, NaN, NaN).
+/// A sensor's cloud, single precision as sensors record them. Organized (image-shaped, height > 1):
+/// points p_CQ in the camera frame C, row-major (index v · width + u), a pixel whose ray hits
+/// nothing holding (NaN, NaN, NaN). Unorganized (height 1, as RenderRays makes): the returns only,
+/// in the order of the rays.
 struct OrganizedCloud {
   int width = 0;
   int height = 0;
   std::vector<Eigen::Vector3f> points;
-  /// Per pixel, the scene entry the ray hit first: i for scene.objects[i], objects.size() + j for
+  /// Per point, the scene entry the ray hit first: i for scene.objects[i], objects.size() + j for
   /// scene.obstacles[j], −1 for no hit. Not written to files.
   std::vector<int> labels;
+  /// The sensor's pose in the frame the points are expressed in (identity when they are in the
+  /// sensor's own frame); WritePcd writes it as the PCD VIEWPOINT.
+  Eigen::Isometry3d viewpoint = Eigen::Isometry3d::Identity();
 
   /// Pixels with a return (finite point).
   int CountValid() const;
@@ -85,5 +89,26 @@ inline constexpr int kNoHit = -1;
 OrganizedCloud RenderDepth(const model::Scene& scene, const Eigen::Isometry3d& X_WC,
                            const CameraIntrinsics& intrinsics, const DepthNoise& noise,
                            uint64_t seed);
+
+/// Range noise of a scanning laser: each return's range r becomes r + N(0, sigma²) along its ray.
+struct RangeNoise {
+  bool enabled = true;
+  double sigma = 0.002;  // m
+
+  /// False (with the field and the bad value in `error`, if not null) unless sigma is finite and
+  /// >= 0.
+  bool IsValid(std::string* error) const;
+};
+
+/// Casts one ray per entry of `directions_S` (need not be unit; non-zero) from the origin of the
+/// sensor frame S at pose X_WS, through the primitives of `scene` (as RenderDepth: nearest hit,
+/// ties to the entry listed first), and returns the hits only, in ray order, as an unorganized
+/// cloud (width = hits, height 1) in S, with `labels` and a `ray` index per hit in `ray_of_point`
+/// when it is not null. Noise (if noise.enabled) moves each point along its ray by
+/// N(0, noise.sigma²), drawn from sim::Random(seed) hit by hit in order. Throws
+/// std::invalid_argument for invalid noise or a non-finite X_WS.
+OrganizedCloud RenderRays(const model::Scene& scene, const Eigen::Isometry3d& X_WS,
+                          const std::vector<Eigen::Vector3d>& directions_S, const RangeNoise& noise,
+                          uint64_t seed, std::vector<int>* ray_of_point = nullptr);
 
 }  // namespace sim

@@ -19,7 +19,7 @@ TEST_F(GenerateCliTest, WritesACloudAndTruthThatLoadBack) {
   const auto r = Primgrasp("generate --seed 5 --objects 2 --out scene");
   ASSERT_EQ(r.exit_code, 0) << r.err;
   EXPECT_EQ(std::count(r.out.begin(), r.out.end(), '\n'), 1) << r.out;  // one line
-  EXPECT_NE(r.out.find("seed 5: 2 objects"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("seed 5, tabletop: 2 objects"), std::string::npos) << r.out;
   const perception::LoadResult c = perception::LoadCloud((dir_ / "scene/cloud.pcd").string());
   EXPECT_TRUE(c.organized);
   EXPECT_EQ(c.width, 640);
@@ -57,6 +57,28 @@ TEST_F(GenerateCliTest, KindsNoNoiseAndNoClutterTakeEffect) {
   EXPECT_EQ(truth.obstacles[0].name, "table");
 }
 
+TEST_F(GenerateCliTest, SceneKindsWriteTheirCloudsAndTruth) {
+  auto r = Primgrasp("generate --scene laser --seed 4 --out laser");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_NE(r.out.find("seed 4, laser: "), std::string::npos) << r.out;
+  const perception::LoadResult c = perception::LoadCloud((dir_ / "laser/cloud.pcd").string());
+  EXPECT_FALSE(c.organized);
+  EXPECT_EQ(c.height, 1);
+  EXPECT_EQ(c.non_finite_dropped, 0u);
+  EXPECT_NE(ReadText(dir_ / "laser/truth.yaml").find("--scene laser --seed 4"), std::string::npos);
+
+  r = Primgrasp("generate --scene world_frame --seed 2 --out world");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_NE(r.out.find("VIEWPOINT = X_WC"), std::string::npos) << r.out;
+  EXPECT_EQ(model::LoadScene((dir_ / "world/truth.yaml").string()).frame, "world");
+  EXPECT_EQ(ReadText(dir_ / "world/cloud.pcd").find("VIEWPOINT 0 0 0 1 0 0 0"), std::string::npos);
+
+  r = Primgrasp("generate --scene stacked --seed 2 --out stacked");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_NE(ReadText(dir_ / "stacked/truth.yaml").find("# box_1 rests on box_0 (its top face)"),
+            std::string::npos);
+}
+
 TEST_F(GenerateCliTest, BadOptionsFailNamingThemAndWriteNothing) {
   struct Case {
     std::string args, expect;
@@ -66,6 +88,9 @@ TEST_F(GenerateCliTest, BadOptionsFailNamingThemAndWriteNothing) {
       {"--objects 3-1", "got '3-1'"},
       {"--objects two", "got 'two'"},
       {"--kinds mug,teapot", "--kinds: unknown kind 'teapot'"},
+      {"--scene bogus",
+       "--scene: unknown scene kind 'bogus'; known: tabletop,near_far,world_frame,no_table,floor,"
+       "touching,stacked,laser,wide"},
       {"--seed -1", "--seed: expected a whole number in [0, 2^64); got '-1'"},
       {"--seed 99999999999999999999999", "--seed"},
   };

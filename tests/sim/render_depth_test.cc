@@ -242,5 +242,50 @@ TEST(RenderDepthTest, InvalidInputsNameTheField) {
   EXPECT_THROW_MESSAGE(RenderDepth(scene, X, {}, {}, 0), "X_WC must be finite");
 }
 
+// RenderRays along the camera's pixel rays gives RenderDepth's returns, in order, without NaN;
+// its range noise moves points along their rays by the stated sigma.
+TEST(RenderRaysTest, MatchesTheCameraAlongItsRaysAndAddsRangeNoise) {
+  model::Scene scene;
+  scene.objects.push_back(Entry("ball", model::Sphere(0.1), At(V(0.02, -0.01, 1.0))));
+  CameraIntrinsics K;
+  K.width = 80;
+  K.height = 60;
+  K.fx = K.fy = 60;
+  K.cx = 39.5;
+  K.cy = 29.5;
+  DepthNoise off;
+  off.enabled = false;
+  const OrganizedCloud image = RenderDepth(scene, Eigen::Isometry3d::Identity(), K, off, 0);
+  std::vector<Eigen::Vector3d> rays;
+  for (int v = 0; v < K.height; ++v)
+    for (int u = 0; u < K.width; ++u) rays.emplace_back((u - K.cx) / K.fx, (v - K.cy) / K.fy, 1.0);
+  RangeNoise exact;
+  exact.enabled = false;
+  std::vector<int> ray_of_point;
+  const OrganizedCloud scan =
+      RenderRays(scene, Eigen::Isometry3d::Identity(), rays, exact, 0, &ray_of_point);
+  EXPECT_EQ(scan.height, 1);
+  ASSERT_EQ(scan.width, image.CountValid());
+  ASSERT_EQ(ray_of_point.size(), scan.points.size());
+  for (size_t k = 0; k < scan.points.size(); ++k) {
+    EXPECT_EQ(scan.points[k], image.points[ray_of_point[k]]);
+    EXPECT_EQ(scan.labels[k], 0);
+  }
+  RangeNoise noise;
+  noise.sigma = 0.002;
+  const OrganizedCloud noisy = RenderRays(scene, Eigen::Isometry3d::Identity(), rays, noise, 7);
+  ASSERT_EQ(noisy.points.size(), scan.points.size());
+  double sum2 = 0;
+  for (size_t k = 0; k < scan.points.size(); ++k) {
+    const Eigen::Vector3d a = scan.points[k].cast<double>(), b = noisy.points[k].cast<double>();
+    EXPECT_LT(a.normalized().cross(b.normalized()).norm(), 1e-6);  // on the same ray
+    sum2 += (b.norm() - a.norm()) * (b.norm() - a.norm());
+  }
+  EXPECT_NEAR(std::sqrt(sum2 / scan.points.size()), 0.002, 0.0003);
+  noise.sigma = -1;
+  EXPECT_THROW(RenderRays(scene, Eigen::Isometry3d::Identity(), rays, noise, 0),
+               std::invalid_argument);
+}
+
 }  // namespace
 }  // namespace sim
