@@ -90,7 +90,9 @@ std::string TruthHeader(uint64_t seed, const sim::GeneratedScene& scene) {
   const std::string kinds = Joined(scene.kinds, ", ");
   return "# primgrasp generate --scene " + scene.scene + " --seed " + std::to_string(seed) +
          ": ground truth of cloud.pcd, in " + frame + ".\n" +
-         "# Sensor pose in the table frame T (z up, table top z = 0): X_TC " +
+         (scene.scene == "no_table"
+              ? "# Sensor pose in the object's own frame T (z up, resting on z = 0): X_TC "
+              : "# Sensor pose in the table frame T (z up, table top z = 0): X_TC ") +
          model::ToString(scene.X_TC) + "\n# Object kinds: " + (kinds.empty() ? "none" : kinds) +
          resting + "\n";
 }
