@@ -327,6 +327,23 @@ SceneFitResult FitAtOrigin(const PointCloud& input, const SceneFitOptions& optio
   // is then dropped, so the indices move), both stages run again on the final cloud.
   const std::string sampled = up_rule + "; RANSAC on " + std::to_string(sample_cloud.size()) +
                               " of " + std::to_string(n) + " points: " + on_sample.message;
+  // A sparse cloud (a laser scan) samples an object with fewer points than a camera's voxel grid
+  // does: the noise-cluster bound scales with the area a point stands for, from the median
+  // distance to the nearest neighbour of up to 1000 points, when that is over 1.5 voxels.
+  int min_cluster = options.cluster.min_size;
+  double spacing = 0;
+  if (n > 1) {
+    std::vector<int> probe;
+    for (size_t i = 0; i < n; i += std::max<size_t>(1, n / 1000)) probe.push_back(static_cast<int>(i));
+    std::vector<double> d = neighbours->MeanNeighbourDistances(probe, 1, 1);
+    std::nth_element(d.begin(), d.begin() + d.size() / 2, d.end());
+    spacing = d[d.size() / 2];
+    const double dense = std::max(options.clean.voxel_size, 1e-3);
+    if (spacing > 1.5 * dense) {
+      min_cluster = std::max(10, static_cast<int>(std::lround(options.cluster.min_size *
+                                                               (dense / spacing) * (dense / spacing))));
+    }
+  }
   auto split_and_cluster = [&](const PointCloud& cloud) {
     auto t = std::chrono::steady_clock::now();
     if (on_sample.found) {
@@ -342,7 +359,12 @@ SceneFitResult FitAtOrigin(const PointCloud& input, const SceneFitOptions& optio
     r.seconds_support += internal::Since(t);
     t = std::chrono::steady_clock::now();
     ClusterOptions c = options.cluster;
-    if (!c.view_bounds && options.border_rule && r.camera_image) c.view_bounds = ViewBounds(cloud);
+    c.min_size = min_cluster;
+    // The border rule needs a scene that fills the image: a table. A lone object (a segment cut
+    // from an image, a hand-held view) spans its own bounds.
+    if (!c.view_bounds && options.border_rule && r.camera_image && on_sample.found) {
+      c.view_bounds = ViewBounds(cloud);
+    }
     r.clusters = ClusterObjects(r.support.above, c);
     r.seconds_cluster = internal::Since(t);
   };
@@ -404,6 +426,10 @@ SceneFitResult FitAtOrigin(const PointCloud& input, const SceneFitOptions& optio
   r.labels.assign(r.cloud.size(), kUnassigned);
   for (int i : r.support.inliers) r.labels[i] = kSupport;
   msg << "objects: " << r.clusters.message << "\n";
+  for (size_t i = 0; i < r.clusters.obstacles.size(); ++i) {
+    msg << "obstacle " << i + 1 << " (" << r.clusters.obstacles[i].size()
+        << " points): " << r.clusters.obstacle_reasons[i] << "\n";
+  }
   for (const auto& indices : r.clusters.obstacle_indices) {
     for (int k : indices) r.labels[r.support.above_indices[k]] = kObstacle;
   }
