@@ -47,6 +47,7 @@ add_subdirectory(arm)
 add_subdirectory(planning)
 add_subdirectory(perception)
 add_subdirectory(viz)
+add_subdirectory(pipeline)
 add_subdirectory(app)
 add_subdirectory(tools)
 

@@ -1,13 +1,12 @@
-# The command line: parses, runs the pipeline, prints, writes files. The only place that catches.
+# The command line: parses, calls the pipeline, prints, draws, writes files. The only place that
+# catches.
 add_library(primgrasp_app_commands STATIC
   cmd_hand.cc
   cmd_arm.cc
   cmd_quality.cc
   cmd_plan.cc
   cmd_evaluate.cc
-  json_read.cc
   plan_common.cc
-  grasps_json.cc
   pictures.cc
   cloud_pictures.cc
   cmd_generate.cc
@@ -15,12 +14,11 @@ add_library(primgrasp_app_commands STATIC
   cloud_common.cc
   plan_cloud.cc
   cmd_eval.cc
-  fit_eval.cc
 )
 target_include_directories(primgrasp_app_commands PUBLIC ${PRIMGRASP_SOURCE_ROOT})
-target_link_libraries(primgrasp_app_commands PUBLIC CLI11::CLI11 primgrasp_model primgrasp_hand primgrasp_arm
-                      primgrasp_quality primgrasp_planning primgrasp_viz primgrasp_sim primgrasp_perception
-                      nlohmann_json::nlohmann_json)
+target_link_libraries(primgrasp_app_commands PUBLIC CLI11::CLI11 primgrasp_pipeline primgrasp_model
+                      primgrasp_hand primgrasp_arm primgrasp_quality primgrasp_planning primgrasp_viz
+                      primgrasp_sim primgrasp_perception nlohmann_json::nlohmann_json)
 
 add_executable(primgrasp main.cc)
 target_link_libraries(primgrasp PRIVATE primgrasp_app_commands)

@@ -1,29 +1,13 @@
 #pragma once
-// What `fit` and `plan CLOUD` share: the perception options a user can set.
+// What `fit` and `plan CLOUD` share: the command-line options of the perception settings.
 
 #include <CLI/CLI.hpp>
-#include <string>
-#include <vector>
 
-#include "perception/scene_fit.h"
+#include "pipeline/cloud_options.h"
 
 namespace app {
 
-struct CloudSettings {
-  std::string units = "auto";  ///< m, mm or auto.
-  double max_range = 2.0;      ///< m from the sensor.
-  double voxel_size = 0.003;   ///< m.
-  std::vector<double> up;      ///< Rough up direction in the sensor frame; empty: (0, -1, 0).
-};
-
 /// Adds --units, --max-range, --voxel-size, --up to `sub`.
-void AddCloudSettings(CLI::App* sub, CloudSettings* settings);
-
-/// The perception options for `settings` and `seed`; throws std::invalid_argument naming the
-/// option when they are invalid.
-perception::SceneFitOptions MakeFitOptions(const CloudSettings& settings, unsigned seed);
-
-/// Whether `path` names a cloud file (.pcd or .ply, any case) rather than a model.
-bool IsCloudPath(const std::string& path);
+void AddCloudSettings(CLI::App* sub, pipeline::CloudOptions* settings);
 
 }  // namespace app

@@ -1,6 +1,7 @@
 // `primgrasp eval [--count N] [--seed S] [--out DIR] [--kinds ...] [--threads N]`: generates
 // synthetic scenes with known shapes (sim/), fits each one (perception/) and prints how well the
-// fit matches the truth per primitive type (app/fit_eval.h; docs/perception.md "Evaluation").
+// fit matches the truth per primitive type (pipeline/synthetic_eval.h; docs/perception.md
+// "Evaluation").
 
 #include <algorithm>
 #include <atomic>
@@ -20,12 +21,11 @@
 #include <vector>
 
 #include "app/commands.h"
-#include "app/fit_eval.h"
 #include "app/progress.h"
 #include "model/atomic_file.h"
-#include "model/parallel_for.h"
 #include "model/scene.h"
 #include "perception/scene_fit.h"
+#include "pipeline/synthetic_eval.h"
 #include "sim/pcd_writer.h"
 #include "sim/scene_generator.h"
 
@@ -40,125 +40,10 @@ struct EvalArgs {
   int threads = 0;                 // 0: all cores
 };
 
-// What one scene gave.
-struct SceneRun {
-  uint64_t seed = 0;
-  std::vector<std::string> kinds;
-  SceneEvaluation evaluation;
-  double seconds = 0;  // the fit (stages 2-5), wall time
-  std::string fit_message;
-};
-
-// The generated cloud as the loader would give it: the finite points only.
-perception::PointCloud ToPointCloud(const sim::OrganizedCloud& organized) {
-  perception::PointCloud cloud;
-  cloud.points.reserve(organized.points.size());
-  for (const auto& p : organized.points)
-    if (p.allFinite()) cloud.points.push_back(p);
-  return cloud;
-}
-
-// The fitter's options for a generated scene: the defaults of `primgrasp fit` (the scene's own
-// up direction is not given: FindSupport's default takes views down to 80 degrees), no meshes.
-perception::SceneFitOptions FitOptionsFor(const sim::GeneratedScene&) {
-  perception::SceneFitOptions o;
-  o.build_meshes = false;
-  return o;
-}
-
 std::string SceneDir(const std::string& out_dir, int index) {
   std::ostringstream name;
   name << "scene_" << std::setw(3) << std::setfill('0') << index;
   return (std::filesystem::path(out_dir) / name.str()).string();
-}
-
-SceneRun RunScene(const EvalArgs& args, const sim::GeneratorOptions& generator, int index) {
-  SceneRun run;
-  run.seed = args.seed + static_cast<uint64_t>(index);
-  const sim::GeneratedScene scene = sim::GenerateScene(generator, run.seed);
-  run.kinds = scene.kinds;
-  const perception::PointCloud cloud = ToPointCloud(scene.cloud);
-  const auto start = std::chrono::steady_clock::now();
-  const perception::SceneFitResult fit = perception::FitCloud(cloud, FitOptionsFor(scene));
-  run.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-  run.fit_message = fit.message;
-  run.evaluation = EvaluateFit(scene.truth_C, fit.scene);
-  if (!args.out_dir.empty()) {
-    const std::string dir = SceneDir(args.out_dir, index);
-    std::filesystem::create_directories(dir);
-    sim::WritePcd(scene.cloud, dir + "/cloud.pcd");
-    model::WriteScene(scene.truth_C, dir + "/truth.yaml");
-    model::WriteScene(fit.scene, dir + "/fitted.yaml");
-  }
-  return run;
-}
-
-nlohmann::ordered_json QuantilesJson(const Quantiles& q) {
-  nlohmann::ordered_json j;
-  j["count"] = q.count;
-  j["median"] = q.count ? nlohmann::ordered_json(q.median) : nlohmann::ordered_json();
-  j["p90"] = q.count ? nlohmann::ordered_json(q.p90) : nlohmann::ordered_json();
-  return j;
-}
-
-nlohmann::ordered_json SummaryJson(const EvalArgs& args, const EvalSummary& s,
-                                   const std::vector<SceneRun>& runs, const Quantiles& seconds) {
-  nlohmann::ordered_json root;
-  root["seed"] = args.seed;
-  root["count"] = args.count;
-  root["kinds"] = args.kinds.empty() ? sim::ObjectKinds() : args.kinds;
-  root["types"] = nlohmann::ordered_json::array();
-  for (size_t k = 0; k < s.types.size(); ++k) {
-    const TypeSummary& t = s.types[k];
-    const TargetCheck& c = s.targets[k];
-    nlohmann::ordered_json j;
-    j["type"] = t.type;
-    j["true"] = t.true_count;
-    j["found"] = t.found;
-    j["type_correct"] = t.type_correct;
-    j["fitted"] = t.fitted_count;
-    j["fitted_matched"] = t.fitted_matched;
-    j["center_mm"] = QuantilesJson(t.center_mm);
-    j["axis_deg"] = QuantilesJson(t.axis_deg);
-    j["size_percent"] = QuantilesJson(t.size_percent);
-    j["height_percent"] = QuantilesJson(t.height_percent);
-    j["targets_hold"] = c.Holds();
-    root["types"].push_back(j);
-  }
-  root["objects"] = {{"true", s.objects.true_count},
-                     {"found", s.objects.found},
-                     {"fitted", s.objects.fitted_count},
-                     {"matched", s.objects.fitted_matched}};
-  root["seconds_per_scene"] = QuantilesJson(seconds);
-  root["scenes"] = nlohmann::ordered_json::array();
-  for (const SceneRun& r : runs) {
-    nlohmann::ordered_json j;
-    j["seed"] = r.seed;
-    j["kinds"] = r.kinds;
-    j["seconds"] = r.seconds;
-    j["primitives"] = nlohmann::ordered_json::array();
-    for (const auto& p : r.evaluation.truth) {
-      nlohmann::ordered_json jp;
-      jp["object"] = p.object;
-      jp["primitive"] = p.primitive;
-      jp["type"] = p.type;
-      jp["found"] = p.found;
-      if (p.found) {
-        jp["fitted_object"] = p.fitted_object;
-        jp["fitted_type"] = p.fitted_type;
-        jp["center_mm"] = p.center_error * 1e3;
-        if (!std::isnan(p.axis_error)) jp["axis_deg"] = p.axis_error * 180.0 / M_PI;
-        if (!std::isnan(p.size_error)) jp["size_percent"] = p.size_error * 100.0;
-        if (!std::isnan(p.height_error)) jp["height_percent"] = p.height_error * 100.0;
-      }
-      j["primitives"].push_back(jp);
-    }
-    j["unmatched_fitted"] = nlohmann::ordered_json::array();
-    for (const auto& f : r.evaluation.fitted)
-      if (!f.matched) j["unmatched_fitted"].push_back(f.object + "/" + f.primitive + " " + f.type);
-    root["scenes"].push_back(j);
-  }
-  return root;
 }
 
 int RunEval(const EvalArgs& args) {
@@ -183,37 +68,36 @@ int RunEval(const EvalArgs& args) {
                                "': " + ec.message());
   }
 
-  // Scenes on threads; each result is stored at its index, so the output does not depend on
-  // the number of threads. A worker's exception is rethrown here (main() reports it).
-  std::vector<SceneRun> runs(args.count);
-  std::atomic<int> done{0};
-  Progress progress("eval");
-  const int threads =
-      args.threads > 0 ? args.threads : static_cast<int>(std::thread::hardware_concurrency());
-  model::ParallelFor(args.count, threads, [&](int i) {
-    runs[i] = RunScene(args, generator, i);
-    progress(++done, args.count);
-  });
-
-  std::vector<SceneEvaluation> evaluations;
-  std::vector<std::vector<std::string>> kinds;
-  std::vector<double> seconds;
-  for (const SceneRun& r : runs) {
-    evaluations.push_back(r.evaluation);
-    kinds.push_back(r.kinds);
-    seconds.push_back(r.seconds);
+  pipeline::SyntheticEvalOptions options;
+  options.count = args.count;
+  options.seed = args.seed;
+  options.generator = generator;
+  options.threads = args.threads;
+  if (!args.out_dir.empty()) {
+    options.on_scene = [&args](int index, const sim::GeneratedScene& scene,
+                               const perception::SceneFitResult& fit) {
+      const std::string dir = SceneDir(args.out_dir, index);
+      std::filesystem::create_directories(dir);
+      sim::WritePcd(scene.cloud, dir + "/cloud.pcd");
+      model::WriteScene(scene.truth_C, dir + "/truth.yaml");
+      model::WriteScene(fit.scene, dir + "/fitted.yaml");
+    };
   }
-  const EvalSummary summary = Summarize(evaluations);
-  const Quantiles time = ComputeQuantiles(seconds);
+  auto progress = std::make_shared<Progress>("eval");
+  options.progress = [progress](const std::string& label, int done, int total) {
+    progress->Draw(label, done, total);
+  };
+  const pipeline::SyntheticEval eval = pipeline::RunSyntheticEval(options);
+  const pipeline::Quantiles& time = eval.seconds;
   std::cout << "eval: seeds " << args.seed << ".." << args.seed + args.count - 1
             << " (scene i is `primgrasp generate --seed S+i`)\n"
-            << FormatSummary(summary) << "by object kind (main primitive):\n"
-            << FormatKinds(SummarizeKinds(evaluations, kinds));
+            << pipeline::FormatSummary(eval.summary) << "by object kind (main primitive):\n"
+            << pipeline::FormatKinds(eval.kinds);
   std::cout << std::fixed << std::setprecision(3) << "time per scene (fit): median " << time.median
             << " s, 90th percentile " << time.p90 << " s\n";
   if (!args.out_dir.empty()) {
     const std::string path = (std::filesystem::path(args.out_dir) / "summary.json").string();
-    const std::string text = SummaryJson(args, summary, runs, time).dump(2) + "\n";
+    const std::string text = pipeline::SummaryJson(options, args.kinds, eval).dump(2) + "\n";
     model::WriteFileAtomically(path, [&](std::ostream& out) { out << text; });
     std::cout << "wrote " << args.count << " scene folders and " << path << "\n";
   }

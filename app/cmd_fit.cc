@@ -20,11 +20,11 @@ struct FitArgs {
   std::string out_path;
   unsigned seed = 0;
   int threads = 0;  ///< 0: all cores.
-  CloudSettings cloud;
+  pipeline::CloudOptions cloud;
 };
 
 int RunFit(const FitArgs& args) {
-  perception::SceneFitOptions options = MakeFitOptions(args.cloud, args.seed);
+  perception::SceneFitOptions options = pipeline::MakeFitOptions(args.cloud, args.seed);
   options.build_meshes = false;
   options.threads = args.threads > 0
                         ? args.threads

@@ -1,24 +1,13 @@
 // `primgrasp plan MODEL.yaml --out DIR`: the paper's planner on a hand-made primitive model.
 
-#include <unistd.h>
-
-#include <algorithm>
-#include <cstdio>
-#include <filesystem>
-#include <iomanip>
-#include <iostream>
-#include <mutex>
-#include <sstream>
-#include <thread>
+#include <memory>
+#include <string>
 
 #include "app/commands.h"
-#include "app/grasps_json.h"
 #include "app/plan_cloud.h"
 #include "app/plan_common.h"
-#include "hand/hand_model.h"
-#include "model/atomic_file.h"
 #include "model/scene.h"
-#include "planning/planner.h"
+#include "pipeline/cloud_options.h"
 
 namespace app {
 namespace {
@@ -26,13 +15,15 @@ namespace {
 struct PlanArgs {
   std::string model_path;
   PlanSettings settings;
-  CloudPlanSettings cloud;
+  pipeline::CloudPlanOptions cloud;
 };
 
 int RunPlan(const PlanArgs& args) {
-  if (IsCloudPath(args.model_path)) return PlanCloud(args.model_path, args.settings, args.cloud);
+  if (pipeline::IsCloudPath(args.model_path)) {
+    return RunPlanCloud(args.model_path, args.settings, args.cloud);
+  }
   const model::Scene scene = model::LoadScene(args.model_path);
-  return PlanScene(scene, args.model_path, args.settings);
+  return RunPlanScene(scene, args.model_path, args.settings);
 }
 
 }  // namespace

@@ -15,12 +15,20 @@
 #include <vector>
 
 #include "app/commands.h"
-#include "app/json_read.h"
+#include "pipeline/json_read.h"
 #include "planning/quality.h"
 
 namespace app {
 namespace internal {
 namespace {
+
+using pipeline::Bad;
+using pipeline::CheckKeys;
+using pipeline::Number;
+using pipeline::ReadJsonFile;
+using pipeline::Required;
+using pipeline::Shown;
+using pipeline::Vector3;
 
 struct QualityCliOptions {
   std::string path;

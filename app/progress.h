@@ -10,17 +10,19 @@
 
 namespace app {
 
-/// Call progress(done, total) from any thread; the bar is erased when done == total.
+/// Call progress(done, total), or Draw(label, done, total) for a bar of another label, from any
+/// thread; the bar is erased when done == total.
 class Progress {
  public:
   explicit Progress(std::string label) : label_(std::move(label)), tty_(::isatty(2) != 0) {}
-  void operator()(int done, int total) {
+  void operator()(int done, int total) { Draw(label_, done, total); }
+  void Draw(const std::string& label, int done, int total) {
     if (!tty_) return;
     std::lock_guard<std::mutex> lock(mutex_);
     const int width = 30, filled = total > 0 ? width * done / total : width;
-    std::cerr << "\r" << label_ << " [" << std::string(filled, '#')
+    std::cerr << "\r" << label << " [" << std::string(filled, '#')
               << std::string(width - filled, ' ') << "] " << done << "/" << total << std::flush;
-    if (done == total) std::cerr << "\r" << std::string(label_.size() + width + 16, ' ') << "\r";
+    if (done == total) std::cerr << "\r" << std::string(label.size() + width + 16, ' ') << "\r";
   }
 
  private:

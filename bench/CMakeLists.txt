@@ -34,6 +34,6 @@ target_compile_definitions(arm_bench PRIVATE PRIMGRASP_BENCH_DATA_DIR="${PRIMGRA
 
 # The whole job on a 640x480 frame: perception, octrees, planning.
 add_executable(pipeline_bench pipeline_bench.cc)
-target_link_libraries(pipeline_bench PRIVATE primgrasp_app_commands primgrasp_perception
+target_link_libraries(pipeline_bench PRIVATE primgrasp_pipeline primgrasp_perception
                       primgrasp_sim benchmark::benchmark)
 target_compile_definitions(pipeline_bench PRIVATE PRIMGRASP_BENCH_SHARED_DIR="${_perception_shared}")

@@ -14,11 +14,12 @@
 #include <filesystem>
 #include <string>
 
-#include "app/plan_cloud.h"
-#include "app/plan_common.h"
 #include "hand/hand_model.h"
 #include "perception/obstacle_map.h"
 #include "perception/scene_fit.h"
+#include "pipeline/grasp_scene.h"
+#include "pipeline/plan_cloud.h"
+#include "pipeline/scene_obstacles.h"
 #include "planning/planner.h"
 #include "sim/scene_generator.h"
 
@@ -75,7 +76,7 @@ void BM_WholeJob(benchmark::State& state) {
   const hand::HandModel hand = hand::HandModel::Load(hand::BundledHandDir());
   planning::PlannerOptions options;
   options.threads = threads;
-  const app::CloudPlanSettings settings;  // plan CLOUD's defaults (robust ranking)
+  const pipeline::CloudPlanOptions settings;  // plan CLOUD's defaults (robust ranking)
   perception::SceneFitOptions fit_options;
   fit_options.threads = threads;
   double fit_s = 0, maps_s = 0, octrees_s = 0, trees_s = 0, plan_s = 0, fit_cpu = 0, maps_cpu = 0,
@@ -87,14 +88,14 @@ void BM_WholeJob(benchmark::State& state) {
     perception::SceneFitResult fit = perception::FitCloud(cloud, fit_options);
     fit_s = Since(t0);
     fit_cpu = CpuSince(c0);
-    options.generation.support = app::SupportOf(fit.scene);  // plan CLOUD's table rules
+    options.generation.support = pipeline::SupportOf(fit.scene);  // plan CLOUD's table rules
     force_closure = 0;
     objects = static_cast<int>(fit.objects.size());
     t0 = std::chrono::steady_clock::now();
     c0 = std::clock();
     // The reconstructed meshes as plan CLOUD has them (it writes each and reads it back; here
     // they stay in memory): each target's object, and every other target's obstacle.
-    app::MeshCache meshes;
+    pipeline::MeshCache meshes;
     std::vector<int> targets;
     for (int t = 0; t < objects; ++t) {
       fit.scene.objects[t].mesh_path = "memory:" + fit.scene.objects[t].name;
@@ -103,12 +104,12 @@ void BM_WholeJob(benchmark::State& state) {
     }
     std::vector<planning::GraspScene> scenes;
     for (int t : targets) {
-      scenes.push_back(app::MakeGraspScene(fit.scene, fit.scene.objects[t], &meshes));
+      scenes.push_back(pipeline::MakeGraspScene(fit.scene, fit.scene.objects[t], &meshes));
     }
     // plan CLOUD's obstacles: the octrees beside the meshes' collision trees.
-    const app::SceneObstacles obstacles = app::BuildSceneObstacles(
+    const pipeline::SceneObstacles obstacles = pipeline::BuildSceneObstacles(
         fit.cloud, fit.labels, fit.scene, targets, perception::ObstacleMapOptions{},
-        app::kDefaultRoiMargin, app::SupportOf(fit.scene), &scenes, &meshes, threads);
+        pipeline::kDefaultRoiMargin, pipeline::SupportOf(fit.scene), &scenes, &meshes, threads);
     maps_s = Since(t0);
     maps_cpu = CpuSince(c0);
     octrees_s = obstacles.seconds_octrees;
@@ -116,8 +117,8 @@ void BM_WholeJob(benchmark::State& state) {
     t0 = std::chrono::steady_clock::now();
     c0 = std::clock();
     for (int t = 0; t < objects; ++t) {
-      const planning::ObjectPlan plan = app::PlanFittedObject(fit.scene, fit.scene, t, scenes[t],
-                                                              hand, options, settings, &meshes);
+      const planning::ObjectPlan plan = pipeline::PlanFittedObject(
+          fit.scene, fit.scene, t, scenes[t], hand, options, settings, &meshes);
       force_closure += plan.stats.force_closure;
     }
     plan_s = Since(t0);

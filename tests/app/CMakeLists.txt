@@ -9,9 +9,6 @@ add_dependencies(world_plan_test primgrasp)
 primgrasp_test(cloud_cli_test SOURCES cloud_cli_test.cc
                LIBS nlohmann_json::nlohmann_json primgrasp_model primgrasp_hand primgrasp_perception)
 add_dependencies(cloud_cli_test primgrasp)
-# The evaluation's matching and metrics, and `primgrasp eval` end to end.
-primgrasp_test(fit_eval_test SOURCES fit_eval_test.cc LIBS primgrasp_app_commands)
-# plan CLOUD's grasp scenes: the table's cells, the collision trees shared between targets.
-primgrasp_test(plan_cloud_test SOURCES plan_cloud_test.cc LIBS primgrasp_app_commands)
+# `primgrasp eval` end to end.
 primgrasp_test(eval_cli_test SOURCES eval_cli_test.cc LIBS nlohmann_json::nlohmann_json primgrasp_model)
 add_dependencies(eval_cli_test primgrasp)

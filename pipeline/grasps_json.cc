@@ -1,10 +1,10 @@
-#include "app/grasps_json.h"
+#include "pipeline/grasps_json.h"
 
 #include <cmath>
 
 #include "model/pose.h"
 
-namespace app {
+namespace pipeline {
 namespace {
 
 // Rounds away the last bits of noise so that files are stable to read and diff (0.1 µm, 1e-12).
@@ -131,4 +131,17 @@ nlohmann::ordered_json GraspsJson(const GraspsFileInfo& info,
   return root;
 }
 
-}  // namespace app
+std::string GraspsJsonText(const model::Scene& scene, const std::string& source, unsigned seed,
+                           bool reproducible, const std::vector<planning::ObjectPlan>& plans,
+                           const hand::HandModel& hand) {
+  GraspsFileInfo info;
+  info.source = source;
+  info.hand = hand.name();
+  info.frame = scene.frame;
+  info.seed = seed;
+  info.reproducible = reproducible;
+  info.arm = scene.arm;
+  return GraspsJson(info, plans, hand).dump(1) + "\n";
+}
+
+}  // namespace pipeline

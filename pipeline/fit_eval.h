@@ -14,7 +14,7 @@
 #include "model/primitive.h"
 #include "model/scene.h"
 
-namespace app {
+namespace pipeline {
 
 /// Settings of EvaluateFit. Metres.
 struct MatchOptions {
@@ -159,4 +159,4 @@ std::string FormatKinds(const std::vector<KindSummary>& kinds);
 /// the same scenes give the same text.
 std::string FormatSummary(const EvalSummary& summary);
 
-}  // namespace app
+}  // namespace pipeline

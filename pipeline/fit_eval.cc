@@ -1,4 +1,4 @@
-#include "app/fit_eval.h"
+#include "pipeline/fit_eval.h"
 
 #include <algorithm>
 #include <cmath>
@@ -11,7 +11,7 @@
 #include <tuple>
 #include <variant>
 
-namespace app {
+namespace pipeline {
 namespace internal {
 namespace {
 
@@ -410,4 +410,4 @@ std::string FormatSummary(const EvalSummary& s) {
   return out.str();
 }
 
-}  // namespace app
+}  // namespace pipeline

@@ -7,7 +7,7 @@
 #include <string>
 #include <vector>
 
-namespace app {
+namespace pipeline {
 
 /// The bad value as the user wrote it, shortened to 60 characters.
 std::string Shown(const nlohmann::json& v);
@@ -39,4 +39,4 @@ Eigen::Vector3d Vector3(const nlohmann::json& v, const std::string& file, const 
 /// normalised), or throws naming the field.
 Eigen::Isometry3d Pose(const nlohmann::json& v, const std::string& file, const std::string& field);
 
-}  // namespace app
+}  // namespace pipeline

@@ -1,8 +1,8 @@
-// plan CLOUD's helpers: the obstacle cells (the table's own cells are dropped: the table box stands
-// for them), and the collision trees of a scene's meshes, built once and shared by every target's
-// grasp scene.
+// The helpers of a cloud's plan: the obstacle cells (the table's own cells are dropped: the table
+// box stands for them), and the collision trees of a scene's meshes, built once and shared by every
+// target's grasp scene.
 
-#include "app/plan_cloud.h"
+#include "pipeline/scene_obstacles.h"
 
 #include <gtest/gtest.h>
 
@@ -10,9 +10,10 @@
 #include <stdexcept>
 #include <vector>
 
-#include "app/plan_common.h"
 #include "hand/hand_model.h"
 #include "model/shapes.h"
+#include "pipeline/grasp_scene.h"
+#include "pipeline/plan_scene.h"
 #include "planning/planner.h"
 
 namespace {
@@ -39,19 +40,19 @@ TEST(AttachCollisionMeshesTest, EachMeshIsBuiltOnceAndSharedBetweenTheTargets) {
   const model::Scene scene = TwoObjectsOnATable();
   const std::vector<int> targets = {0, 1};
   std::vector<planning::GraspScene> scenes;
-  for (int t : targets) scenes.push_back(app::MakeGraspScene(scene, scene.objects[t]));
-  app::AttachCollisionMeshes(scene, targets, &scenes, nullptr, 2);
+  for (int t : targets) scenes.push_back(pipeline::MakeGraspScene(scene, scene.objects[t]));
+  pipeline::AttachCollisionMeshes(scene, targets, &scenes, nullptr, 2);
   // MakeGraspScene's order: the other objects, then the obstacles.
   ASSERT_NE(scenes[0].object_built, nullptr);
   ASSERT_EQ(scenes[0].obstacles_built.size(), 2u);
   ASSERT_EQ(scenes[1].obstacles_built.size(), 2u);
-  EXPECT_EQ(scenes[0].object_built, scenes[1].obstacles_built[0]);  // the can
-  EXPECT_EQ(scenes[1].object_built, scenes[0].obstacles_built[0]);  // the box
+  EXPECT_EQ(scenes[0].object_built, scenes[1].obstacles_built[0]);        // the can
+  EXPECT_EQ(scenes[1].object_built, scenes[0].obstacles_built[0]);        // the box
   EXPECT_EQ(scenes[0].obstacles_built[1], scenes[1].obstacles_built[1]);  // the table
   EXPECT_NE(scenes[0].object_built, scenes[1].object_built);
 
   std::vector<planning::GraspScene> one_short(1);
-  EXPECT_THROW(app::AttachCollisionMeshes(scene, targets, &one_short, nullptr, 1),
+  EXPECT_THROW(pipeline::AttachCollisionMeshes(scene, targets, &one_short, nullptr, 1),
                std::invalid_argument);
 }
 
@@ -60,11 +61,11 @@ TEST(AttachCollisionMeshesTest, SharedTreesPlanExactlyAsTreesBuiltPerTester) {
   const hand::HandModel hand = hand::HandModel::Load(hand::BundledHandDir());
   planning::PlannerOptions options;
   options.threads = 2;
-  const planning::GraspScene own = app::MakeGraspScene(scene, scene.objects[0]);
+  const planning::GraspScene own = pipeline::MakeGraspScene(scene, scene.objects[0]);
   std::vector<planning::GraspScene> shared = {own};
-  app::AttachCollisionMeshes(scene, {0}, &shared, nullptr, 2);
-  const planning::ObjectPlan a = app::PlanOne(scene.objects[0], own, hand, options);
-  const planning::ObjectPlan b = app::PlanOne(scene.objects[0], shared[0], hand, options);
+  pipeline::AttachCollisionMeshes(scene, {0}, &shared, nullptr, 2);
+  const planning::ObjectPlan a = pipeline::PlanOne(scene.objects[0], own, hand, options);
+  const planning::ObjectPlan b = pipeline::PlanOne(scene.objects[0], shared[0], hand, options);
   ASSERT_GT(a.stats.force_closure, 0);
   ASSERT_EQ(a.ranked.size(), b.ranked.size());
   EXPECT_EQ(a.stats.force_closure, b.stats.force_closure);
@@ -103,7 +104,7 @@ TEST(BuildSceneObstaclesTest, GivesWhatTheStepsGiveOnAnyThreadCount) {
   const std::vector<int> targets = {0, 1};
   auto scenes = [&] {
     std::vector<planning::GraspScene> s;
-    for (int t : targets) s.push_back(app::MakeGraspScene(f.scene, f.scene.objects[t]));
+    for (int t : targets) s.push_back(pipeline::MakeGraspScene(f.scene, f.scene.objects[t]));
     return s;
   };
   // The steps one after the other.
@@ -111,17 +112,17 @@ TEST(BuildSceneObstaclesTest, GivesWhatTheStepsGiveOnAnyThreadCount) {
   const perception::SceneObstacleMap map(f.cloud, f.labels, perception::ObstacleMapOptions{});
   std::vector<perception::ObstacleMapResult> maps;
   for (size_t i = 0; i < targets.size(); ++i) {
-    maps.push_back(
-        map.For(targets[i], app::RegionOfInterest(stepwise[i], app::kDefaultRoiMargin), false));
+    maps.push_back(map.For(
+        targets[i], pipeline::RegionOfInterest(stepwise[i], pipeline::kDefaultRoiMargin), false));
   }
-  const auto table = app::SupportOf(f.scene);
-  app::AttachObstacleVoxels(&maps, &stepwise, table, 1);
-  app::AttachCollisionMeshes(f.scene, targets, &stepwise, nullptr, 1);
+  const auto table = pipeline::SupportOf(f.scene);
+  pipeline::AttachObstacleVoxels(&maps, &stepwise, table, 1);
+  pipeline::AttachCollisionMeshes(f.scene, targets, &stepwise, nullptr, 1);
   for (int threads : {1, 2, 5}) {
     std::vector<planning::GraspScene> tasks = scenes();
-    const app::SceneObstacles o =
-        app::BuildSceneObstacles(f.cloud, f.labels, f.scene, targets, {}, app::kDefaultRoiMargin,
-                                 table, &tasks, nullptr, threads);
+    const pipeline::SceneObstacles o =
+        pipeline::BuildSceneObstacles(f.cloud, f.labels, f.scene, targets, {},
+                                      pipeline::kDefaultRoiMargin, table, &tasks, nullptr, threads);
     ASSERT_TRUE(o.scene_map.has_value());
     ASSERT_EQ(o.maps.size(), 2u);
     for (size_t i = 0; i < targets.size(); ++i) {
@@ -135,14 +136,15 @@ TEST(BuildSceneObstaclesTest, GivesWhatTheStepsGiveOnAnyThreadCount) {
     EXPECT_EQ(tasks[0].object_built, tasks[1].obstacles_built[0]);  // the can's tree, shared
   }
   std::vector<planning::GraspScene> one_short(1);
-  EXPECT_THROW(app::BuildSceneObstacles(f.cloud, f.labels, f.scene, targets, {},
-                                        app::kDefaultRoiMargin, table, &one_short, nullptr, 2),
-               std::invalid_argument);
+  EXPECT_THROW(
+      pipeline::BuildSceneObstacles(f.cloud, f.labels, f.scene, targets, {},
+                                    pipeline::kDefaultRoiMargin, table, &one_short, nullptr, 2),
+      std::invalid_argument);
 }
 
 }  // namespace
 
-namespace app {
+namespace pipeline {
 namespace {
 
 // A table tilted 20° about x, its top through (0, 0, 0.7); cells along its normal at `heights`.
@@ -160,7 +162,7 @@ struct TiltedTable {
   }
 };
 
-TEST(PlanCloudTest, DropTableCellsKeepsOnlyTheCellsACentimetreOrMoreAboveTheTable) {
+TEST(SceneObstaclesTest, DropTableCellsKeepsOnlyTheCellsACentimetreOrMoreAboveTheTable) {
   TiltedTable t({-0.012, -0.002, 0.0, 0.004, 0.0099, 0.0101, 0.03, 0.2});
   const std::vector<Eigen::Vector3d> above{t.cells.centers_W[5], t.cells.centers_W[6],
                                            t.cells.centers_W[7]};
@@ -169,7 +171,7 @@ TEST(PlanCloudTest, DropTableCellsKeepsOnlyTheCellsACentimetreOrMoreAboveTheTabl
   EXPECT_EQ(DropTableCells(t.plane, kTableCellsHeight, &t.cells), 0);
 }
 
-TEST(PlanCloudTest, AttachObstacleVoxelsDropsTheTableCellsOnlyWhenThereIsATable) {
+TEST(SceneObstaclesTest, AttachObstacleVoxelsDropsTheTableCellsOnlyWhenThereIsATable) {
   for (const bool table : {false, true}) {
     TiltedTable t({0.002, 0.004, 0.05});
     std::vector<perception::ObstacleMapResult> maps(1);
@@ -188,4 +190,4 @@ TEST(PlanCloudTest, AttachObstacleVoxelsDropsTheTableCellsOnlyWhenThereIsATable)
 }
 
 }  // namespace
-}  // namespace app
+}  // namespace pipeline

@@ -1,11 +1,11 @@
-#include "app/json_read.h"
+#include "pipeline/json_read.h"
 
 #include <cmath>
 #include <fstream>
 #include <iterator>
 #include <stdexcept>
 
-namespace app {
+namespace pipeline {
 
 std::string Shown(const nlohmann::json& v) {
   std::string s = v.dump();
@@ -100,4 +100,4 @@ Eigen::Isometry3d Pose(const nlohmann::json& v, const std::string& file, const s
   return X;
 }
 
-}  // namespace app
+}  // namespace pipeline

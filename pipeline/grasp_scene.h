@@ -1,0 +1,35 @@
+#pragma once
+/// @file
+/// A scene entry's geometry and the grasp scene of one target: what a grasp must touch and what it
+/// must not pass through; the table the objects stand on.
+
+#include <map>
+#include <optional>
+#include <string>
+
+#include "model/mesh.h"
+#include "model/scene.h"
+#include "planning/planner.h"
+
+namespace pipeline {
+
+/// Meshes by file path (SceneObject::mesh_path), so that a mesh in memory is not read again:
+/// a plan of a cloud puts the meshes it names in it.
+using MeshCache = std::map<std::string, model::TriangleMesh>;
+
+/// The geometry grasps are tested on: the object's true mesh if it has one (from `cache` when it
+/// holds its path, else read from the file), else its primitives.
+model::TriangleMesh ObjectMesh(const model::SceneObject& object, const MeshCache* cache = nullptr);
+
+/// What a grasp of `target` must touch (its mesh, material, centre of mass and torque scale) and
+/// must not pass through (every other object and obstacle of `scene`). Meshes come from `cache`
+/// where it holds them (ObjectMesh).
+planning::GraspScene MakeGraspScene(const model::Scene& scene, const model::SceneObject& target,
+                                    const MeshCache* cache = nullptr);
+
+/// The table the objects of `scene` stand on: the top face of its obstacle named "table" when that
+/// is one box (the face of the box's thinnest axis that faces the objects' centres); none
+/// otherwise.
+std::optional<planning::SupportPlane> SupportOf(const model::Scene& scene);
+
+}  // namespace pipeline

@@ -1,0 +1,50 @@
+#include "pipeline/grasps_file.h"
+
+#include <nlohmann/json.hpp>
+
+#include "pipeline/json_read.h"
+
+namespace pipeline {
+
+GraspsFile ReadGraspsFile(const std::string& path) {
+  const nlohmann::json doc = ReadJsonFile(path);
+  if (!doc.is_object()) Bad(path, "(top level)", "expected an object; got " + Shown(doc));
+  const std::string format = String(Required(doc, "format", path, "format"), path, "format");
+  if (format != "primgrasp-grasps-1") {
+    Bad(path, "format", "expected \"primgrasp-grasps-1\"; got " + Shown(doc.at("format")));
+  }
+  GraspsFile f;
+  f.frame = doc.contains("frame") ? String(doc.at("frame"), path, "frame") : "world";
+  f.hand = String(Required(doc, "hand", path, "hand"), path, "hand");
+  const nlohmann::json& objects = Required(doc, "objects", path, "objects");
+  if (!objects.is_array()) Bad(path, "objects", "expected an array; got " + Shown(objects));
+  for (size_t i = 0; i < objects.size(); ++i) {
+    const std::string at = "objects[" + std::to_string(i) + "]";
+    ListedObject o;
+    o.name = String(Required(objects[i], "name", path, at + ".name"), path, at + ".name");
+    const nlohmann::json& grasps = Required(objects[i], "grasps", path, at + ".grasps");
+    if (!grasps.is_array()) Bad(path, at + ".grasps", "expected an array; got " + Shown(grasps));
+    for (size_t k = 0; k < grasps.size(); ++k) {
+      const std::string g = at + ".grasps[" + std::to_string(k) + "]";
+      const nlohmann::json& j = grasps[k];
+      ListedGrasp lg;
+      const double rank = Number(Required(j, "rank", path, g + ".rank"), path, g + ".rank");
+      if (rank < 1 || rank != static_cast<int>(rank)) {
+        Bad(path, g + ".rank", "expected a whole number >= 1; got " + Shown(j.at("rank")));
+      }
+      lg.rank = static_cast<int>(rank);
+      lg.candidate.preshape =
+          String(Required(j, "preshape", path, g + ".preshape"), path, g + ".preshape");
+      if (j.contains("primitive"))
+        lg.candidate.primitive = String(j.at("primitive"), path, g + ".primitive");
+      if (j.contains("rule")) lg.candidate.rule = String(j.at("rule"), path, g + ".rule");
+      lg.candidate.X_WH_start =
+          Pose(Required(j, "start_pose", path, g + ".start_pose"), path, g + ".start_pose");
+      o.grasps.push_back(lg);
+    }
+    f.objects.push_back(std::move(o));
+  }
+  return f;
+}
+
+}  // namespace pipeline
