@@ -2,3 +2,5 @@
 primgrasp_test(fit_eval_test SOURCES fit_eval_test.cc LIBS primgrasp_pipeline)
 # A cloud's grasp scenes: the table's cells, the collision trees shared between targets.
 primgrasp_test(scene_obstacles_test SOURCES scene_obstacles_test.cc LIBS primgrasp_pipeline)
+# A cloud's plan as a library call: from a file or from points, with a sensor pose.
+primgrasp_test(plan_cloud_test SOURCES plan_cloud_test.cc LIBS primgrasp_pipeline)
