@@ -126,4 +126,21 @@ double IntersectRay(const model::Shape& shape, const Eigen::Vector3d& origin_P,
       shape);
 }
 
+double IntersectRay(const std::vector<model::Primitive>& primitives_F,
+                    const Eigen::Vector3d& origin_F, const Eigen::Vector3d& direction_F, int* hit) {
+  double best = internal::kInf;
+  int best_index = -1;
+  for (size_t i = 0; i < primitives_F.size(); ++i) {
+    const model::Primitive& p = primitives_F[i];
+    const Eigen::Isometry3d X_PF = p.X_WP.inverse();
+    const double t = IntersectRay(p.shape, X_PF * origin_F, X_PF.linear() * direction_F);
+    if (t < best) {
+      best = t;
+      best_index = static_cast<int>(i);
+    }
+  }
+  if (hit != nullptr) *hit = best_index;
+  return best;
+}
+
 }  // namespace sim

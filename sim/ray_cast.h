@@ -1,10 +1,13 @@
 #pragma once
 /// @file
 /// Exact intersection of a ray with a solid shape primitive (model/shapes.h), in the primitive's
-/// own frame P: sphere, finite capped cylinder, finite cone with its base disc, box.
+/// own frame P: sphere, finite capped cylinder, finite cone with its base disc, box; and with the
+/// union of posed primitives (a single view of them: occlusion by the nearest hit).
 
 #include <Eigen/Core>
+#include <vector>
 
+#include "model/primitive.h"
 #include "model/shapes.h"
 
 namespace sim {
@@ -17,5 +20,13 @@ namespace sim {
 /// returns +infinity.
 double IntersectRay(const model::Shape& shape, const Eigen::Vector3d& origin_P,
                     const Eigen::Vector3d& direction_P);
+
+/// The nearest hit of the ray origin_F + t · direction_F with the union of `primitives_F` (each
+/// posed by its X_WP in a frame F): the smallest IntersectRay over them, each in its own frame
+/// (origin X_PF · origin_F, direction R_PF · direction_F), +infinity when the ray misses them
+/// all. `hit`, if not null, gets the index of the primitive hit, the first listed at ties, or -1.
+double IntersectRay(const std::vector<model::Primitive>& primitives_F,
+                    const Eigen::Vector3d& origin_F, const Eigen::Vector3d& direction_F,
+                    int* hit = nullptr);
 
 }  // namespace sim

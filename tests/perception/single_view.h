@@ -4,12 +4,12 @@
 //
 // The world W has the table at z = 0 (+z up). A 640x480 pinhole camera (fx = fy = 525) at
 // `distance` from `target_W`, at `elevation` above the table and `azimuth` about +z, looks at the
-// target. Every pixel's ray is cast exactly against the primitives (sim::IntersectRay; nearest hit,
-// so parts hide one another and the back of each object is never seen); the hit's depth z gets
-// Kinect-like axial noise sigma(z) = 0.0012 + 0.0019 (z - 0.4)^2 m along the ray. Points less than
-// 5 mm above the table are dropped (as FindSupport's min_height does), and the result goes through
-// CleanCloud's defaults (3 mm voxels, outlier removal, normals from a 15 mm neighbourhood facing
-// the sensor).
+// target (testing::LookAt). Every pixel's ray is cast exactly against the primitives
+// (sim::IntersectRay; nearest hit, so parts hide one another and the back of each object is never
+// seen); the hit's depth z gets Kinect-like axial noise sigma(z) = 0.0012 + 0.0019 (z - 0.4)^2 m
+// along the ray. Points less than 5 mm above the table are dropped (as FindSupport's min_height
+// does), and the result goes through CleanCloud's defaults (3 mm voxels, outlier removal, normals
+// from a 15 mm neighbourhood facing the sensor).
 
 #include <Eigen/Geometry>
 #include <algorithm>
@@ -23,6 +23,7 @@
 #include "perception/clean_cloud.h"
 #include "perception/point_cloud.h"
 #include "sim/ray_cast.h"
+#include "tests/perception/synthetic_view.h"
 
 namespace perception {
 namespace test {
@@ -55,20 +56,8 @@ inline model::Primitive Place(const model::Shape& shape, const Eigen::Vector3d& 
 inline SingleView RenderSingleView(const std::vector<model::Primitive>& shapes_W,
                                    const ViewSpec& view) {
   SingleView out;
-  const Eigen::Vector3d p_WC =
-      view.target_W +
-      view.distance * Eigen::Vector3d(std::cos(view.elevation) * std::cos(view.azimuth),
-                                      std::cos(view.elevation) * std::sin(view.azimuth),
-                                      std::sin(view.elevation));
   // Optical frame: z toward the target, x right, y down.
-  const Eigen::Vector3d z = (view.target_W - p_WC).normalized();
-  const Eigen::Vector3d x = z.cross(Eigen::Vector3d::UnitZ()).normalized();
-  Eigen::Isometry3d X_WC = Eigen::Isometry3d::Identity();
-  X_WC.linear().col(0) = x;
-  X_WC.linear().col(1) = z.cross(x);
-  X_WC.linear().col(2) = z;
-  X_WC.translation() = p_WC;
-  out.X_CW = X_WC.inverse();
+  out.X_CW = testing::LookAt(view.target_W, view.distance, view.elevation, view.azimuth).inverse();
   const Eigen::Vector3d n_C = out.X_CW.linear() * Eigen::Vector3d::UnitZ();
   out.plane_C << n_C, -n_C.dot(out.X_CW.translation());
   for (const auto& s : shapes_W) {
@@ -84,11 +73,7 @@ inline SingleView RenderSingleView(const std::vector<model::Primitive>& shapes_W
   for (int v = 0; v < 480; ++v) {
     for (int u = 0; u < 640; ++u) {
       const Eigen::Vector3d d_C = Eigen::Vector3d((u - kCx) / kF, (v - kCy) / kF, 1.0).normalized();
-      double t = std::numeric_limits<double>::infinity();
-      for (const auto& p : out.truth_C) {
-        const Eigen::Isometry3d X_PC = p.X_WP.inverse();
-        t = std::min(t, sim::IntersectRay(p.shape, X_PC.translation(), X_PC.linear() * d_C));
-      }
+      const double t = sim::IntersectRay(out.truth_C, Eigen::Vector3d::Zero(), d_C);
       if (!std::isfinite(t)) continue;
       Eigen::Vector3d q = t * d_C;
       if (view.noise) {

@@ -1,8 +1,8 @@
 #pragma once
 // Test helper: single-view clouds of known primitives, made by exact ray casting
-// (sim::IntersectRay), and measures of a mesh against the true shapes. W is the table's frame (z up,
-// the table at z = 0); C the camera's optical frame (x right, y down, z forward, the sensor at the
-// origin).
+// (sim::IntersectRay), and measures of a mesh against the true shapes. W is the table's frame (z
+// up, the table at z = 0); C the camera's optical frame (x right, y down, z forward, the sensor at
+// the origin).
 
 #include <Eigen/Geometry>
 #include <algorithm>
@@ -67,19 +67,18 @@ inline Hit RayCast(const model::Shape& shape, const Eigen::Vector3d& o, const Ei
   return h;
 }
 
-// The first hit of the ray (in the primitives' frame) with their union: the nearest of the hits.
+// The first hit of the ray (in the primitives' frame) with their union (sim::IntersectRay), with
+// the hit primitive's outward normal there in that frame in *n_out.
 inline Hit RayCast(const std::vector<model::Primitive>& prims, const Eigen::Vector3d& o,
                    const Eigen::Vector3d& d, Eigen::Vector3d* n_out) {
-  Hit best;
-  for (const auto& p : prims) {
-    const Eigen::Isometry3d X_PW = p.X_WP.inverse();
-    const Hit h = RayCast(p.shape, X_PW * o, X_PW.linear() * d);
-    if (h.t < best.t) {
-      best = h;
-      *n_out = p.X_WP.linear() * h.n_P;
-    }
-  }
-  return best;
+  int k = -1;
+  sim::IntersectRay(prims, o, d, &k);
+  if (k < 0) return Hit{};
+  const model::Primitive& p = prims[static_cast<size_t>(k)];
+  const Eigen::Isometry3d X_PW = p.X_WP.inverse();
+  const Hit h = RayCast(p.shape, X_PW * o, X_PW.linear() * d);
+  *n_out = p.X_WP.linear() * h.n_P;
+  return h;
 }
 
 // What a camera at the origin of C sees of `prims_C` (posed in C): rays on an angular grid of

@@ -83,5 +83,31 @@ TEST(IntersectRayTest, RandomHitsLieOnTheSurface) {
   }
 }
 
+// A primitive of `shape` centred at p_FP, axes along F's.
+model::Primitive At(const model::Shape& shape, const V& p_FP) {
+  Eigen::Isometry3d X_FP = Eigen::Isometry3d::Identity();
+  X_FP.translation() = p_FP;
+  return {model::TypeName(shape), shape, X_FP, std::nullopt, std::nullopt};
+}
+
+TEST(IntersectRayTest, UnionTakesTheNearestHitAndTheFirstAtTies) {
+  // Two spheres of 5 cm on the z axis, 1 m and 2 m ahead; a box beside them.
+  const std::vector<model::Primitive> prims = {At(model::Sphere(0.05), V(0, 0, 2)),
+                                               At(model::Sphere(0.05), V(0, 0, 1)),
+                                               At(model::Box(0.1, 0.1, 0.1), V(1, 0, 1))};
+  int hit = -2;
+  EXPECT_NEAR(IntersectRay(prims, V::Zero(), V(0, 0, 1), &hit), 0.95, kExact);
+  EXPECT_EQ(hit, 1);  // the nearer, though listed second
+  EXPECT_NEAR(IntersectRay(prims, V(1, 0, 0), V(0, 0, 1), &hit), 0.95, kExact);
+  EXPECT_EQ(hit, 2);  // the box, in its own frame
+  EXPECT_TRUE(std::isinf(IntersectRay(prims, V::Zero(), V(0, 1, 0), &hit)));
+  EXPECT_EQ(hit, -1);
+  // The same sphere twice: the first listed.
+  const std::vector<model::Primitive> twice = {prims[1], prims[1]};
+  IntersectRay(twice, V::Zero(), V(0, 0, 1), &hit);
+  EXPECT_EQ(hit, 0);
+  EXPECT_TRUE(std::isinf(IntersectRay(std::vector<model::Primitive>{}, V::Zero(), V(0, 0, 1))));
+}
+
 }  // namespace
 }  // namespace sim
