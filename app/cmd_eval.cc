@@ -3,21 +3,14 @@
 // fit matches the truth per primitive type (pipeline/synthetic_eval.h; docs/perception.md
 // "Evaluation").
 
-#include <algorithm>
-#include <atomic>
-#include <chrono>
-#include <cmath>
-#include <exception>
 #include <filesystem>
 #include <iomanip>
 #include <iostream>
 #include <memory>
-#include <nlohmann/json.hpp>
 #include <sstream>
 #include <stdexcept>
 #include <string>
 #include <system_error>
-#include <thread>
 #include <vector>
 
 #include "app/commands.h"

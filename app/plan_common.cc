@@ -1,12 +1,10 @@
 #include "app/plan_common.h"
 
-#include <cstdio>
 #include <filesystem>
 #include <iomanip>
 #include <iostream>
 #include <memory>
 #include <sstream>
-#include <stdexcept>
 
 #include "app/pictures.h"
 #include "app/progress.h"

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <cmath>
 #include <filesystem>
 #include <limits>
 #include <stdexcept>
@@ -50,6 +51,7 @@ CloudRun MakeCloudRun(const PlanOptions& s, const CloudPlanOptions& cs) {
   run.map.threads = run.planner.threads;
   std::string error;
   if (!run.map.IsValid(&error)) throw std::invalid_argument("--octree-resolution: " + error);
+  if (!cs.IsValid(&error)) throw std::invalid_argument("CloudPlanOptions: " + error);
   return run;
 }
 
@@ -127,6 +129,27 @@ CloudPlan PlanFit(perception::SceneFitResult fit, const std::string& source,
 }
 
 }  // namespace
+
+bool CloudPlanOptions::IsValid(std::string* error) const {
+  const auto fail = [&](const std::string& message) {
+    if (error != nullptr) *error = message;
+    return false;
+  };
+  if (unknown != "occupied" && unknown != "free") {
+    return fail("unknown must be \"occupied\" or \"free\"; got \"" + unknown + "\"");
+  }
+  if (object_mesh != "reconstructed" && object_mesh != "primitives") {
+    return fail("object_mesh must be \"reconstructed\" or \"primitives\"; got \"" + object_mesh +
+                "\"");
+  }
+  if (ranking != "robust" && ranking != "mesh") {
+    return fail("ranking must be \"robust\" or \"mesh\"; got \"" + ranking + "\"");
+  }
+  if (!std::isfinite(roi_margin) || roi_margin < 0) {
+    return fail("roi_margin must be finite and >= 0; got " + std::to_string(roi_margin));
+  }
+  return true;
+}
 
 planning::ObjectPlan PlanFittedObject(const model::Scene& fitted, const model::Scene& tested, int t,
                                       const planning::GraspScene& scene,

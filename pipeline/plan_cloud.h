@@ -44,6 +44,12 @@ struct CloudPlanOptions {
   /// Told each line for people as its step ends (the fit's message, each target's obstacles);
   /// empty: nobody. CloudPlan::messages holds them too.
   std::function<void(const std::string&)> message;
+
+  /// False (with the field and the bad value in `error`, if not null) unless unknown is
+  /// "occupied" or "free", object_mesh "reconstructed" or "primitives", ranking "robust" or
+  /// "mesh", and roi_margin finite and >= 0. The octree's resolution and the cloud options are
+  /// checked where they are used (ObstacleMapOptions, MakeFitOptions).
+  bool IsValid(std::string* error) const;
 };
 
 /// What PlanCloud gives.
@@ -84,7 +90,8 @@ planning::ObjectPlan PlanFittedObject(const model::Scene& fitted, const model::S
                                       const ProgressCallback& progress = {});
 
 /// Fits the cloud file at `path` (perception::FitSceneFile) and plans its objects. Throws
-/// std::invalid_argument for invalid options (naming the command-line option), std::runtime_error
+/// std::invalid_argument for invalid options (naming the command-line option where there is one),
+/// std::runtime_error
 /// for a bad file or when the fit finds no graspable object.
 CloudPlan PlanCloud(const std::string& path, const hand::HandModel& hand,
                     const PlanOptions& options, const CloudPlanOptions& cloud_options);

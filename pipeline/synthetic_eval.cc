@@ -1,5 +1,6 @@
 #include "pipeline/synthetic_eval.h"
 
+#include <algorithm>
 #include <atomic>
 #include <chrono>
 #include <cmath>

@@ -89,6 +89,10 @@ TEST_F(PlanCloudTest, BadInputThrowsNamingIt) {
   EXPECT_THROW_MESSAGE(pipeline::PlanCloud(cloud_path_, hand_, options_, cloud_options_),
                        "--octree-resolution");
   cloud_options_.octree_resolution = 0.005;
+  cloud_options_.ranking = "best";
+  EXPECT_THROW_MESSAGE(pipeline::PlanCloud(points, hand_, options_, cloud_options_),
+                       "CloudPlanOptions: ranking must be \"robust\" or \"mesh\"; got \"best\"");
+  cloud_options_.ranking = "robust";
   options_.object = "nothing";
   EXPECT_THROW_MESSAGE(pipeline::PlanCloud(cloud_path_, hand_, options_, cloud_options_),
                        "no object named 'nothing'");
