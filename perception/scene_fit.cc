@@ -436,7 +436,7 @@ SceneFitResult FitAtOrigin(const PointCloud& input, const SceneFitOptions& optio
   const std::optional<Eigen::Vector4d> plane =
       r.support.found ? std::optional<Eigen::Vector4d>(r.support.plane) : std::nullopt;
 
-  r.scene.frame = "sensor";
+  r.scene.frame = options.frame;
   int unfitted = 0, flat = 0;
   const int clusters = static_cast<int>(r.clusters.objects.size());
   std::vector<FittedObject> fitted(clusters);

@@ -66,6 +66,8 @@ struct SceneFitOptions {
   /// seen from anywhere) takes up from the data alone (SupportOptions::UpSide::kObjects, any
   /// tilt, at least four planes tried).
   std::optional<Eigen::Vector3d> up_C;
+  /// The name of the cloud's frame, SceneFitResult::scene.frame ("sensor": the sensor's own).
+  std::string frame = "sensor";
   double up_hint_tilt = 40.0 * 3.14159265358979323846 / 180.0;
 
   /// False (with the stage, the field and the bad value in `error`, if not null) unless every
@@ -92,7 +94,7 @@ struct FittedObject {
 };
 
 struct SceneFitResult {
-  /// The fitted scene, frame "sensor", metres: objects "object_1", "object_2", ... (in
+  /// The fitted scene, in the cloud's frame (named SceneFitOptions::frame), metres: objects "object_1", "object_2", ... (in
   /// ClusterObjects' order: largest first) with their primitives and fit statistics; obstacles:
   /// "table" (the support plane as a box, when found). Objects whose fit found no primitive are
   /// left out (counted in `message`).
