@@ -59,6 +59,8 @@ nlohmann::ordered_json GraspsJson(const GraspsFileInfo& info,
     }
     stats["discarded"] = discarded;
     o["stats"] = stats;
+    o["graspable"] = plan.graspable;
+    if (!plan.graspable) o["reason"] = plan.reason;
     if (!plan.checks.empty()) o["checked_on"] = plan.checked_on;
     o["grasps"] = nlohmann::ordered_json::array();
     int rank = 1;

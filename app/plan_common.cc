@@ -190,6 +190,10 @@ void PrintPlans(const std::vector<planning::ObjectPlan>& plans, int top) {
               << "\n";
   }
   for (const auto& p : plans) {
+    if (!p.graspable) {
+      std::cout << "\n" << p.object << ": not graspable: " << p.reason << "\n";
+      continue;
+    }
     std::cout << "\n"
               << p.object << ": best " << std::min<int>(top, p.ranked.size()) << " of "
               << p.ranked.size() << " evaluated grasps\n";

@@ -12,6 +12,7 @@ find_package(fcl REQUIRED)
 add_library(primgrasp_planning
   grasp_generation.cc
   grasp_tester.cc
+  graspability.cc
   planner.cc
   arm_reach.cc
 )

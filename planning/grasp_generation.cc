@@ -200,20 +200,6 @@ void BoxGrasps(const model::Box& box, const SamplingParams& p, Builder* b) {
   }
 }
 
-// The support function of a primitive's shape in P: the largest v_P . p over its points p.
-double SupportExtent(const model::Shape& shape, const Eigen::Vector3d& v_P) {
-  const double az = v_P.z(), radial = std::hypot(v_P.x(), v_P.y());
-  if (const auto* s = std::get_if<model::Sphere>(&shape)) return s->radius() * v_P.norm();
-  if (const auto* c = std::get_if<model::Cylinder>(&shape)) {
-    return std::abs(az) * c->height() / 2 + c->radius() * radial;
-  }
-  if (const auto* c = std::get_if<model::Cone>(&shape)) {  // apex at +h/2, base at -h/2
-    return std::max(az * c->height() / 2, -az * c->height() / 2 + c->radius() * radial);
-  }
-  const Eigen::Vector3d half = std::get<model::Box>(shape).size() / 2;
-  return v_P.cwiseAbs().dot(half);
-}
-
 // The rule `support_end` (see the header) for a lying cylinder or cone.
 void EndGrasps(const model::Primitive& primitive, const SupportPlane& support, Builder* b) {
   const auto* cylinder = std::get_if<model::Cylinder>(&primitive.shape);
@@ -287,25 +273,38 @@ void NeckGrasps(const model::Primitive& primitive, const SupportPlane& support,
       if (over && d.dot(n) > 0) stands = true;
     }
   }
-  if (!upright && !stands) return;
+  // support_side: a sphere or box resting on the support (its lowest point within kPalmClearance
+  // of it), which the paper's side grasps reach only with the palm's edge in the table.
+  const bool resting = (c - support.p_W).dot(n) + bottom <= kPalmClearance;
+  const bool side = !upright && !stands && resting &&
+                    (std::holds_alternative<model::Sphere>(primitive.shape) ||
+                     std::holds_alternative<model::Box>(primitive.shape));
+  if (!upright && !stands && !side) return;
   // The palm's centre R + clearance above the lower end, at most 5 mm below the upper one, and
-  // above the middle (the paper's wraps cover the middle).
-  const double along = std::min(bottom + b->options.palm_radius + kPalmClearance, top - 0.005);
-  if (along <= 0) return;
+  // above the middle (the paper's wraps cover the middle); support_side's at the middle, or that
+  // high where the palm would reach the support.
+  const double low = bottom + b->options.palm_radius + kPalmClearance;
+  const double along = std::min(side ? std::max(0.0, low) : low, top - 0.005);
+  if (along <= 0 && !side) return;
   const Eigen::Vector3d line = c + along * n;
   // Horizontal directions out of the vertical line through the centre, from the primitive's
   // first axis that is not vertical.
   Eigen::Vector3d x0 = R_WP.col(0) - R_WP.col(0).dot(n) * n;
   if (x0.norm() < 1e-6) x0 = R_WP.col(1) - R_WP.col(1).dot(n) * n;
   x0.normalize();
-  for (int i = 0; i < p.divisions; ++i) {
-    const Eigen::Vector3d out = Eigen::AngleAxisd(2 * M_PI * i / p.divisions, n) * x0;
+  // support_side: toward the four faces (a box's, from its first horizontal axis), and kNeckStep
+  // higher, not lower.
+  const int azimuths = side ? 4 : p.divisions;
+  const double step = side ? -kNeckStep : kNeckStep;
+  for (int i = 0; i < azimuths; ++i) {
+    const Eigen::Vector3d out = Eigen::AngleAxisd(2 * M_PI * i / azimuths, n) * x0;
     const Eigen::Vector3d tangent = n.cross(out).normalized();
     // And kNeckStep lower: a fitted neck's ends are a few millimetres off.
-    for (double lower : {0.0, kNeckStep}) {
-      if (along - lower <= 0) continue;
+    for (double lower : {0.0, step}) {
+      if (side ? along - lower > top - 0.005 : along - lower <= 0) continue;
       const Eigen::Vector3d target = line - lower * n + extent(out) * out;
-      b->AddW("support_neck", "cylindrical", target, -out, tangent, b->options.standoff);
+      b->AddW(side ? "support_side" : "support_neck", "cylindrical", target, -out, tangent,
+              b->options.standoff);
     }
   }
 }
@@ -470,6 +469,19 @@ SamplingParams ChooseSampling(const model::Shape& shape, Density density) {
       break;
   }
   return p;
+}
+
+double SupportExtent(const model::Shape& shape, const Eigen::Vector3d& v_P) {
+  const double az = v_P.z(), radial = std::hypot(v_P.x(), v_P.y());
+  if (const auto* s = std::get_if<model::Sphere>(&shape)) return s->radius() * v_P.norm();
+  if (const auto* c = std::get_if<model::Cylinder>(&shape)) {
+    return std::abs(az) * c->height() / 2 + c->radius() * radial;
+  }
+  if (const auto* c = std::get_if<model::Cone>(&shape)) {  // apex at +h/2, base at -h/2
+    return std::max(az * c->height() / 2, -az * c->height() / 2 + c->radius() * radial);
+  }
+  const Eigen::Vector3d half = std::get<model::Box>(shape).size() / 2;
+  return v_P.cwiseAbs().dot(half);
 }
 
 std::vector<GraspCandidate> GenerateGrasps(const model::Primitive& primitive,

@@ -112,6 +112,10 @@ struct GraspCandidate {
 /// The sampling parameters the rules use for `shape` at `density` (before explicit overrides).
 SamplingParams ChooseSampling(const model::Shape& shape, Density density);
 
+/// The support function of `shape` in its frame P: the largest v_P . p over the solid's points p
+/// (v_P need not be a unit vector; 0 for v_P = 0). A cone's apex is at +h/2 (model_format.md).
+double SupportExtent(const model::Shape& shape, const Eigen::Vector3d& v_P);
+
 /// All candidates for one primitive, in a fixed order. Throws std::invalid_argument if the options
 /// are not valid.
 std::vector<GraspCandidate> GenerateGrasps(const model::Primitive& primitive,

@@ -96,7 +96,16 @@ ObjectPlan PlanObject(const std::string& name, const std::vector<model::Primitiv
   }
   std::sort(order.begin(), order.end(),
             [&](int a, int b) { return RanksBefore(results[a], a, results[b], b); });
-  for (int i : order) plan.ranked.push_back(std::move(results[i]));
+  if (!primitives.empty()) {
+    const Graspability g = AssessGraspability(primitives, HandSpan(hand),
+                                              MostFriction(hand, tester.scene().object_material),
+                                              options.generation.support);
+    plan.graspable = g.graspable;
+    plan.reason = g.reason;
+  }
+  if (plan.graspable) {
+    for (int i : order) plan.ranked.push_back(std::move(results[i]));
+  }
   plan.stats.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   return plan;
 }

@@ -15,6 +15,7 @@
 #include "model/primitive.h"
 #include "planning/grasp_generation.h"
 #include "planning/grasp_tester.h"
+#include "planning/graspability.h"
 
 namespace planning {
 
@@ -86,7 +87,13 @@ constexpr double kShiftedStart = 1e-3;
 struct ObjectPlan {
   std::string object;
   std::vector<GraspCandidate> candidates;  ///< Every generated start, in generation order.
-  std::vector<GraspResult> ranked;         ///< Evaluated grasps, best first.
+  /// Evaluated grasps, best first; none when the object is not graspable.
+  std::vector<GraspResult> ranked;
+  /// AssessGraspability of the object's primitives, with the most friction the hand's contact links
+  /// have with its material (MostFriction) and the hand's span (HandSpan): false, with the reason,
+  /// for an object this hand cannot hold with these materials (graspability.h).
+  bool graspable = true;
+  std::string reason;
   PlanStats stats;
   /// After CrossCheckAndRank: what the checks ran on, and one check per grasp of `ranked`.
   std::string checked_on;
@@ -94,7 +101,9 @@ struct ObjectPlan {
 };
 
 /// Plans one object. `primitives` generate the candidates; `scene` holds the mesh they are tested
-/// on and the obstacles. `progress`, if given, is called from worker threads with (done, total).
+/// on and the obstacles. An object that is not graspable (ObjectPlan::graspable) is still planned
+/// (its stats count every candidate), but its `ranked` is left empty: no first grasp that cannot
+/// hold. `progress`, if given, is called from worker threads with (done, total).
 ObjectPlan PlanObject(const std::string& name, const std::vector<model::Primitive>& primitives,
                       const hand::HandModel& hand, GraspScene scene, const PlannerOptions& options,
                       const std::function<void(int, int)>& progress = nullptr);

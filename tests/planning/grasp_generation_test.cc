@@ -197,7 +197,7 @@ TEST(GraspGenerationTest, WithASupportNoStartComesFromBelowTheTable) {
         const Eigen::Vector3d z = c.X_WH_start.linear().col(2);
         EXPECT_LE(z.dot(table.nhat_W), max_climb) << c.rule << " " << model::ToString(s);
         EXPECT_GE((c.X_WH_start.translation() - table.p_W).dot(table.nhat_W), 0) << c.rule;
-        if (c.rule == "support_end" || c.rule == "support_neck") {
+        if (c.rule == "support_end" || c.rule == "support_neck" || c.rule == "support_side") {
           ++support_rules;  // from the side: their own tests below
         } else if (c.rule.rfind("support_", 0) == 0) {
           ++support_rules;
@@ -347,6 +347,42 @@ TEST(GraspGenerationTest, SupportNeckWrapsWhatStandsOnItsObjectButNotAHandleBesi
   EXPECT_EQ(necks(body, {neck, handle}), 0);
   const model::Primitive stub = Make(model::Cone(0.04, 0.06), model::MakePose(Eigen::Vector3d(0.3, 0, 0.03), {0, 0, 0, 1}));
   EXPECT_EQ(necks(stub, {}), 16);
+}
+
+TEST(GraspGenerationTest, SupportSideWrapsABallOrBoxLevelWithThePalmClearOfTheTable) {
+  GenerationOptions o;
+  o.support = SupportPlane{};
+  o.palm_radius = 0.045;
+  // On the table z = 0. A 12 cm ball: at its equator (60 mm), and 1 cm higher; a 6 cm one: the
+  // palm's centre 45 + 10 mm up, no higher (5 mm below its top is 55 mm).
+  const auto heights = [&](const model::Primitive& p) {
+    std::vector<double> out;
+    for (const auto& c : GenerateGrasps(p, o)) {
+      if (c.rule != "support_side") continue;
+      const Eigen::Matrix3d R = c.X_WH_start.linear();
+      EXPECT_EQ(c.preshape, "cylindrical");
+      EXPECT_NEAR(R.col(2).dot(o.support->nhat_W), 0, kTol);  // level
+      EXPECT_NEAR(R.col(0).dot(o.support->nhat_W), 0, kTol);  // thumb horizontal
+      out.push_back(c.p_W_target.z());
+    }
+    return out;
+  };
+  const auto big = heights(
+      Make(model::Sphere(0.06), model::MakePose(Eigen::Vector3d(0, 0, 0.06), {0, 0, 0, 1})));
+  ASSERT_EQ(big.size(), 8u);
+  for (size_t k = 0; k < big.size(); ++k) EXPECT_NEAR(big[k], k % 2 ? 0.07 : 0.06, kTol);
+  const auto small = heights(
+      Make(model::Sphere(0.03), model::MakePose(Eigen::Vector3d(0, 0, 0.03), {0, 0, 0, 1})));
+  ASSERT_EQ(small.size(), 4u);
+  for (double z : small) EXPECT_NEAR(z, 0.055, kTol);
+  // A carton lying flat: toward its four faces, 55 mm up (5 mm below its 6 cm top).
+  const auto carton = heights(Make(model::Box(0.15, 0.2, 0.06),
+                                   model::MakePose(Eigen::Vector3d(0, 0, 0.03), {0, 0, 0, 1})));
+  EXPECT_EQ(carton.size(), 4u);
+  // Not for what does not rest on the table.
+  EXPECT_TRUE(
+      heights(Make(model::Sphere(0.03), model::MakePose(Eigen::Vector3d(0, 0, 0.1), {0, 0, 0, 1})))
+          .empty());
 }
 
 TEST(GraspGenerationTest, ABadSupportPlaneIsRejected) {

@@ -17,15 +17,10 @@
 #include "planning/fcl_mesh.h"
 #include "planning/planner.h"
 #include "tests/common/test_util.h"
+#include "tests/planning/barrett.h"
 
 namespace planning {
 namespace {
-
-const hand::HandModel& Barrett() {
-  static const hand::HandModel* hand = new hand::HandModel(
-      hand::HandModel::Load(std::string(PRIMGRASP_DATA_DIR) + "/hands/barrett"));
-  return *hand;
-}
 
 GraspScene CylinderScene(double radius, double height) {
   GraspScene s;
