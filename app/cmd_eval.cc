@@ -11,6 +11,7 @@
 #include <stdexcept>
 #include <string>
 #include <system_error>
+#include <utility>
 #include <vector>
 
 #include "app/commands.h"
@@ -29,14 +30,78 @@ struct EvalArgs {
   int count = 20;
   uint64_t seed = 1;
   std::string out_dir;
-  std::vector<std::string> kinds;  // empty: all
-  int threads = 0;                 // 0: all cores
+  std::vector<std::string> kinds;   // empty: all
+  std::vector<std::string> scenes;  // scene kinds; empty: tabletop only
+  int threads = 0;                  // 0: all cores
 };
 
 std::string SceneDir(const std::string& out_dir, int index) {
   std::ostringstream name;
   name << "scene_" << std::setw(3) << std::setfill('0') << index;
   return (std::filesystem::path(out_dir) / name.str()).string();
+}
+
+// Object recall and precision, and the type accuracy over every primitive found, of one summary.
+struct KindTotals {
+  int true_objects = 0, found = 0, fitted = 0, matched = 0, primitives_found = 0, type_correct = 0;
+};
+
+KindTotals Totals(const pipeline::EvalSummary& s) {
+  KindTotals t;
+  t.true_objects = s.objects.true_count;
+  t.found = s.objects.found;
+  t.fitted = s.objects.fitted_count;
+  t.matched = s.objects.fitted_matched;
+  for (const auto& type : s.types) {
+    t.primitives_found += type.found;
+    t.type_correct += type.type_correct;
+  }
+  return t;
+}
+
+std::string Ratio(int a, int b) {
+  std::ostringstream os;
+  os << a << "/" << b;
+  if (b > 0) os << " = " << std::fixed << std::setprecision(3) << static_cast<double>(a) / b;
+  return os.str();
+}
+
+// `eval --scenes ...`: the same seeds for each scene kind, a table per kind and one line each.
+int RunEvalPerScene(const EvalArgs& args, const sim::GeneratorOptions& generator) {
+  std::vector<std::string> scenes = args.scenes;
+  if (scenes.size() == 1 && scenes[0] == "all") scenes = sim::SceneKinds();
+  std::vector<std::pair<std::string, KindTotals>> rows;
+  for (const std::string& kind : scenes) {
+    pipeline::SyntheticEvalOptions options;
+    options.count = args.count;
+    options.seed = args.seed;
+    options.generator = generator;
+    options.generator.scene = kind;
+    std::string error;
+    if (!options.generator.IsValid(&error)) throw std::invalid_argument("eval: --scenes: " + error);
+    options.threads = args.threads;
+    auto progress = std::make_shared<Progress>("eval " + kind);
+    options.progress = [progress](const std::string& label, int done, int total) {
+      progress->Draw(label, done, total);
+    };
+    const pipeline::SyntheticEval eval = pipeline::RunSyntheticEval(options);
+    std::cout << "scene kind " << kind << ": seeds " << args.seed << ".."
+              << args.seed + args.count - 1 << " (`primgrasp generate --scene " << kind
+              << " --seed S+i`)\n"
+              << pipeline::FormatSummary(eval.summary) << "by object kind (main primitive):\n"
+              << pipeline::FormatKinds(eval.kinds) << "\n";
+    rows.emplace_back(kind, Totals(eval.summary));
+  }
+  std::cout << "per scene kind (targets: recall, precision and type accuracy >= 0.95):\n"
+            << std::left << std::setw(12) << "scene" << std::setw(20) << "object recall"
+            << std::setw(20) << "object precision"
+            << "type accuracy\n";
+  for (const auto& [kind, t] : rows) {
+    std::cout << std::left << std::setw(12) << kind << std::setw(20)
+              << Ratio(t.found, t.true_objects) << std::setw(20) << Ratio(t.matched, t.fitted)
+              << Ratio(t.type_correct, t.primitives_found) << "\n";
+  }
+  return 0;
 }
 
 int RunEval(const EvalArgs& args) {
@@ -61,6 +126,7 @@ int RunEval(const EvalArgs& args) {
                                "': " + ec.message());
   }
 
+  if (!args.scenes.empty()) return RunEvalPerScene(args, generator);
   pipeline::SyntheticEvalOptions options;
   options.count = args.count;
   options.seed = args.seed;
@@ -118,6 +184,11 @@ void AddEvalCommand(CLI::App& app, Runner* runner) {
       ->capture_default_str();
   sub->add_option("--out", args->out_dir,
                   "Folder for each scene's cloud.pcd, truth.yaml, fitted.yaml and summary.json");
+  sub->add_option("--scenes", args->scenes,
+                  "Scene kinds to evaluate one after another on the same seeds, each with its own "
+                  "table, then one line per kind (all, or any of: tabletop near_far world_frame "
+                  "no_table floor touching stacked laser wide)")
+      ->delimiter(',');
   sub->add_option("--kinds", args->kinds,
                   "Object kinds to draw from (default all): sphere cylinder lying_cylinder cone "
                   "lying_cone box mug flask")

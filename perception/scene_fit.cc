@@ -334,14 +334,16 @@ SceneFitResult FitAtOrigin(const PointCloud& input, const SceneFitOptions& optio
   double spacing = 0;
   if (n > 1) {
     std::vector<int> probe;
-    for (size_t i = 0; i < n; i += std::max<size_t>(1, n / 1000)) probe.push_back(static_cast<int>(i));
+    for (size_t i = 0; i < n; i += std::max<size_t>(1, n / 1000))
+      probe.push_back(static_cast<int>(i));
     std::vector<double> d = neighbours->MeanNeighbourDistances(probe, 1, 1);
     std::nth_element(d.begin(), d.begin() + d.size() / 2, d.end());
     spacing = d[d.size() / 2];
     const double dense = std::max(options.clean.voxel_size, 1e-3);
     if (spacing > 1.5 * dense) {
-      min_cluster = std::max(10, static_cast<int>(std::lround(options.cluster.min_size *
-                                                               (dense / spacing) * (dense / spacing))));
+      min_cluster =
+          std::max(10, static_cast<int>(std::lround(options.cluster.min_size * (dense / spacing) *
+                                                    (dense / spacing))));
     }
   }
   auto split_and_cluster = [&](const PointCloud& cloud) {

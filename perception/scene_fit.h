@@ -94,10 +94,10 @@ struct FittedObject {
 };
 
 struct SceneFitResult {
-  /// The fitted scene, in the cloud's frame (named SceneFitOptions::frame), metres: objects "object_1", "object_2", ... (in
-  /// ClusterObjects' order: largest first) with their primitives and fit statistics; obstacles:
-  /// "table" (the support plane as a box, when found). Objects whose fit found no primitive are
-  /// left out (counted in `message`).
+  /// The fitted scene, in the cloud's frame (named SceneFitOptions::frame), metres: objects
+  /// "object_1", "object_2", ... (in ClusterObjects' order: largest first) with their primitives
+  /// and fit statistics; obstacles: "table" (the support plane as a box, when found). Objects whose
+  /// fit found no primitive are left out (counted in `message`).
   model::Scene scene;
   /// scene.objects[i] is objects[i].
   std::vector<FittedObject> objects;

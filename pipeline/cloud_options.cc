@@ -29,8 +29,8 @@ perception::SceneFitOptions MakeFitOptions(const CloudOptions& s, unsigned seed)
     o.sensor_C = sensor;
   }
   if (s.frame.empty() || s.frame.find_first_of(" \t\n\"'") != std::string::npos) {
-    throw std::invalid_argument("--frame: must be a non-empty name without spaces or quotes; got '" +
-                                s.frame + "'");
+    throw std::invalid_argument(
+        "--frame: must be a non-empty name without spaces or quotes; got '" + s.frame + "'");
   }
   o.frame = s.frame;
   o.fit.seed = seed;

@@ -15,7 +15,8 @@ struct CloudOptions {
   double max_range = 2.0;      ///< m from the sensor.
   double voxel_size = 0.003;   ///< m.
   std::vector<double> up;      ///< Rough up direction in the cloud's frame; empty: from the data.
-  std::vector<double> sensor;  ///< The sensor's position in the cloud's frame (m); empty: the file's.
+  std::vector<double>
+      sensor;  ///< The sensor's position in the cloud's frame (m); empty: the file's.
   std::string frame = "sensor";  ///< The name of the cloud's frame, for the poses written.
 };
 

@@ -21,11 +21,15 @@ perception::PointCloud ToPointCloud(const sim::OrganizedCloud& organized) {
   return cloud;
 }
 
-// The fitter's options for a generated scene: the defaults of `primgrasp fit` (the scene's own
-// up direction is not given: FindSupport's default takes views down to 80 degrees), no meshes.
-perception::SceneFitOptions FitOptionsFor(const sim::GeneratedScene&) {
+// The fitter's options for a generated scene: the defaults of `primgrasp fit` of its cloud.pcd
+// (no up direction given; the VIEWPOINT's origin, when it is not the origin, as the sensor; the
+// image border rule for organized clouds only), no meshes.
+perception::SceneFitOptions FitOptionsFor(const sim::GeneratedScene& scene) {
   perception::SceneFitOptions o;
   o.build_meshes = false;
+  o.border_rule = scene.cloud.height > 1;
+  const Eigen::Vector3d origin = scene.cloud.viewpoint.translation().cast<float>().cast<double>();
+  if (!origin.isZero()) o.sensor_C = origin;
   return o;
 }
 
