@@ -238,7 +238,7 @@ SupportResult FindSupport(const PointCloud& cloud, const SupportOptions& options
     }
   }
   std::string why = by_objects ? "most feet" : "most points above";
-  if (best != nullptr && by_objects) {
+  if (best != nullptr) {
     // Of parallel planes that objects stand on, the highest: a table above a floor.
     const internal::Candidate* top = best;
     int parallel = 1;

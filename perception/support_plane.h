@@ -38,9 +38,10 @@ struct SupportOptions {
     /// qualifying planes the one with the most points above wins.
     kSensor,
     /// The side the objects stand on (the side with more feet, see min_feet). Among qualifying
-    /// planes the one with the most feet wins, except that of parallel qualifying planes (normals
-    /// within parallel_tolerance) the highest wins: a table above a floor.
+    /// planes the one with the most feet wins.
     kObjects,
+    // Either way, of qualifying planes parallel to the winner (normals within
+    // parallel_tolerance) the highest is the support: a table above a floor.
   };
   UpSide up_side = UpSide::kSensor;
   /// With UpSide::kObjects: the sensor at the origin is known to have seen the support's top, so
@@ -90,9 +91,9 @@ struct SupportResult {
 /// ones left); each is oriented up (up_side), and qualifies with enough inliers, feet standing on
 /// it and a normal near up_C. With UpSide::kSensor the qualifying plane with the most points
 /// above it (within (min_height, max_height]) wins, as the objects stand on it: a table beats a
-/// wall (points behind or beside it) and a floor more than max_height below the table. With
-/// UpSide::kObjects the one with the most feet wins, and the highest of parallel ones. Ties: more
-/// inliers, then the plane found first.
+/// wall (points behind or beside it). With UpSide::kObjects the one with the most feet wins.
+/// Either way the highest of the qualifying planes parallel to the winner is the support (a
+/// table above a floor). Ties: more inliers, then the plane found first.
 /// Deterministic: PCL's sample-consensus models seed their boost::mt19937 with the fixed 12345
 /// (SACSegmentation's `random` flag is left false); std::rand is not used, so no seed option.
 /// No qualifying plane (e.g. one object alone, or an empty cloud) is not an error: found = false,

@@ -17,3 +17,5 @@ target_include_directories(obstacle_map_test SYSTEM PRIVATE ${OCTOMAP_INCLUDE_DI
 primgrasp_test(fit_primitives_test SOURCES fit_primitives_test.cc
                LIBS primgrasp_perception primgrasp_sim)
 primgrasp_test(fit_recorded_test SOURCES fit_recorded_test.cc LIBS primgrasp_perception)
+# The whole fit on every kind of shared cloud (world frames, mm, no table) against its truth.
+primgrasp_test(recorded_scenes_test SOURCES recorded_scenes_test.cc LIBS primgrasp_perception)

@@ -4,3 +4,5 @@ primgrasp_test(fit_eval_test SOURCES fit_eval_test.cc LIBS primgrasp_pipeline)
 primgrasp_test(scene_obstacles_test SOURCES scene_obstacles_test.cc LIBS primgrasp_pipeline)
 # A cloud's plan as a library call: from a file or from points, with a sensor pose.
 primgrasp_test(plan_cloud_test SOURCES plan_cloud_test.cc LIBS primgrasp_pipeline)
+# The fit on generated z-up world, lone-object, laser and floor scenes, with the default options.
+primgrasp_test(scene_kinds_fit_test SOURCES scene_kinds_fit_test.cc LIBS primgrasp_pipeline)
