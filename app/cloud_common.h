@@ -7,7 +7,7 @@
 
 namespace app {
 
-/// Adds --units, --max-range, --voxel-size, --up to `sub`.
+/// Adds --units, --max-range, --voxel-size, --up, --sensor, --frame to `sub`.
 void AddCloudSettings(CLI::App* sub, pipeline::CloudOptions* settings);
 
 }  // namespace app

@@ -78,6 +78,7 @@ CloudPlan PlanFit(perception::SceneFitResult fit, const std::string& source,
     out.messages.push_back(std::move(line));
   };
   planning::PlannerOptions& options = run.planner;
+  run.map.sensor_C = fit.sensor_C;  // the rays start where the sensor was
   say(fit.message);
   if (fit.scene.objects.empty()) {
     throw std::runtime_error(source + ": no graspable object found (" + fit.clusters.message + ")");
@@ -208,24 +209,14 @@ CloudPlan PlanCloud(const perception::PointCloud& cloud, const hand::HandModel& 
                     const PlanOptions& s, const CloudPlanOptions& cs,
                     const std::optional<Eigen::Isometry3d>& X_WC, const std::string& source) {
   CloudRun run = MakeCloudRun(s, cs);
-  perception::SceneFitResult fit;
   if (X_WC) {
     if (!X_WC->matrix().allFinite()) {
       throw std::invalid_argument(source + ": X_WC: the sensor pose must be finite");
     }
-    const Eigen::Isometry3d X_CW = X_WC->inverse();
-    perception::PointCloud cloud_C;
-    cloud_C.points.reserve(cloud.points.size());
-    for (const auto& p_WQ : cloud.points) {
-      cloud_C.points.push_back((X_CW * p_WQ.cast<double>()).cast<float>());
-    }
-    for (const auto& n_W : cloud.normals) {
-      cloud_C.normals.push_back((X_CW.linear() * n_W.cast<double>()).cast<float>());
-    }
-    fit = perception::FitCloud(cloud_C, run.fit);
-  } else {
-    fit = perception::FitCloud(cloud, run.fit);
+    // The points stay in W; the fit needs only where the sensor was (up comes from the data).
+    run.fit.sensor_C = X_WC->translation();
   }
+  perception::SceneFitResult fit = perception::FitCloud(cloud, run.fit);
   fit.scene.source_path = source;
   return PlanFit(std::move(fit), source, hand, s, cs, std::move(run));
 }

@@ -96,11 +96,11 @@ planning::ObjectPlan PlanFittedObject(const model::Scene& fitted, const model::S
 CloudPlan PlanCloud(const std::string& path, const hand::HandModel& hand,
                     const PlanOptions& options, const CloudPlanOptions& cloud_options);
 
-/// Fits the points `cloud` (perception::FitCloud) and plans its objects. Without `X_WC` the points
-/// are in the sensor's frame C; with it they are in a world frame W and the sensor's pose there is
-/// X_WC: each point is mapped to C (p_CQ = X_WC⁻¹ p_WQ) first, since the fit, the range and the
-/// octree's rays start at the sensor. The result is in C (frame "sensor"). `source` names the
-/// points in errors. Throws as the other PlanCloud does.
+/// Fits the points `cloud` (perception::FitCloud) and plans its objects, in the points' own frame
+/// W (named cloud_options.cloud.frame). `X_WC`, the sensor's pose in W, gives where the sensor
+/// was (the fit's sensor_C; its orientation is not needed: up comes from the data); without it
+/// the sensor is at W's origin or estimated (perception::SceneFitOptions::sensor_C). `source`
+/// names the points in errors. Throws as the other PlanCloud does.
 CloudPlan PlanCloud(const perception::PointCloud& cloud, const hand::HandModel& hand,
                     const PlanOptions& options, const CloudPlanOptions& cloud_options,
                     const std::optional<Eigen::Isometry3d>& X_WC = std::nullopt,
