@@ -6,5 +6,3 @@ add_library(primgrasp_arm
 )
 target_include_directories(primgrasp_arm PUBLIC ${PRIMGRASP_SOURCE_ROOT})
 target_link_libraries(primgrasp_arm PUBLIC primgrasp_model Eigen3::Eigen PRIVATE yaml-cpp)
-# BundledArmDir() falls back to the source tree's data/arms/<name>.
-target_compile_definitions(primgrasp_arm PRIVATE PRIMGRASP_SOURCE_ROOT="${PRIMGRASP_SOURCE_ROOT}")

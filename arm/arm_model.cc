@@ -12,6 +12,7 @@
 #include <stdexcept>
 
 #include "arm/dh.h"
+#include "model/data_dir.h"
 #include "model/pose.h"
 
 namespace arm {
@@ -363,18 +364,7 @@ std::string ToString(const JointVector& q) {
 }
 
 std::string BundledArmDir(const std::string& name) {
-  namespace fs = std::filesystem;
-  std::vector<fs::path> tried;
-  std::error_code ec;
-  const fs::path exe = fs::read_symlink("/proc/self/exe", ec);
-  if (!ec) tried.push_back((exe.parent_path() / ".." / "data" / "arms" / name).lexically_normal());
-  tried.push_back(fs::path(PRIMGRASP_SOURCE_ROOT) / "data" / "arms" / name);
-  for (const auto& dir : tried) {
-    if (fs::is_regular_file(dir / "arm.yaml", ec)) return dir.string();
-  }
-  std::string list;
-  for (const auto& dir : tried) list += (list.empty() ? "" : ", ") + dir.string();
-  throw std::runtime_error("the bundled arm '" + name + "' is not in any of: " + list);
+  return model::FindBundledDir("arms/" + name, "arm.yaml", "the bundled arm '" + name + "'");
 }
 
 }  // namespace arm

@@ -124,9 +124,9 @@ model::TriangleMesh PosedArmMesh(const ArmModel& arm, const JointVector& q);
 /// "q=[...]" with enough digits to paste into a test.
 std::string ToString(const JointVector& q);
 
-/// The folder of an arm bundled with primgrasp (data/arms/<name>): <dir of the running
-/// executable>/../data/arms/<name> if it holds arm.yaml, else the source tree's. Throws
-/// std::runtime_error naming both places when neither has it.
+/// The folder of an arm bundled with primgrasp (data/arms/<name>) in the first of
+/// model::DataDirCandidates() that holds its arm.yaml (an install's share/primgrasp, the build
+/// tree's data). Throws std::runtime_error naming every folder tried when none has it.
 std::string BundledArmDir(const std::string& name = "puma560");
 
 }  // namespace arm

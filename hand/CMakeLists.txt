@@ -9,5 +9,3 @@ target_include_directories(primgrasp_hand PUBLIC ${PRIMGRASP_SOURCE_ROOT})
 target_link_libraries(primgrasp_hand PUBLIC primgrasp_model Eigen3::Eigen
                       PRIVATE ${urdfdom_LIBRARIES} yaml-cpp tinyxml)
 target_include_directories(primgrasp_hand SYSTEM PRIVATE ${urdfdom_INCLUDE_DIRS})
-# BundledHandDir() falls back to the source tree's data/hands/barrett.
-target_compile_definitions(primgrasp_hand PRIVATE PRIMGRASP_SOURCE_ROOT="${PRIMGRASP_SOURCE_ROOT}")

@@ -196,10 +196,10 @@ std::vector<Eigen::Vector3d> FingertipPoints(const HandModel& hand,
 model::TriangleMesh PosedHandMesh(const HandModel& hand,
                                   const HandState& state);
 
-/// The folder of the hand bundled with primgrasp (data/hands/barrett): <dir of
-/// the running executable>/../data/hands/barrett if it holds hand.urdf, else
-/// the source tree's data/hands/barrett. Throws std::runtime_error naming both
-/// places when neither has it.
+/// The folder of the hand bundled with primgrasp (data/hands/barrett) in the
+/// first of model::DataDirCandidates() that holds its hand.urdf (an install's
+/// share/primgrasp, the build tree's data). Throws std::runtime_error naming
+/// every folder tried when none has it.
 std::string BundledHandDir();
 
 }  // namespace hand

@@ -10,6 +10,10 @@ add_library(primgrasp_model
   mesh_properties.cc
   object_meshes.cc
   signed_distance.cc
+  data_dir.cc
 )
 target_include_directories(primgrasp_model PUBLIC ${PRIMGRASP_SOURCE_ROOT})
-target_link_libraries(primgrasp_model PUBLIC Eigen3::Eigen Threads::Threads PRIVATE yaml-cpp)
+target_link_libraries(primgrasp_model PUBLIC Eigen3::Eigen Threads::Threads PRIVATE yaml-cpp
+                      ${CMAKE_DL_LIBS})
+# FindBundledDir() falls back to the source tree's data/.
+target_compile_definitions(primgrasp_model PRIVATE PRIMGRASP_SOURCE_ROOT="${PRIMGRASP_SOURCE_ROOT}")
