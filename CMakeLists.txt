@@ -14,6 +14,7 @@ option(PRIMGRASP_WERROR "Treat compiler warnings as errors" OFF)
 set(PRIMGRASP_SANITIZE "" CACHE STRING "Sanitizers to build with, e.g. address;undefined")
 option(PRIMGRASP_BUILD_TESTS "Build the tests" ON)
 option(PRIMGRASP_BUILD_BENCH "Build the benchmarks" ON)
+option(PRIMGRASP_BUILD_PYTHON "Build the Python module (pybind11)" ON)
 
 # Never -march=native: PCL and Eigen built with other SIMD flags crash on alignment.
 add_compile_options(-Wall -Wextra -Wpedantic)
@@ -50,6 +51,12 @@ add_subdirectory(viz)
 add_subdirectory(pipeline)
 add_subdirectory(app)
 add_subdirectory(tools)
+
+# libprimgrasp.so, the install rules and the CMake package (find_package(primgrasp)).
+include(cmake/install.cmake)
+if(PRIMGRASP_BUILD_PYTHON)
+  add_subdirectory(python)
+endif()
 
 if(PRIMGRASP_BUILD_TESTS)
   enable_testing()

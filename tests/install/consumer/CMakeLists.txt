@@ -1,0 +1,5 @@
+cmake_minimum_required(VERSION 3.22)
+project(plan_mug LANGUAGES CXX)
+find_package(primgrasp REQUIRED)
+add_executable(plan_mug main.cc)
+target_link_libraries(plan_mug PRIVATE primgrasp::primgrasp)
