@@ -12,6 +12,7 @@ packages=(
   libfcl-dev liboctomap-dev libqhull-dev
   libpcl-dev libopencv-dev libpng-dev
   libgtest-dev libgmock-dev libbenchmark-dev
+  python3-dev pybind11-dev python3-numpy python3-pytest
 )
 missing=()
 for p in "${packages[@]}"; do
