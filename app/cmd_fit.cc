@@ -51,9 +51,9 @@ void AddFitCommand(CLI::App& app, Runner* runner) {
   auto args = std::make_shared<FitArgs>();
   auto* sub = app.add_subcommand(
       "fit",
-      "Fit shape primitives to the objects of a recorded cloud (PCD or PLY, sensor frame): clean, "
-      "find the table, cluster, fit spheres, cylinders, cones and boxes. Writes the scene in the "
-      "model format (frame sensor, metres), or prints it.");
+      "Fit shape primitives to the objects of a recorded cloud (PCD or PLY, in any frame): clean, "
+      "find the table (if any), cluster, fit spheres, cylinders, cones and boxes. Writes the scene "
+      "in the model format (in the cloud's frame, metres), or prints it.");
   sub->add_option("cloud", args->cloud_path, "Cloud file (.pcd or .ply)")->required();
   sub->add_option("-o,--out", args->out_path, "Scene file to write (default: print the YAML)");
   sub->add_option("--seed", args->seed, "Seed of the fitter's RANSAC")->capture_default_str();
