@@ -26,6 +26,12 @@ if(PRIMGRASP_SANITIZE)
   add_link_options(-fsanitize=${_san})
   # GCC 12 with sanitizers warns "may be used uninitialized" inside libstdc++'s <regex>.
   add_compile_options(-Wno-maybe-uninitialized)
+  # Eigen stops trusting malloc's 16-byte alignment under AddressSanitizer and then frees with its
+  # handmade scheme (the pointer stored before the block), while Debian's PCL libraries, built
+  # without sanitizers, allocate points with plain malloc and free them with plain free: a cloud
+  # one side allocates and the other frees is a heap overflow. Keep the scheme the binaries use;
+  # glibc's and ASan's malloc both return 16-byte-aligned blocks on x86-64.
+  add_compile_definitions(EIGEN_MALLOC_ALREADY_ALIGNED=1)
 endif()
 
 set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})
