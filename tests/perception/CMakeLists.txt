@@ -1,7 +1,7 @@
 # The perception tests write their PCD fixtures with PCL, so PCL is linked here too (tests only).
 find_package(PCL 1.13 REQUIRED COMPONENTS common io)
 primgrasp_test(perception_test SOURCES load_cloud_test.cc clean_cloud_test.cc
-               support_plane_test.cc clusters_test.cc
+               support_plane_test.cc clusters_test.cc eigen_allocation_test.cc
                LIBS primgrasp_perception ${PCL_LIBRARIES})
 target_include_directories(perception_test SYSTEM PRIVATE ${PCL_INCLUDE_DIRS})
 
