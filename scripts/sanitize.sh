@@ -8,8 +8,10 @@ set -euo pipefail
 cd "$(dirname "$0")/.."
 
 export PRIMGRASP_BUILD_DIR=build-asan
+# No Python module: a sanitized extension cannot load into the plain python3 interpreter (the
+# sanitizer runtime must come first in the process).
 export PRIMGRASP_CMAKE_ARGS="-DPRIMGRASP_SANITIZE=address;undefined -DCMAKE_BUILD_TYPE=RelWithDebInfo \
--DPRIMGRASP_WERROR=ON -DPRIMGRASP_BUILD_BENCH=OFF ${PRIMGRASP_CMAKE_ARGS:-}"
+-DPRIMGRASP_WERROR=ON -DPRIMGRASP_BUILD_BENCH=OFF -DPRIMGRASP_BUILD_PYTHON=OFF ${PRIMGRASP_CMAKE_ARGS:-}"
 # UBSan reports carry their stack too (both sanitizers stop the test at the first report).
 export UBSAN_OPTIONS="${UBSAN_OPTIONS:-print_stacktrace=1}"
 bash scripts/setup.sh

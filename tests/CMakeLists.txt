@@ -32,7 +32,11 @@ add_subdirectory(app)
 add_subdirectory(viz)
 add_subdirectory(perception)
 add_subdirectory(sim)
-add_subdirectory(install)
+# The installed package is consumed by a plain build: not under the sanitizers, whose runtime the
+# consumer would not link.
+if(NOT PRIMGRASP_SANITIZE)
+  add_subdirectory(install)
+endif()
 if(PRIMGRASP_BUILD_PYTHON)
   add_subdirectory(python)
 endif()
