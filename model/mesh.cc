@@ -11,7 +11,8 @@ namespace model {
 void TriangleMesh::Append(const TriangleMesh& other) {
   const int base = static_cast<int>(vertices.size());
   const bool keep_colors = !colors.empty() || (!other.colors.empty() && vertices.empty());
-  if (keep_colors && colors.size() < vertices.size()) colors.resize(vertices.size(), {200, 200, 200});
+  if (keep_colors && colors.size() < vertices.size())
+    colors.resize(vertices.size(), {200, 200, 200});
   vertices.insert(vertices.end(), other.vertices.begin(), other.vertices.end());
   for (const auto& t : other.triangles) triangles.push_back(t + Eigen::Vector3i::Constant(base));
   if (keep_colors) {
@@ -43,7 +44,8 @@ Eigen::Vector3d TriangleMesh::FaceNormal(int t) const {
 
 Eigen::AlignedBox3d TriangleMesh::Bounds() const {
   Eigen::AlignedBox3d box;
-  if (vertices.empty()) return Eigen::AlignedBox3d(Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero());
+  if (vertices.empty())
+    return Eigen::AlignedBox3d(Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero());
   for (const auto& v : vertices) box.extend(v);
   return box;
 }
@@ -58,9 +60,9 @@ void TriangleMesh::Validate(const std::string& what) const {
   for (size_t t = 0; t < triangles.size(); ++t) {
     for (int k = 0; k < 3; ++k) {
       if (triangles[t][k] < 0 || triangles[t][k] >= n) {
-        throw std::invalid_argument(what + ": triangle " + std::to_string(t) + " has vertex index " +
-                                    std::to_string(triangles[t][k]) + " outside [0, " +
-                                    std::to_string(n) + ")");
+        throw std::invalid_argument(what + ": triangle " + std::to_string(t) +
+                                    " has vertex index " + std::to_string(triangles[t][k]) +
+                                    " outside [0, " + std::to_string(n) + ")");
       }
     }
   }
@@ -115,8 +117,9 @@ TriangleMesh Revolve(const std::vector<std::pair<double, double>>& profile, int 
 }  // namespace internal
 
 TriangleMesh Tessellate(const Shape& shape, int segments) {
-  if (segments < 8) throw std::invalid_argument("Tessellate: segments must be >= 8; got " +
-                                                std::to_string(segments));
+  if (segments < 8)
+    throw std::invalid_argument("Tessellate: segments must be >= 8; got " +
+                                std::to_string(segments));
   using internal::Revolve;
   if (const auto* s = std::get_if<Sphere>(&shape)) {
     std::vector<std::pair<double, double>> profile;
@@ -209,15 +212,24 @@ double ReadAs(std::istream& in) {
 
 double ReadBinary(std::istream& in, PlyType t) {
   switch (t) {
-    case PlyType::kInt8: return ReadAs<std::int8_t>(in);
-    case PlyType::kUint8: return ReadAs<std::uint8_t>(in);
-    case PlyType::kInt16: return ReadAs<std::int16_t>(in);
-    case PlyType::kUint16: return ReadAs<std::uint16_t>(in);
-    case PlyType::kInt32: return ReadAs<std::int32_t>(in);
-    case PlyType::kUint32: return ReadAs<std::uint32_t>(in);
-    case PlyType::kFloat32: return ReadAs<float>(in);
-    case PlyType::kFloat64: return ReadAs<double>(in);
-    case PlyType::kNone: break;
+    case PlyType::kInt8:
+      return ReadAs<std::int8_t>(in);
+    case PlyType::kUint8:
+      return ReadAs<std::uint8_t>(in);
+    case PlyType::kInt16:
+      return ReadAs<std::int16_t>(in);
+    case PlyType::kUint16:
+      return ReadAs<std::uint16_t>(in);
+    case PlyType::kInt32:
+      return ReadAs<std::int32_t>(in);
+    case PlyType::kUint32:
+      return ReadAs<std::uint32_t>(in);
+    case PlyType::kFloat32:
+      return ReadAs<float>(in);
+    case PlyType::kFloat64:
+      return ReadAs<double>(in);
+    case PlyType::kNone:
+      break;
   }
   return std::nan("");
 }
@@ -231,7 +243,8 @@ TriangleMesh ReadPly(const std::string& path) {
   if (!in) throw std::runtime_error(path + ": cannot open PLY file");
   std::string line;
   std::getline(in, line);
-  if (line.rfind("ply", 0) != 0) throw std::runtime_error(path + ": not a PLY file (no 'ply' magic)");
+  if (line.rfind("ply", 0) != 0)
+    throw std::runtime_error(path + ": not a PLY file (no 'ply' magic)");
   std::string format;
   std::vector<PlyElement> elements;
   while (std::getline(in, line)) {
@@ -314,7 +327,15 @@ TriangleMesh ReadPly(const std::string& path) {
             throw std::runtime_error(path + ": truncated or bad list in " + e.name + " " +
                                      std::to_string(i));
           }
-          for (int j = 0; j < static_cast<int>(n); ++j) face.push_back(static_cast<int>(read(p.value)));
+          for (int j = 0; j < static_cast<int>(n); ++j) {
+            // A list that runs past the file's end stops here, before a NaN becomes an index.
+            const double v = read(p.value);
+            if (!src || !(std::abs(v) < 2147483647.0)) {
+              throw std::runtime_error(path + ": truncated or bad list in " + e.name + " " +
+                                       std::to_string(i));
+            }
+            face.push_back(static_cast<int>(v));
+          }
         } else {
           scalars[k] = read(p.value);
         }

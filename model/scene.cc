@@ -496,6 +496,12 @@ Scene LoadScene(const std::string& path) {
     throw std::runtime_error(path + ": cannot open scene file (" +
                              (fs::exists(path, ec) ? "not a regular file" : "no such file") + ")");
   }
+  const auto bytes = fs::file_size(path, ec);
+  if (!ec && bytes > kMaxSceneFileBytes) {
+    throw std::runtime_error(path + ": " + std::to_string(bytes) +
+                             " bytes, more than a scene file may have (" +
+                             std::to_string(kMaxSceneFileBytes >> 20) + " MiB)");
+  }
   std::ifstream in(path, std::ios::binary);
   std::stringstream text;
   text << in.rdbuf();

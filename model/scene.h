@@ -11,6 +11,7 @@
 /// geometry in the same frame W, in metres.
 
 #include <Eigen/Geometry>
+#include <cstdint>
 #include <optional>
 #include <string>
 #include <vector>
@@ -69,6 +70,10 @@ struct Scene {
 /// 1e-3 (smaller errors are normalised), a mesh file that does not exist, and a
 /// name used twice.
 Scene LoadScene(const std::string& path);
+
+/// The largest scene file LoadScene reads (a hand-made model is a few kilobytes; yaml-cpp bounds
+/// the nesting depth itself).
+inline constexpr std::uintmax_t kMaxSceneFileBytes = std::uintmax_t{16} << 20;
 
 /// The scene as YAML text (units: m; numbers printed in the shortest form that
 /// reads back exactly, so LoadScene(WriteScene(s)) reproduces s). Absolute mesh

@@ -10,6 +10,7 @@
 #include <algorithm>
 #include <cctype>
 #include <cmath>
+#include <cstddef>
 #include <cstdint>
 #include <cstring>
 #include <filesystem>
@@ -121,7 +122,67 @@ void ExtractXyz(const std::string& path, const pcl::PCLPointCloud2& c, LoadResul
   }
 }
 
+// What a header may declare before PCL allocates for it, so that a small file cannot ask for
+// gigabytes: at most kMaxCloudBytes of point data, and no more than the file can hold (binary:
+// every byte; ASCII: at least a byte a point; binary_compressed: LZF expands at most ~100 times).
+void CheckDeclaredSize(const std::string& path, size_t points, size_t point_bytes, int data_type) {
+  std::error_code ec;
+  const size_t file_bytes = std::filesystem::file_size(path, ec);
+  if (ec) Fail(path, "cannot read its size: " + ec.message());
+  const size_t ratio = data_type == 2 ? 100 : 1;
+  const size_t per_point = data_type == 0 ? 1 : point_bytes;
+  if (points > kMaxCloudBytes / point_bytes) {
+    Fail(path, "the header declares " + std::to_string(points) + " points of " +
+                   std::to_string(point_bytes) + " bytes, more than the " +
+                   std::to_string(kMaxCloudBytes >> 20) + " MiB a cloud may hold");
+  }
+  if (points * per_point > ratio * file_bytes) {
+    Fail(path, "the header declares " + std::to_string(points) + " points, more than its " +
+                   std::to_string(file_bytes) + " bytes can hold (truncated or garbled header)");
+  }
+}
+
+// The sizes a PCD header declares, read before PCL (whose readHeader already allocates for them):
+// the larger of WIDTH x HEIGHT and POINTS, the bytes a point takes (SIZE x COUNT summed) and the
+// DATA kind (0 ascii, 1 binary, 2 binary_compressed). Nothing is checked when the header does not
+// parse; PCL then reports it.
+void CheckPcdHeader(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  std::string line;
+  size_t width = 0, height = 1, points = 0, read = 0;
+  std::vector<size_t> sizes, counts;
+  int data = -1;
+  while (read < 65536 && std::getline(in, line)) {
+    read += line.size() + 1;
+    std::istringstream ls(line);
+    std::string key;
+    ls >> key;
+    if (key == "WIDTH") ls >> width;
+    if (key == "HEIGHT") ls >> height;
+    if (key == "POINTS") ls >> points;
+    for (auto* list : {key == "SIZE" ? &sizes : nullptr, key == "COUNT" ? &counts : nullptr}) {
+      if (list == nullptr) continue;
+      for (size_t v; ls >> v;) list->push_back(v);
+    }
+    if (key == "DATA") {
+      std::string kind;
+      ls >> kind;
+      data = kind == "ascii" ? 0 : kind == "binary" ? 1 : kind == "binary_compressed" ? 2 : -1;
+      break;
+    }
+  }
+  if (data < 0 || sizes.empty()) return;
+  size_t point_bytes = 0;
+  for (size_t i = 0; i < sizes.size(); ++i) {
+    point_bytes += std::min<size_t>(sizes[i], 8) *
+                   std::min<size_t>(i < counts.size() ? counts[i] : 1, 1 << 20);
+  }
+  const size_t cells = height > 0 && width > SIZE_MAX / height ? SIZE_MAX : width * height;
+  CheckDeclaredSize(path, std::max(cells, points), std::max<size_t>(1, point_bytes), data);
+}
+
 void ReadPcd(const std::string& path, LoadResult* r) {
+  CheckPcdHeader(path);
   pcl::PCDReader reader;
   pcl::PCLPointCloud2 header;
   Eigen::Vector4f origin;
@@ -179,6 +240,8 @@ long PlyHeaderVertexCount(const std::string& path) {
 void ReadPlyFile(const std::string& path, LoadResult* r) {
   const long expected = PlyHeaderVertexCount(path);
   if (expected <= 0) Fail(path, "the PLY header declares no vertices");
+  // At least 6 bytes a vertex (ASCII "0 0 0\n"; binary: 3 floats), and the cap.
+  CheckDeclaredSize(path, static_cast<size_t>(expected), 6, 1);
   pcl::PLYReader reader;
   pcl::PCLPointCloud2 cloud;
   if (reader.read(path, cloud) < 0)

@@ -69,6 +69,11 @@ LoadResult LoadCloud(const std::string& path, const LoadOptions& options = {});
 std::string DetectUnits(const PointCloud& cloud, double* diagonal = nullptr,
                         double* median_spacing = nullptr);
 
+/// The most point data (bytes, as the file's fields declare them) a cloud file may ask for; a
+/// header that declares more, or more than the file's size can hold, is refused before any
+/// allocation.
+inline constexpr size_t kMaxCloudBytes = size_t{1} << 30;
+
 inline constexpr double kMmMinDiagonal = 20.0;
 inline constexpr double kMmMinSpacing = 0.05;
 

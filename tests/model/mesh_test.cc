@@ -1,9 +1,9 @@
 #include "model/mesh.h"
 
+#include <gtest/gtest.h>
+
 #include <cstdio>
 #include <fstream>
-
-#include <gtest/gtest.h>
 
 #include "model/atomic_file.h"
 #include "tests/common/test_util.h"
@@ -36,7 +36,8 @@ TEST(PlyTest, WriteThenReadRoundTrips) {
   TriangleMesh m = Tessellate(Cylinder(0.04, 0.1), 16);
   m.Paint({10, 20, 30});
   const std::string path = ::testing::TempDir() + "/roundtrip.ply";
-  WriteFileAtomically(path, [&](std::ostream& out) { WritePly(out, m); }, true);
+  WriteFileAtomically(
+      path, [&](std::ostream& out) { WritePly(out, m); }, true);
   const TriangleMesh r = ReadPly(path);
   ASSERT_EQ(r.vertices.size(), m.vertices.size());
   ASSERT_EQ(r.triangles.size(), m.triangles.size());
@@ -81,6 +82,16 @@ TEST(PlyTest, TruncatedAndGarbledFilesNameTheFile) {
   }
   EXPECT_THROW_MESSAGE(ReadPly(path), "bad.ply: not a PLY file");
   EXPECT_THROW_MESSAGE(ReadPly(path + ".missing"), "bad.ply.missing: cannot open");
+  {
+    // A binary face whose list runs past the end of the file: refused at the first missing index.
+    std::ofstream f(path, std::ios::binary);
+    f << "ply\nformat binary_little_endian 1.0\nelement vertex 0\nproperty float x\n"
+         "property float y\nproperty float z\nelement face 1\n"
+         "property list uchar int vertex_indices\nend_header\n";
+    f.put(static_cast<char>(250));
+    f.write("\0\0\0\0", 4);
+  }
+  EXPECT_THROW_MESSAGE(ReadPly(path), "bad.ply: truncated or bad list in face 0");
 }
 
 TEST(AtomicFileTest, FailedWriterLeavesTheOldFileAndNoTemporary) {

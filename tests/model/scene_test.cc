@@ -189,6 +189,15 @@ struct BadCase {
   std::string pattern;  // regex the message must contain
 };
 
+// A file past kMaxSceneFileBytes is refused before it is read or parsed (a sparse file: the
+// size is what counts).
+TEST(SceneLoadTest, OversizedFileIsRefusedBeforeParsing) {
+  const std::string path = TestDir() + "/huge.yaml";
+  WriteText(path, "units: m\n");
+  fs::resize_file(path, kMaxSceneFileBytes + 1);
+  EXPECT_THROW_MESSAGE(LoadScene(path), "huge.yaml: [0-9]+ bytes, more than a scene file may have");
+}
+
 TEST(SceneLoadTest, MalformedFilesNameFileLineAndField) {
   const std::string dir = TestDir();
   WriteMesh(dir + "/mug.ply");

@@ -317,6 +317,30 @@ TEST(LoadCloudTest, BadFilesThrowNamingTheFile) {
   EXPECT_THROW_MESSAGE(LoadCloud(txt), "cloud.xyz: unknown cloud format");
 }
 
+// A few hundred bytes that declare billions of points are refused before anything is allocated:
+// more than the file could hold, or more than kMaxCloudBytes of point data.
+TEST(LoadCloudTest, HeadersThatAskForMoreThanTheFileHoldsAreRefused) {
+  const std::string header =
+      "VERSION .7\nFIELDS x y z\nSIZE 4 4 4\nTYPE F F F\nCOUNT 1 1 1\nHEIGHT 1\n"
+      "VIEWPOINT 0 0 0 1 0 0 0\n";
+  for (const char* data : {"binary", "binary_compressed", "ascii"}) {
+    SCOPED_TRACE(data);
+    const std::string path = TempPath(std::string("huge_") + data + ".pcd");
+    WriteText(path, header + "WIDTH 4000000000\nPOINTS 4000000000\nDATA " + data + "\n" +
+                        std::string(64, '\0'));
+    EXPECT_THROW_MESSAGE(LoadCloud(path), "huge_.*declares 4000000000 points");
+  }
+  const std::string big = TempPath("big_binary.pcd");
+  WriteText(big, header + "WIDTH 1000000\nPOINTS 1000000\nDATA binary\n" + std::string(120, 'a'));
+  EXPECT_THROW_MESSAGE(LoadCloud(big), "big_binary.pcd: .*more than its [0-9]+ bytes can hold");
+  const std::string ply = TempPath("huge.ply");
+  WriteText(ply,
+            "ply\nformat binary_little_endian 1.0\nelement vertex 2000000000\nproperty float x\n"
+            "property float y\nproperty float z\nend_header\n" +
+                std::string(36, '\0'));
+  EXPECT_THROW_MESSAGE(LoadCloud(ply), "huge.ply: .*declares");
+}
+
 TEST(LoadCloudTest, InvalidUnitsOptionIsRejected) {
   LoadOptions o;
   o.units = "cm";
