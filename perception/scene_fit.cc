@@ -22,6 +22,12 @@ double Since(std::chrono::steady_clock::time_point t0) {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
 }
 
+// "[x, y, z]", for messages.
+std::string Bracketed(const Eigen::Vector3d& v) {
+  return "[" + std::to_string(v.x()) + ", " + std::to_string(v.y()) + ", " + std::to_string(v.z()) +
+         "]";
+}
+
 // Every position of `r` moved by `t` (the fit ran with the sensor at the origin; the results go
 // back to the cloud's frame).
 void Translate(const Eigen::Vector3d& t, SceneFitResult* r) {
@@ -331,14 +337,13 @@ SceneFitResult FitAtOrigin(const PointCloud& input, const SceneFitOptions& optio
   // does: the noise-cluster bound scales with the area a point stands for, from the median
   // distance to the nearest neighbour of up to 1000 points, when that is over 1.5 voxels.
   int min_cluster = options.cluster.min_size;
-  double spacing = 0;
   if (n > 1) {
     std::vector<int> probe;
     for (size_t i = 0; i < n; i += std::max<size_t>(1, n / 1000))
       probe.push_back(static_cast<int>(i));
     std::vector<double> d = neighbours->MeanNeighbourDistances(probe, 1, 1);
     std::nth_element(d.begin(), d.begin() + d.size() / 2, d.end());
-    spacing = d[d.size() / 2];
+    const double spacing = d[d.size() / 2];
     const double dense = std::max(options.clean.voxel_size, 1e-3);
     if (spacing > 1.5 * dense) {
       min_cluster =
@@ -570,14 +575,11 @@ SceneFitResult FitCloud(const PointCloud& input, const SceneFitOptions& options)
     centre /= static_cast<double>(r.support.inliers.size());
     const Eigen::Vector3d estimate =
         centre + options.sensor_estimate_height * r.support.plane.head<3>();
-    const std::string why = "the support lies above the sensor at [" + std::to_string(sensor.x()) +
-                            ", " + std::to_string(sensor.y()) + ", " + std::to_string(sensor.z()) +
-                            "]";
     r = internal::FitWithSensor(input, options, estimate, true);
     r.sensor_source = "estimated";
-    r.message = "sensor: estimated at [" + std::to_string(estimate.x()) + ", " +
-                std::to_string(estimate.y()) + ", " + std::to_string(estimate.z()) + "] (" + why +
-                ")\n" + r.message;
+    r.message = "sensor: estimated at " + internal::Bracketed(estimate) +
+                " (the support lies above the sensor at " + internal::Bracketed(sensor) + ")\n" +
+                r.message;
   }
   return r;
 }
