@@ -11,6 +11,7 @@ add_library(primgrasp_pipeline
   plan_cloud.cc
   grasps_json.cc
   json_read.cc
+  contacts_file.cc
   grasps_file.cc
   evaluate.cc
   simulate.cc
