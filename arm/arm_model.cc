@@ -13,7 +13,9 @@
 
 #include "arm/dh.h"
 #include "model/data_dir.h"
+#include "model/input_limits.h"
 #include "model/pose.h"
+#include "model/yaml_limits.h"
 
 namespace arm {
 namespace internal {
@@ -229,7 +231,7 @@ ArmModel ArmModel::Load(const std::string& dir) {
   if (!fs::is_directory(dir, ec))
     throw std::runtime_error("arm folder '" + dir + "' is not a folder");
   const std::string path = (fs::path(dir) / "arm.yaml").string();
-  if (!fs::is_regular_file(path, ec)) throw std::runtime_error(path + ": no such file");
+  model::CheckFileSize(path, model::kMaxTextFileBytes, "an arm file");
   std::ifstream in(path);
   std::stringstream text;
   text << in.rdbuf();
@@ -241,6 +243,7 @@ ArmModel ArmModel::Load(const std::string& dir) {
     throw std::runtime_error(path + ":" + std::to_string(e.mark.line + 1) +
                              ": invalid YAML: " + e.msg);
   }
+  model::CheckYamlNodes(doc, path);
   const internal::ArmYaml y(path);
   y.Map(doc, "", {"name", "joints", "links"});
   ArmModel arm;

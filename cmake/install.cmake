@@ -37,9 +37,10 @@ install(TARGETS primgrasp RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 install(TARGETS primgrasp_library EXPORT primgraspTargets
   LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})
 foreach(module model sim hand arm planning perception physics pipeline)
-  # fcl_mesh.h and octree_fill.h speak FCL and OctoMap: internal to the library.
+  # fcl_mesh.h, octree_fill.h and yaml_limits.h speak FCL, OctoMap and yaml-cpp: internal.
   install(DIRECTORY ${module} DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/primgrasp
-    FILES_MATCHING PATTERN "*.h" PATTERN "fcl_mesh.h" EXCLUDE PATTERN "octree_fill.h" EXCLUDE)
+    FILES_MATCHING PATTERN "*.h" PATTERN "fcl_mesh.h" EXCLUDE PATTERN "octree_fill.h" EXCLUDE
+    PATTERN "yaml_limits.h" EXCLUDE)
 endforeach()
 install(DIRECTORY data/ DESTINATION ${CMAKE_INSTALL_DATADIR}/primgrasp)
 

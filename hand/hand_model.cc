@@ -16,9 +16,12 @@
 #include <set>
 #include <sstream>
 #include <stdexcept>
+#include <string>
 
+#include "model/input_limits.h"
 #include "model/pose.h"
 #include "model/shapes.h"
+#include "model/yaml_limits.h"
 
 namespace hand {
 namespace internal {
@@ -92,10 +95,7 @@ class ScopedCapture {
 };
 
 std::string ReadFile(const std::string& path) {
-  std::error_code ec;
-  if (!fs::exists(path, ec)) throw std::runtime_error(path + ": no such file");
-  if (!fs::is_regular_file(path, ec))
-    throw std::runtime_error(path + ": not a regular file");
+  model::CheckFileSize(path, model::kMaxTextFileBytes, "a hand file");
   std::ifstream in(path, std::ios::binary);
   if (!in) throw std::runtime_error(path + ": cannot open for reading");
   std::ostringstream s;
@@ -104,8 +104,51 @@ std::string ReadFile(const std::string& path) {
   return s.str();
 }
 
+// The deepest element nesting of `xml` (comments, CDATA, declarations and quoted attribute
+// values skipped). TinyXML parses recursively, so depth is checked before it sees the text.
+int XmlDepth(const std::string& xml) {
+  int depth = 0, deepest = 0;
+  size_t i = 0;
+  const auto skip_past = [&](const char* end) {
+    const size_t at = xml.find(end, i);
+    i = at == std::string::npos ? xml.size() : at + std::char_traits<char>::length(end);
+  };
+  while ((i = xml.find('<', i)) != std::string::npos) {
+    if (xml.compare(i, 4, "<!--") == 0) {
+      skip_past("-->");
+    } else if (xml.compare(i, 9, "<![CDATA[") == 0) {
+      skip_past("]]>");
+    } else if (xml.compare(i, 2, "<?") == 0 || xml.compare(i, 2, "<!") == 0) {
+      skip_past(">");
+    } else if (xml.compare(i, 2, "</") == 0) {
+      --depth;
+      skip_past(">");
+    } else {
+      char quote = 0;
+      size_t j = i + 1;
+      for (; j < xml.size(); ++j) {
+        if (quote) {
+          if (xml[j] == quote) quote = 0;
+        } else if (xml[j] == '"' || xml[j] == '\'') {
+          quote = xml[j];
+        } else if (xml[j] == '>') {
+          break;
+        }
+      }
+      if (j < xml.size() && xml[j - 1] != '/') deepest = std::max(deepest, ++depth);
+      i = j;
+    }
+  }
+  return deepest;
+}
+
 urdf::ModelInterfaceSharedPtr ParseUrdf(const std::string& path) {
   const std::string xml = ReadFile(path);
+  constexpr int kMaxXmlDepth = 64;  // a URDF nests 4 deep
+  if (XmlDepth(xml) > kMaxXmlDepth) {
+    throw std::runtime_error(path + ": XML nested deeper than " + std::to_string(kMaxXmlDepth) +
+                             " elements");
+  }
   {
     // urdfdom reports XML errors without their line.
     TiXmlDocument doc;
@@ -369,6 +412,11 @@ void HandModel::ReadUrdf(const std::string& urdf_path) {
   const urdf::ModelInterfaceSharedPtr urdf = internal::ParseUrdf(urdf_path);
   const urdf::LinkConstSharedPtr root = urdf->getRoot();
   if (!root) throw std::runtime_error(urdf_path + ": no root link");
+  if (urdf->links_.size() > kMaxHandLinks || urdf->joints_.size() > kMaxHandLinks) {
+    throw std::runtime_error(urdf_path + ": " + std::to_string(urdf->links_.size()) + " links and " +
+                             std::to_string(urdf->joints_.size()) + " joints; a hand may have " +
+                             std::to_string(kMaxHandLinks) + " of each");
+  }
   std::vector<urdf::LinkConstSharedPtr> order;
   std::vector<urdf::JointConstSharedPtr>
       carried_by;  // the joint that carries order[i]
@@ -511,6 +559,7 @@ void HandModel::ReadGraspYaml(const std::string& yaml_path,
     throw std::runtime_error(yaml_path + ":" + std::to_string(e.mark.line + 1) +
                              ": invalid YAML: " + e.msg);
   }
+  model::CheckYamlNodes(doc, yaml_path);
   try {
     yr.CheckKeys(doc, "",
                  {"name", "palm_frame", "dofs", "fingers", "breakaway",

@@ -110,6 +110,10 @@ struct HandState {
   std::string ToString() const;
 };
 
+/// The most links (and joints) a hand.urdf may have: a hand has a few dozen; the tree is walked
+/// recursively, so a hostile chain of thousands is refused rather than followed.
+inline constexpr size_t kMaxHandLinks = 256;
+
 /// An immutable hand description (but for SetLinkMaterial), loaded and
 /// validated from a folder.
 class HandModel {

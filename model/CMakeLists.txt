@@ -11,6 +11,8 @@ add_library(primgrasp_model
   object_meshes.cc
   signed_distance.cc
   data_dir.cc
+  input_limits.cc
+  yaml_limits.cc
 )
 target_include_directories(primgrasp_model PUBLIC ${PRIMGRASP_SOURCE_ROOT})
 target_link_libraries(primgrasp_model PUBLIC Eigen3::Eigen Threads::Threads PRIVATE yaml-cpp

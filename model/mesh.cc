@@ -2,9 +2,12 @@
 
 #include <cmath>
 #include <cstring>
+#include <filesystem>
 #include <fstream>
 #include <sstream>
 #include <stdexcept>
+
+#include "model/input_limits.h"
 
 namespace model {
 
@@ -239,8 +242,12 @@ double ReadBinary(std::istream& in, PlyType t) {
 
 TriangleMesh ReadPly(const std::string& path) {
   using namespace internal;
+  std::error_code ec;
+  if (!std::filesystem::exists(path, ec)) throw std::runtime_error(path + ": cannot open PLY file");
+  CheckFileSize(path, kMaxMeshFileBytes, "a mesh file");  // before open: a FIFO blocks
   std::ifstream in(path, std::ios::binary);
   if (!in) throw std::runtime_error(path + ": cannot open PLY file");
+  const long file_bytes = static_cast<long>(std::filesystem::file_size(path));
   std::string line;
   std::getline(in, line);
   if (line.rfind("ply", 0) != 0)
@@ -258,6 +265,12 @@ TriangleMesh ReadPly(const std::string& path) {
       PlyElement e;
       ls >> e.name >> e.count;
       if (!ls || e.count < 0) throw std::runtime_error(path + ": bad element line '" + line + "'");
+      // Each element takes a byte or more: a count beyond the file's size is refused, not looped.
+      if (e.count > file_bytes) {
+        throw std::runtime_error(path + ": element '" + e.name + "' declares " +
+                                 std::to_string(e.count) + " entries, more than the file's " +
+                                 std::to_string(file_bytes) + " bytes can hold");
+      }
       elements.push_back(e);
     } else if (word == "property") {
       if (elements.empty()) throw std::runtime_error(path + ": property before any element");

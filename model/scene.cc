@@ -13,6 +13,7 @@
 #include <system_error>
 
 #include "model/atomic_file.h"
+#include "model/yaml_limits.h"
 #include "model/pose.h"
 
 namespace model {
@@ -513,6 +514,7 @@ Scene LoadScene(const std::string& path) {
   } catch (const YAML::Exception& e) {
     reader.Fail(e.mark, "", "invalid YAML: " + e.msg);
   }
+  model::CheckYamlNodes(root, path);
   return internal::ReadScene(reader, root, path);
 }
 

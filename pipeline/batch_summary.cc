@@ -10,6 +10,9 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "model/input_limits.h"
+#include "pipeline/json_read.h"
+
 namespace pipeline {
 namespace internal {
 namespace {
@@ -94,12 +97,7 @@ std::string BatchSummaryLine(const BatchItemSummary& s) {
 nlohmann::json ParseBatchSummaryLine(const std::string& line, const std::string& source,
                                      int line_number) {
   const std::string where = source + ":" + std::to_string(line_number) + ": ";
-  nlohmann::json j;
-  try {
-    j = nlohmann::json::parse(line);
-  } catch (const nlohmann::json::parse_error& e) {
-    throw std::runtime_error(where + "not a JSON line: " + e.what());
-  }
+  const nlohmann::json j = ParseJsonText(line, source + ":" + std::to_string(line_number));
   if (!j.is_object()) throw std::runtime_error(where + "expected a JSON object");
   if (!j.contains("index") || !j["index"].is_number_integer() || j["index"].get<long>() < 0) {
     throw std::runtime_error(where + "index: expected a whole number >= 0");
@@ -114,11 +112,11 @@ nlohmann::json ParseBatchSummaryLine(const std::string& line, const std::string&
 
 std::vector<std::string> ReadBatchSummary(const std::string& path, bool repair) {
   std::vector<std::string> lines;
+  std::error_code ec;
+  if (!std::filesystem::exists(path, ec)) return lines;
+  model::CheckFileSize(path, model::kMaxJsonFileBytes, "a summary file");  // before open: a FIFO
   std::ifstream in(path, std::ios::binary);
-  if (!in) {
-    if (std::filesystem::exists(path)) throw std::runtime_error(path + ": cannot read");
-    return lines;
-  }
+  if (!in) throw std::runtime_error(path + ": cannot read");
   std::ostringstream buf;
   buf << in.rdbuf();
   const std::string text = buf.str();

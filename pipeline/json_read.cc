@@ -1,9 +1,12 @@
 #include "pipeline/json_read.h"
 
 #include <cmath>
+#include <filesystem>
 #include <fstream>
 #include <iterator>
 #include <stdexcept>
+
+#include "model/input_limits.h"
 
 namespace pipeline {
 
@@ -17,18 +20,34 @@ void Bad(const std::string& file, const std::string& field, const std::string& w
   throw std::runtime_error(file + ": " + field + ": " + what);
 }
 
-nlohmann::json ReadJsonFile(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw std::runtime_error(path + ": cannot open file");
-  const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+nlohmann::json ParseJsonText(const std::string& text, const std::string& source) {
+  // Refused while parsing, before the deep document exists: printing or walking one recurses.
+  const nlohmann::json::parser_callback_t depth = [&](int level, nlohmann::json::parse_event_t,
+                                                      nlohmann::json&) {
+    if (level > model::kMaxJsonDepth) {
+      throw std::runtime_error(source + ": nested deeper than " +
+                               std::to_string(model::kMaxJsonDepth) + " levels");
+    }
+    return true;
+  };
   try {
-    return nlohmann::json::parse(text);
+    return nlohmann::json::parse(text, depth);
   } catch (const nlohmann::json::parse_error& e) {
     std::string what = e.what();
     const size_t cut = what.find("] ");
     if (cut != std::string::npos) what = what.substr(cut + 2);
-    throw std::runtime_error(path + ": not valid JSON: " + what);
+    throw std::runtime_error(source + ": not valid JSON: " + what);
   }
+}
+
+nlohmann::json ReadJsonFile(const std::string& path) {
+  std::error_code ec;
+  if (!std::filesystem::exists(path, ec)) throw std::runtime_error(path + ": cannot open file");
+  model::CheckFileSize(path, model::kMaxJsonFileBytes, "a JSON file");  // before open: a FIFO blocks
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw std::runtime_error(path + ": cannot open file");
+  const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  return ParseJsonText(text, path);
 }
 
 void CheckKeys(const nlohmann::json& object, const std::vector<std::string>& known,

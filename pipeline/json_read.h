@@ -15,7 +15,12 @@ std::string Shown(const nlohmann::json& v);
 /// Throws std::runtime_error "file: field: what".
 [[noreturn]] void Bad(const std::string& file, const std::string& field, const std::string& what);
 
-/// Reads and parses `path`; throws naming the file when it cannot be read or is not JSON.
+/// Parses `text`; throws naming `source` when it is not JSON or nests deeper than
+/// model::kMaxJsonDepth levels.
+nlohmann::json ParseJsonText(const std::string& text, const std::string& source);
+
+/// Reads and parses `path` (ParseJsonText); throws naming the file when it cannot be read, is
+/// larger than model::kMaxJsonFileBytes or is not JSON.
 nlohmann::json ReadJsonFile(const std::string& path);
 
 /// Throws naming `where + key` for a key of `object` not in `known`.

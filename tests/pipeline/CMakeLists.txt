@@ -11,3 +11,5 @@ primgrasp_test(view_data_test SOURCES view_data_test.cc LIBS primgrasp_pipeline)
 # Contact reduction on planned grasps: the hand-made box and recorded clouds of boxes.
 primgrasp_test(contact_reduction_plan_test SOURCES contact_reduction_plan_test.cc
                LIBS primgrasp_pipeline)
+# Hostile input: alias bombs, deep nesting, oversized files and counts are refused by name.
+primgrasp_test(input_limits_test SOURCES input_limits_test.cc LIBS primgrasp_pipeline)
