@@ -15,6 +15,7 @@ set(PRIMGRASP_SANITIZE "" CACHE STRING "Sanitizers to build with, e.g. address;u
 option(PRIMGRASP_BUILD_TESTS "Build the tests" ON)
 option(PRIMGRASP_BUILD_BENCH "Build the benchmarks" ON)
 option(PRIMGRASP_BUILD_PYTHON "Build the Python module (pybind11)" ON)
+option(PRIMGRASP_FUZZ "Build the fuzz targets with libFuzzer (clang; scripts/fuzz.sh)" OFF)
 
 # Never -march=native: PCL and Eigen built with other SIMD flags crash on alignment.
 add_compile_options(-Wall -Wextra -Wpedantic)
@@ -26,13 +27,24 @@ if(PRIMGRASP_SANITIZE)
   add_compile_options(-fsanitize=${_san} -fno-omit-frame-pointer -fno-sanitize-recover=all)
   add_link_options(-fsanitize=${_san})
   # GCC 12 with sanitizers warns "may be used uninitialized" inside libstdc++'s <regex>.
-  add_compile_options(-Wno-maybe-uninitialized)
+  if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
+    add_compile_options(-Wno-maybe-uninitialized)
+  endif()
   # Eigen stops trusting malloc's 16-byte alignment under AddressSanitizer and then frees with its
   # handmade scheme (the pointer stored before the block), while Debian's PCL libraries, built
   # without sanitizers, allocate points with plain malloc and free them with plain free: a cloud
   # one side allocates and the other frees is a heap overflow. Keep the scheme the binaries use;
   # glibc's and ASan's malloc both return 16-byte-aligned blocks on x86-64.
   add_compile_definitions(EIGEN_MALLOC_ALREADY_ALIGNED=1)
+endif()
+
+if(PRIMGRASP_FUZZ)
+  if(NOT CMAKE_CXX_COMPILER_ID MATCHES "Clang")
+    message(FATAL_ERROR "PRIMGRASP_FUZZ needs clang (libFuzzer); got ${CMAKE_CXX_COMPILER_ID}: "
+                        "run scripts/fuzz.sh, which configures with clang++-14")
+  endif()
+  # Coverage feedback for libFuzzer in every part of the library a loader may reach.
+  add_compile_options(-fsanitize=fuzzer-no-link)
 endif()
 
 set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})
@@ -70,6 +82,8 @@ if(PRIMGRASP_BUILD_TESTS)
   find_package(GTest REQUIRED)
   add_subdirectory(tests)
 endif()
+# The fuzz targets (libFuzzer with PRIMGRASP_FUZZ; else replayers of their corpus, as tests).
+add_subdirectory(fuzz)
 if(PRIMGRASP_BUILD_BENCH)
   find_package(benchmark REQUIRED)
   add_subdirectory(bench)

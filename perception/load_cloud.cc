@@ -9,6 +9,7 @@
 
 #include <algorithm>
 #include <cctype>
+#include <charconv>
 #include <cmath>
 #include <cstddef>
 #include <cstdint>
@@ -17,6 +18,7 @@
 #include <fstream>
 #include <sstream>
 #include <stdexcept>
+#include <system_error>
 #include <vector>
 
 namespace perception {
@@ -155,43 +157,123 @@ void CheckDeclaredSize(const std::string& path, size_t points, size_t point_byte
   }
 }
 
-// The sizes a PCD header declares, read before PCL (whose readHeader already allocates for them):
-// the larger of WIDTH x HEIGHT and POINTS, the bytes a point takes (SIZE x COUNT summed) and the
-// DATA kind (0 ascii, 1 binary, 2 binary_compressed). Nothing is checked when the header does not
-// parse; PCL then reports it.
+// The PCD header, read before PCL (whose readHeader already allocates for what it declares, and
+// whose body readers trust it): FIELDS, SIZE, TYPE and COUNT must agree, one entry a field, each
+// a size and type PCD has; the points (the larger of WIDTH x HEIGHT and POINTS) times the bytes a
+// point takes must fit the cap and the file (CheckDeclaredSize); a compressed body's own sizes
+// must match. A header without a DATA line is left to PCL to report.
 void CheckPcdHeader(const std::string& path) {
   std::ifstream in(path, std::ios::binary);
   std::string line;
   size_t width = 0, height = 1, points = 0, read = 0;
   std::vector<size_t> sizes, counts;
+  std::vector<std::string> fields, types;
   int data = -1;
+  // Lines are split and keys matched as PCL's readHeader does: on blanks, tabs and '\r', a key
+  // by its first letters ("SIZEx" is SIZE), a later line replacing an earlier one.
   while (read < 65536 && std::getline(in, line)) {
     read += line.size() + 1;
-    std::istringstream ls(line);
-    std::string key;
-    ls >> key;
-    if (key == "WIDTH") ls >> width;
-    if (key == "HEIGHT") ls >> height;
-    if (key == "POINTS") ls >> points;
-    for (auto* list : {key == "SIZE" ? &sizes : nullptr, key == "COUNT" ? &counts : nullptr}) {
-      if (list == nullptr) continue;
-      for (size_t v; ls >> v;) list->push_back(v);
+    std::vector<std::string> st;
+    for (size_t at = 0; at < line.size();) {
+      const size_t start = line.find_first_not_of(" \t\r", at);
+      if (start == std::string::npos) break;
+      const size_t end = std::min(line.find_first_of(" \t\r", start), line.size());
+      st.push_back(line.substr(start, end - start));
+      at = end;
     }
-    if (key == "DATA") {
-      std::string kind;
-      ls >> kind;
-      data = kind == "ascii" ? 0 : kind == "binary" ? 1 : kind == "binary_compressed" ? 2 : -1;
+    if (st.empty() || st[0][0] == '#') continue;
+    const std::string& key = st[0];
+    const auto is = [&](const char* k) { return key.rfind(k, 0) == 0; };
+    const auto number = [&](const std::string& token) {
+      size_t v = 0;
+      const auto [end, ec] = std::from_chars(token.data(), token.data() + token.size(), v);
+      if (ec != std::errc() || end != token.data() + token.size()) {
+        Fail(path, "PCD header " + key + ": '" + token.substr(0, 20) +
+                       "' is not a whole number >= 0");
+      }
+      return v;
+    };
+    const auto numbers = [&] {
+      std::vector<size_t> out;
+      for (size_t i = 1; i < st.size(); ++i) out.push_back(number(st[i]));
+      return out;
+    };
+    const auto one = [&] {
+      if (st.size() != 2) Fail(path, "PCD header " + key + ": expected one number");
+      return number(st[1]);
+    };
+    if (is("FIELDS") || is("COLUMNS")) {
+      fields.assign(st.begin() + 1, st.end());
+    } else if (is("SIZE")) {
+      sizes = numbers();
+    } else if (is("TYPE")) {
+      types.assign(st.begin() + 1, st.end());
+    } else if (is("COUNT")) {
+      counts = numbers();
+    } else if (is("WIDTH")) {
+      width = one();
+    } else if (is("HEIGHT")) {
+      height = one();
+    } else if (is("POINTS")) {
+      points = one();
+    } else if (is("DATA")) {
+      const std::string kind = st.size() > 1 ? st[1] : "";
+      data = kind.rfind("binary_compressed", 0) == 0 ? 2 : kind.rfind("binary", 0) == 0 ? 1 : 0;
       break;
     }
   }
-  if (data < 0 || sizes.empty()) return;
+  if (data < 0) return;
+  // PCL reads a header whose FIELDS, SIZE, TYPE and COUNT disagree and then copies past its
+  // buffers: they are checked here, one entry per field, each a size and type PCD has.
+  if (fields.empty()) Fail(path, "the PCD header has no FIELDS");
+  const auto per_field = [&](const char* key, size_t n, bool optional) {
+    if ((n != 0 || !optional) && n != fields.size()) {
+      Fail(path, std::string("the PCD header's ") + key + " has " + std::to_string(n) +
+                     " entries for " + std::to_string(fields.size()) + " FIELDS");
+    }
+  };
+  per_field("SIZE", sizes.size(), false);
+  per_field("TYPE", types.size(), false);
+  per_field("COUNT", counts.size(), true);
+  for (size_t i = 0; i < fields.size(); ++i) {
+    if (sizes[i] != 1 && sizes[i] != 2 && sizes[i] != 4 && sizes[i] != 8) {
+      Fail(path, "SIZE of field '" + fields[i] + "' must be 1, 2, 4 or 8; got " +
+                     std::to_string(sizes[i]));
+    }
+    if (types[i] != "I" && types[i] != "U" && types[i] != "F") {
+      Fail(path, "TYPE of field '" + fields[i] + "' must be I, U or F; got '" + types[i] + "'");
+    }
+    if (!counts.empty() && counts[i] == 0) {
+      Fail(path, "COUNT of field '" + fields[i] + "' must be >= 1");
+    }
+  }
   size_t point_bytes = 0;
   for (size_t i = 0; i < sizes.size(); ++i) {
     point_bytes += std::min<size_t>(sizes[i], 8) *
                    std::min<size_t>(i < counts.size() ? counts[i] : 1, 1 << 20);
   }
   const size_t cells = height > 0 && width > SIZE_MAX / height ? SIZE_MAX : width * height;
-  CheckDeclaredSize(path, std::max(cells, points), std::max<size_t>(1, point_bytes), data);
+  const size_t declared = std::max(cells, points);
+  CheckDeclaredSize(path, declared, std::max<size_t>(1, point_bytes), data);
+  if (data != 2) return;
+  // A compressed body starts with its compressed and uncompressed sizes; PCL allocates the
+  // uncompressed size before it looks at the data, and reads the compressed size from the file.
+  const std::streamoff body = in.tellg();
+  std::uint32_t sizes_le[2] = {0, 0};
+  if (body < 0 || !in.read(reinterpret_cast<char*>(sizes_le), sizeof sizes_le)) {
+    Fail(path, "binary_compressed: the body has no sizes after the DATA line");
+  }
+  std::error_code ec;
+  const auto file_bytes = static_cast<std::uintmax_t>(std::filesystem::file_size(path, ec));
+  if (sizes_le[0] > file_bytes - static_cast<std::uintmax_t>(body) - sizeof sizes_le) {
+    Fail(path, "binary_compressed: the body declares " + std::to_string(sizes_le[0]) +
+                   " compressed bytes, more than the file holds");
+  }
+  if (sizes_le[1] != declared * point_bytes) {
+    Fail(path, "binary_compressed: the body declares " + std::to_string(sizes_le[1]) +
+                   " bytes uncompressed, but the header's " + std::to_string(declared) +
+                   " points take " + std::to_string(declared * point_bytes));
+  }
 }
 
 void ReadPcd(const std::string& path, LoadResult* r) {
@@ -233,21 +315,88 @@ void ReadPcd(const std::string& path, LoadResult* r) {
   ExtractXyz(path, cloud, r);
 }
 
+// PCL packs a vertex's colour into the field it makes at "red": a green, blue or alpha without a
+// red before it writes where no field is (an assertion in PCL, a crash without one).
+void CheckPlyColour(const std::string& path, const std::vector<std::string>& names) {
+  for (const char* prefix : {"", "diffuse_"}) {
+    bool red = false;
+    for (const std::string& name : names) {
+      const std::string bare = name.rfind(prefix, 0) == 0 ? name.substr(std::strlen(prefix)) : "";
+      if (bare == "red") red = true;
+      if ((bare == "green" || bare == "blue" || bare == "alpha") && !red) {
+        Fail(path, "vertex property '" + name + "' comes without a '" + prefix +
+                       "red' before it (colour is red, green, blue[, alpha])");
+      }
+    }
+  }
+}
+
+bool IsPlyType(const std::string& t) {
+  static const char* const kTypes[] = {"char",   "uchar",  "short",  "ushort", "int",   "uint",
+                                       "float",  "double", "int8",   "uint8",  "int16", "uint16",
+                                       "int32",  "uint32", "float32", "float64"};
+  return std::find(std::begin(kTypes), std::end(kTypes), t) != std::end(kTypes);
+}
+
 // The vertex count the PLY header declares (PCL's reader can stop short on a truncated file).
+// PCL's PLY parser asserts on header lines it does not expect, so every line is checked to be
+// one the PLY format has, word for word, before PCL sees the file.
 long PlyHeaderVertexCount(const std::string& path) {
   std::ifstream in(path, std::ios::binary);
   std::string line;
   if (!std::getline(in, line) || line.rfind("ply", 0) != 0)
     Fail(path, "not a PLY file (no 'ply' magic)");
-  while (std::getline(in, line)) {
-    std::istringstream ls(line);
-    std::string word, name;
-    long count = -1;
-    ls >> word;
-    if (word == "end_header") break;
-    if (word == "element" && (ls >> name >> count) && name == "vertex") return count;
+  long vertices = -1;
+  bool in_vertex = false, ended = false, any_element = false;
+  std::vector<std::string> names;
+  for (int number = 2; !ended && std::getline(in, line); ++number) {
+    if (!line.empty() && line.back() == '\r') line.pop_back();
+    std::vector<std::string> w;
+    {
+      std::istringstream ls(line);
+      for (std::string word; ls >> word;) w.push_back(word);
+    }
+    const auto bad = [&](const std::string& what) {
+      Fail(path, "header line " + std::to_string(number) + " '" + line.substr(0, 60) + "': " +
+                     what);
+    };
+    // PCL splits header lines on blanks and tabs only: other control characters, or a line
+    // starting with a blank, make words it cannot match (and asserts on).
+    const bool plain = std::all_of(line.begin(), line.end(), [](char c) {
+      return c == '\t' || (c >= 0x20 && c < 0x7f);
+    });
+    if (w.empty() || !plain || line[0] == ' ' || line[0] == '\t') bad("not a PLY header line");
+    const std::string& word = w[0];
+    if (word == "end_header") {
+      ended = true;
+    } else if (word == "comment") {
+    } else if (word == "format") {
+      if (w.size() != 3) bad("expected 'format KIND VERSION'");
+    } else if (word == "obj_info") {
+      if (w.size() != 3) bad("expected 'obj_info KEY VALUE'");
+    } else if (word == "element") {
+      long count = -1;
+      if (w.size() != 3 || !(std::istringstream(w[2]) >> count) || count < 0) {
+        bad("expected 'element NAME COUNT'");
+      }
+      any_element = true;
+      in_vertex = w[1] == "vertex" && vertices < 0;
+      if (in_vertex) vertices = count;
+    } else if (word == "property") {
+      if (!any_element) bad("a property before any element");
+      const bool list = w.size() == 5 && w[1] == "list" && IsPlyType(w[2]) && IsPlyType(w[3]);
+      if (!list && !(w.size() == 3 && IsPlyType(w[1]))) {
+        bad("expected 'property TYPE NAME' or 'property list TYPE TYPE NAME'");
+      }
+      if (in_vertex) names.push_back(w.back());
+    } else {
+      bad("not a PLY header line");
+    }
   }
-  Fail(path, "the PLY header has no 'element vertex' line before end_header");
+  if (!ended) Fail(path, "the PLY header has no end_header");
+  if (vertices < 0) Fail(path, "the PLY header has no 'element vertex' line before end_header");
+  CheckPlyColour(path, names);
+  return vertices;
 }
 
 void ReadPlyFile(const std::string& path, LoadResult* r) {

@@ -7,6 +7,9 @@
 #include <cmath>
 #include <cstdint>
 #include <filesystem>
+#include <fstream>
+#include <functional>
+#include <limits>
 #include <iostream>
 #include <mutex>
 #include <sstream>
@@ -14,6 +17,7 @@
 #include <unordered_map>
 
 #include "model/atomic_file.h"
+#include "model/input_limits.h"
 #include "model/octree_fill.h"
 #include "model/parallel_for.h"
 
@@ -279,6 +283,75 @@ bool QuietOctomap(F f) {
     ~Restore() { std::cerr.rdbuf(buffer); }
   } restore{std::cerr.rdbuf(announced.rdbuf())};
   return f();
+}
+
+// OctoMap's reader trusts the file: it reads past the end without noticing (and then keeps
+// making children from the last byte it read, without a depth limit), so a truncated or
+// hostile .bt asks for gigabytes. The header is read as OcTree::readBinary reads it and the node
+// stream walked, without building anything, before OctoMap sees the file.
+void CheckBtFile(const std::string& path) {
+  model::CheckFileSize(path, model::kMaxOctreeFileBytes, "an octree file");
+  std::ifstream file(path, std::ios::binary);
+  std::ostringstream whole;
+  whole << file.rdbuf();
+  const std::string bytes = whole.str();
+  std::istringstream s(bytes);
+  const auto fail = [&](const std::string& what) {
+    throw std::runtime_error(path + ": not an OctoMap binary octree (.bt): " + what);
+  };
+  std::string line;
+  std::getline(s, line);
+  if (line.rfind("# Octomap OcTree binary file", 0) != 0) fail("no '# Octomap OcTree binary file'");
+  std::string id;
+  long long size = -1;
+  double res = 0;
+  bool data = false;
+  for (std::string token; !data && s >> token;) {
+    if (token == "data") {
+      data = true;
+    } else if (token == "id") {
+      s >> id;
+    } else if (token == "res") {
+      s >> res;
+    } else if (token == "size") {
+      s >> size;
+    }
+    if (token != "id" && token != "res" && token != "size") {
+      // "data", a comment or an unknown keyword: OctoMap skips the rest of the line.
+      s.ignore(std::numeric_limits<std::streamsize>::max(), '\n');
+    }
+  }
+  if (!data) fail("no 'data' line");
+  if (id != "OcTree") fail("id '" + id + "', not OcTree");
+  if (!std::isfinite(res) || res <= 0) fail("res must be finite and > 0");
+  if (size < 0 || size > static_cast<long long>(UINT32_MAX)) fail("size out of range");
+  if (size == 0) return;
+  constexpr int kTreeDepth = 16;  // OcTree's fixed depth: leaves are at level 16
+  const std::streamoff body = s.tellg();
+  if (body < 0) fail("the node data ends early");
+  size_t at = static_cast<size_t>(body);
+  long long nodes = 1;
+  // Each node is two bytes, two bits per child: 01 occupied leaf, 10 free leaf, 11 inner node
+  // whose own two bytes follow (depth first, children in order).
+  const std::function<void(int)> walk = [&](int depth) {
+    if (at + 2 > bytes.size()) fail("the node data ends early");
+    const unsigned bits = static_cast<unsigned char>(bytes[at]) |
+                          static_cast<unsigned>(static_cast<unsigned char>(bytes[at + 1])) << 8;
+    at += 2;
+    for (int i = 0; i < 8; ++i) {
+      const unsigned child = (bits >> (2 * i)) & 3u;
+      if (child != 0) ++nodes;
+      if (child == 3) {
+        if (depth + 1 >= kTreeDepth) fail("a node below the tree's 16 levels");
+        walk(depth + 1);
+      }
+    }
+  };
+  walk(0);
+  if (nodes != size) {
+    fail("the header's size is " + std::to_string(size) + ", the data holds " +
+         std::to_string(nodes) + " nodes");
+  }
 }
 
 }  // namespace
@@ -611,10 +684,23 @@ model::OccupiedVoxels LoadObstacleVoxels(const std::string& path) {
   if (!std::filesystem::is_regular_file(path, ec)) {
     throw std::runtime_error(path + ": no such file");
   }
+  CheckBtFile(path);
   ObstacleMap map;
   octomap::OcTree& tree = ObstacleMapBuilder::Tree(map);
   if (!QuietOctomap([&] { return tree.readBinary(path); })) {
     throw std::runtime_error(path + ": not an OctoMap binary octree (.bt)");
+  }
+  // A leaf high in the tree stands for 8^(16 - depth) voxels of the finest level, each listed.
+  constexpr double kMaxVoxels = 1 << 22;  // a plan's map has ~10^5; listing 2^22 takes a second
+  double voxels = 0;
+  for (auto it = tree.begin_leafs(), end = tree.end_leafs(); it != end; ++it) {
+    if (tree.isNodeOccupied(*it)) voxels += std::pow(8.0, tree.getTreeDepth() - it.getDepth());
+  }
+  if (voxels > kMaxVoxels) {
+    throw std::runtime_error(path + ": the octree's occupied leaves hold " +
+                             std::to_string(static_cast<long long>(voxels)) +
+                             " voxels of its resolution, more than the " +
+                             std::to_string(static_cast<long long>(kMaxVoxels)) + " an obstacle map may have");
   }
   return map.OccupiedLeaves();
 }

@@ -1,6 +1,6 @@
 #include "pipeline/batch_manifest.h"
 
-#include <glob.h>
+#include <fnmatch.h>
 
 #include <algorithm>
 #include <cctype>
@@ -10,6 +10,7 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "model/input_limits.h"
 #include "pipeline/cloud_options.h"
 
 namespace pipeline {
@@ -47,22 +48,56 @@ std::vector<std::string> Fields(const std::string& line) {
 }
 
 // The files `pattern` (relative to `base`, unless absolute) matches, relative to `base` as the
-// pattern was, in byte order.
-std::vector<std::string> Expand(const std::string& pattern, const std::string& base) {
-  const std::string prefix =
-      fs::path(pattern).is_absolute() || base.empty() ? "" : (fs::path(base) / "").string();
-  glob_t g{};
-  const int rc = ::glob((prefix + pattern).c_str(), GLOB_NOSORT, nullptr, &g);
-  std::vector<std::string> matches;
-  if (rc == 0) {
-    for (size_t i = 0; i < g.gl_pathc; ++i) {
-      const std::string m = g.gl_pathv[i];
-      if (fs::is_regular_file(m)) matches.push_back(m.substr(prefix.size()));
-    }
+// pattern was, in byte order. One path component at a time, as glob(3) does (fnmatch on a
+// folder's names; a leading '.' only by a leading '.'), but counting the folder entries it looks
+// at: past kMaxPatternEntries it stops with an error, so that "/*/*/*/*" cannot walk a disk.
+std::vector<std::string> Expand(const std::string& pattern, const std::string& base,
+                                const std::string& source, int line) {
+  const bool absolute = fs::path(pattern).is_absolute();
+  const std::string prefix = absolute || base.empty() ? "" : (fs::path(base) / "").string();
+  std::vector<std::string> parts;
+  for (size_t at = 0; at <= pattern.size();) {
+    const size_t slash = std::min(pattern.find('/', at), pattern.size());
+    if (slash > at) parts.push_back(pattern.substr(at, slash - at));
+    at = slash + 1;
   }
-  ::globfree(&g);
-  std::sort(matches.begin(), matches.end());
-  return matches;
+  const auto join = [](const std::string& dir, const std::string& name) {
+    return dir.empty() ? name : dir.back() == '/' ? dir + name : dir + "/" + name;
+  };
+  std::vector<std::string> paths{absolute ? "/" : ""};
+  size_t examined = 0;
+  for (size_t k = 0; k < parts.size(); ++k) {
+    const bool last = k + 1 == parts.size();
+    std::vector<std::string> next;
+    for (const std::string& dir : paths) {
+      std::error_code ec;
+      if (!IsPattern(parts[k])) {
+        const std::string p = join(dir, parts[k]);
+        if (last ? fs::is_regular_file(prefix + p, ec) : fs::is_directory(prefix + p, ec)) {
+          next.push_back(p);
+        }
+        continue;
+      }
+      for (fs::directory_iterator it(prefix + (dir.empty() ? "." : dir), ec), end;
+           !ec && it != end; it.increment(ec)) {
+        if (++examined > kMaxPatternEntries) {
+          Fail(source, line,
+               "pattern '" + pattern + "' looks at more than " +
+                   std::to_string(kMaxPatternEntries) + " folder entries; make it narrower");
+        }
+        const std::string name = it->path().filename().string();
+        if (::fnmatch(parts[k].c_str(), name.c_str(), FNM_PERIOD) != 0) continue;
+        std::error_code type_ec;
+        if (last ? it->is_regular_file(type_ec) : it->is_directory(type_ec)) {
+          next.push_back(join(dir, name));
+        }
+      }
+    }
+    paths = std::move(next);
+  }
+  if (parts.empty()) paths.clear();
+  std::sort(paths.begin(), paths.end());
+  return paths;
 }
 
 std::string Resolve(const std::string& path, const std::string& base) {
@@ -97,6 +132,11 @@ std::string BatchItemName(const std::string& input) {
 BatchManifest ParseBatchManifest(const std::string& text, const std::string& source,
                                  const std::string& base_dir) {
   using internal::Fail;
+  const size_t nul = text.find('\0');
+  if (nul != std::string::npos) {
+    Fail(source, 1 + static_cast<int>(std::count(text.begin(), text.begin() + nul, '\n')),
+         "a NUL byte: a manifest is text");
+  }
   BatchManifest manifest;
   manifest.path = source;
   std::istringstream in(text);
@@ -157,7 +197,7 @@ BatchManifest ParseBatchManifest(const std::string& text, const std::string& sou
     if (!truth_star && internal::IsPattern(truth)) {
       Fail(source, number, "truth '" + truth + "': only '*' may stand in a truth pattern");
     }
-    const std::vector<std::string> matches = internal::Expand(input, base_dir);
+    const std::vector<std::string> matches = internal::Expand(input, base_dir, source, number);
     if (matches.empty()) {
       Fail(source, number,
            "pattern '" + input + "' matches no file" +
@@ -178,6 +218,11 @@ BatchManifest ParseBatchManifest(const std::string& text, const std::string& sou
 }
 
 BatchManifest ReadBatchManifest(const std::string& path) {
+  std::error_code ec;
+  if (!std::filesystem::exists(path, ec)) {
+    throw std::runtime_error(path + ": cannot read the manifest");
+  }
+  model::CheckFileSize(path, model::kMaxTextFileBytes, "a manifest");  // before open: a FIFO blocks
   std::ifstream in(path, std::ios::binary);
   if (!in) throw std::runtime_error(path + ": cannot read the manifest");
   std::ostringstream text;

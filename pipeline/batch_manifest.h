@@ -11,6 +11,7 @@
 /// matched (`scenes/*/cloud.pcd scenes/*/truth.yaml`). Files are not opened here: a missing or
 /// bad input is that item's error when it runs.
 
+#include <cstddef>
 #include <string>
 #include <vector>
 
@@ -32,11 +33,16 @@ struct BatchManifest {
   std::vector<BatchItem> items;
 };
 
+/// The most folder entries one pattern of a manifest may look at while it is expanded (a lab's
+/// dataset folder has thousands): beyond, the manifest is refused naming the pattern.
+inline constexpr size_t kMaxPatternEntries = 1000000;
+
 /// Parses manifest text; `source` names it in errors, `base_dir` is the folder relative paths
 /// start from (patterns are expanded there). Throws std::runtime_error "SOURCE:LINE: what" for a
 /// line with more than two fields, an input that is neither a cloud nor a model, a truth that is
 /// not a model, a truth with a `*` whose input is not a pattern of exactly one `*`, a pattern
-/// that matches no file, and for a manifest without any item.
+/// that matches no file or looks at more than kMaxPatternEntries folder entries, a NUL byte, and
+/// for a manifest without any item.
 BatchManifest ParseBatchManifest(const std::string& text, const std::string& source,
                                  const std::string& base_dir);
 

@@ -44,7 +44,7 @@ std::shared_ptr<fcl::BVHModel<BV>> MeshBvh(
 namespace internal {
 
 // FCL's OBBRSS fitter, keeping the OBB of every volume it fits, in the order asked.
-class RecordingFitter : public fcl::detail::BVFitterBase<fcl::OBBRSSd> {
+class RecordingFitter final : public fcl::detail::BVFitterBase<fcl::OBBRSSd> {
  public:
   void set(fcl::Vector3d* v, fcl::Triangle* t, fcl::BVHModelType type) override {
     fcl_.set(v, t, type);
@@ -66,7 +66,7 @@ class RecordingFitter : public fcl::detail::BVFitterBase<fcl::OBBRSSd> {
 };
 
 // Gives back the OBBs a RecordingFitter kept, in order.
-class ReplayFitter : public fcl::detail::BVFitterBase<fcl::OBBd> {
+class ReplayFitter final : public fcl::detail::BVFitterBase<fcl::OBBd> {
  public:
   explicit ReplayFitter(std::vector<fcl::OBBd> fitted) : fitted_(std::move(fitted)) {}
   void set(fcl::Vector3d*, fcl::Triangle*, fcl::BVHModelType) override {}

@@ -3,6 +3,7 @@
 # only when something is missing), then configures and builds build/ in Release with -j2.
 #   PRIMGRASP_BUILD_DIR   build folder (default: build)
 #   PRIMGRASP_CMAKE_ARGS  extra CMake arguments, e.g. "-DPRIMGRASP_WERROR=ON"
+#   PRIMGRASP_PACKAGES    more Debian packages to install (scripts/fuzz.sh: clang)
 set -euo pipefail
 cd "$(dirname "$0")/.."
 
@@ -16,6 +17,7 @@ packages=(
   libmujoco-dev  # the physics check (primgrasp simulate): MuJoCo 2.2
   libjs-three chromium  # the browser view: three.js inlined into view.html; headless tests of it
   slurm-wlm munge  # batch: the single-node Slurm test of scripts/slurm/batch.sbatch
+  ${PRIMGRASP_PACKAGES:-}
 )
 missing=()
 for p in "${packages[@]}"; do
