@@ -13,6 +13,7 @@
 #include <cmath>
 #include <cstddef>
 #include <cstdint>
+#include <cstdlib>
 #include <cstring>
 #include <filesystem>
 #include <fstream>
@@ -169,10 +170,16 @@ void CheckPcdHeader(const std::string& path) {
   std::vector<size_t> sizes, counts;
   std::vector<std::string> fields, types;
   int data = -1;
-  // Lines are split and keys matched as PCL's readHeader does: on blanks, tabs and '\r', a key
-  // by its first letters ("SIZEx" is SIZE), a later line replacing an earlier one.
+  std::streamoff body = -1;  // where the last DATA line ends
+  bool ended = false;        // a line without a key was met
+  // Lines are read as PCL's readHeader reads them: the key is the first word (any blank), matched
+  // by its first letters ("SIZEx" is SIZE); values are split on blanks, tabs and '\r'; a later
+  // line replaces an earlier one, DATA too; the header ends at the first line with no key.
   while (read < 65536 && std::getline(in, line)) {
     read += line.size() + 1;
+    if (line.empty()) continue;
+    std::string key;
+    std::istringstream(line) >> key;
     std::vector<std::string> st;
     for (size_t at = 0; at < line.size();) {
       const size_t start = line.find_first_not_of(" \t\r", at);
@@ -181,15 +188,14 @@ void CheckPcdHeader(const std::string& path) {
       st.push_back(line.substr(start, end - start));
       at = end;
     }
-    if (st.empty() || st[0][0] == '#') continue;
-    const std::string& key = st[0];
+    if (key.rfind('#', 0) == 0) continue;
     const auto is = [&](const char* k) { return key.rfind(k, 0) == 0; };
     const auto number = [&](const std::string& token) {
       size_t v = 0;
       const auto [end, ec] = std::from_chars(token.data(), token.data() + token.size(), v);
       if (ec != std::errc() || end != token.data() + token.size()) {
-        Fail(path, "PCD header " + key + ": '" + token.substr(0, 20) +
-                       "' is not a whole number >= 0");
+        Fail(path,
+             "PCD header " + key + ": '" + token.substr(0, 20) + "' is not a whole number >= 0");
       }
       return v;
     };
@@ -219,9 +225,13 @@ void CheckPcdHeader(const std::string& path) {
     } else if (is("DATA")) {
       const std::string kind = st.size() > 1 ? st[1] : "";
       data = kind.rfind("binary_compressed", 0) == 0 ? 2 : kind.rfind("binary", 0) == 0 ? 1 : 0;
+      body = in.tellg();
+    } else if (!is("VERSION") && !is("VIEWPOINT")) {
+      ended = true;
       break;
     }
   }
+  if (!ended && read >= 65536) Fail(path, "the PCD header is longer than 64 KiB");
   if (data < 0) return;
   // PCL reads a header whose FIELDS, SIZE, TYPE and COUNT disagree and then copies past its
   // buffers: they are checked here, one entry per field, each a size and type PCD has.
@@ -258,9 +268,9 @@ void CheckPcdHeader(const std::string& path) {
   if (data != 2) return;
   // A compressed body starts with its compressed and uncompressed sizes; PCL allocates the
   // uncompressed size before it looks at the data, and reads the compressed size from the file.
-  const std::streamoff body = in.tellg();
   std::uint32_t sizes_le[2] = {0, 0};
-  if (body < 0 || !in.read(reinterpret_cast<char*>(sizes_le), sizeof sizes_le)) {
+  in.clear();
+  if (body < 0 || !in.seekg(body) || !in.read(reinterpret_cast<char*>(sizes_le), sizeof sizes_le)) {
     Fail(path, "binary_compressed: the body has no sizes after the DATA line");
   }
   std::error_code ec;
@@ -273,6 +283,50 @@ void CheckPcdHeader(const std::string& path) {
     Fail(path, "binary_compressed: the body declares " + std::to_string(sizes_le[1]) +
                    " bytes uncompressed, but the header's " + std::to_string(declared) +
                    " points take " + std::to_string(declared * point_bytes));
+  }
+}
+
+// The header as PCL parsed it, checked against what its body readers assume before they run:
+// the fields lie one after another within a point, the data buffer holds WIDTH x HEIGHT points,
+// and the body is in the file (a compressed body's own sizes included).
+void CheckParsedPcdHeader(const std::string& path, const pcl::PCLPointCloud2& header, int data_type,
+                          unsigned int data_idx) {
+  std::uint64_t offset = 0;
+  for (const pcl::PCLPointField& f : header.fields) {
+    const std::uint64_t size = pcl::getFieldSize(f.datatype);
+    if (size == 0 || f.count < 1 || f.offset != offset) {
+      Fail(path, "PCD header: field '" + f.name + "' has no valid SIZE, TYPE and COUNT");
+    }
+    offset += size * f.count;
+  }
+  const std::uint64_t points = std::uint64_t{header.width} * header.height;
+  if (offset != header.point_step || header.data.size() != points * header.point_step) {
+    Fail(path, "PCD header: its fields take " + std::to_string(offset) + " bytes a point, for " +
+                   std::to_string(points) + " points the reader holds " +
+                   std::to_string(header.data.size()) + " bytes");
+  }
+  std::error_code ec;
+  const std::uint64_t file_bytes = std::filesystem::file_size(path, ec);
+  if (data_type == 0) return;
+  if (data_idx > file_bytes) Fail(path, "PCD header: DATA ends past the end of the file");
+  const std::uint64_t body = file_bytes - data_idx;
+  if (data_type == 1 && body < header.data.size()) {
+    Fail(path, "truncated: the binary body has " + std::to_string(body) + " bytes of the " +
+                   std::to_string(header.data.size()) + " the header declares");
+  }
+  if (data_type == 2) {
+    std::uint32_t sizes[2] = {0, 0};
+    std::ifstream in(path, std::ios::binary);
+    if (body < sizeof sizes || !in.seekg(data_idx) ||
+        !in.read(reinterpret_cast<char*>(sizes), sizeof sizes)) {
+      Fail(path, "binary_compressed: the body has no sizes after the DATA line");
+    }
+    if (sizes[0] > body - sizeof sizes || sizes[1] != header.data.size()) {
+      Fail(path, "binary_compressed: the body declares " + std::to_string(sizes[0]) +
+                     " bytes compressed and " + std::to_string(sizes[1]) +
+                     " uncompressed; the file has " + std::to_string(body - sizeof sizes) +
+                     " and the header's points take " + std::to_string(header.data.size()));
+    }
   }
 }
 
@@ -290,6 +344,7 @@ void ReadPcd(const std::string& path, LoadResult* r) {
   const size_t expected = static_cast<size_t>(header.width) * header.height;
   if (header.fields.empty()) Fail(path, "not a PCD file: the header has no FIELDS line");
   if (expected == 0) Fail(path, "the PCD header declares no points (WIDTH x HEIGHT = 0)");
+  CheckParsedPcdHeader(path, header, data_type, data_idx);
   // The VIEWPOINT is not applied to the points (they stay in the file's frame); its origin is
   // where the sensor was in that frame (the PCD specification's sensor acquisition pose).
   pcl::PCLPointCloud2 cloud;
@@ -332,9 +387,9 @@ void CheckPlyColour(const std::string& path, const std::vector<std::string>& nam
 }
 
 bool IsPlyType(const std::string& t) {
-  static const char* const kTypes[] = {"char",   "uchar",  "short",  "ushort", "int",   "uint",
-                                       "float",  "double", "int8",   "uint8",  "int16", "uint16",
-                                       "int32",  "uint32", "float32", "float64"};
+  static const char* const kTypes[] = {"char",  "uchar",  "short",   "ushort", "int",   "uint",
+                                       "float", "double", "int8",    "uint8",  "int16", "uint16",
+                                       "int32", "uint32", "float32", "float64"};
   return std::find(std::begin(kTypes), std::end(kTypes), t) != std::end(kTypes);
 }
 
@@ -348,6 +403,7 @@ long PlyHeaderVertexCount(const std::string& path) {
     Fail(path, "not a PLY file (no 'ply' magic)");
   long vertices = -1;
   bool in_vertex = false, ended = false, any_element = false;
+  std::uint32_t cols = 0, rows = 0;  // obj_info num_cols, num_rows
   std::vector<std::string> names;
   for (int number = 2; !ended && std::getline(in, line); ++number) {
     if (!line.empty() && line.back() == '\r') line.pop_back();
@@ -357,14 +413,13 @@ long PlyHeaderVertexCount(const std::string& path) {
       for (std::string word; ls >> word;) w.push_back(word);
     }
     const auto bad = [&](const std::string& what) {
-      Fail(path, "header line " + std::to_string(number) + " '" + line.substr(0, 60) + "': " +
-                     what);
+      Fail(path,
+           "header line " + std::to_string(number) + " '" + line.substr(0, 60) + "': " + what);
     };
     // PCL splits header lines on blanks and tabs only: other control characters, or a line
     // starting with a blank, make words it cannot match (and asserts on).
-    const bool plain = std::all_of(line.begin(), line.end(), [](char c) {
-      return c == '\t' || (c >= 0x20 && c < 0x7f);
-    });
+    const bool plain = std::all_of(line.begin(), line.end(),
+                                   [](char c) { return c == '\t' || (c >= 0x20 && c < 0x7f); });
     if (w.empty() || !plain || line[0] == ' ' || line[0] == '\t') bad("not a PLY header line");
     const std::string& word = w[0];
     if (word == "end_header") {
@@ -374,6 +429,9 @@ long PlyHeaderVertexCount(const std::string& path) {
       if (w.size() != 3) bad("expected 'format KIND VERSION'");
     } else if (word == "obj_info") {
       if (w.size() != 3) bad("expected 'obj_info KEY VALUE'");
+      // PCL takes these as the cloud's shape, read with atoi, the last line winning.
+      if (w[1] == "num_cols") cols = static_cast<std::uint32_t>(std::atoi(w[2].c_str()));
+      if (w[1] == "num_rows") rows = static_cast<std::uint32_t>(std::atoi(w[2].c_str()));
     } else if (word == "element") {
       long count = -1;
       if (w.size() != 3 || !(std::istringstream(w[2]) >> count) || count < 0) {
@@ -395,6 +453,12 @@ long PlyHeaderVertexCount(const std::string& path) {
   }
   if (!ended) Fail(path, "the PLY header has no end_header");
   if (vertices < 0) Fail(path, "the PLY header has no 'element vertex' line before end_header");
+  // With both, PCL lays the vertices out as cols x rows and writes past that when there are more.
+  if (cols != 0 && rows != 0 &&
+      std::uint64_t{cols} * rows != static_cast<std::uint64_t>(vertices)) {
+    Fail(path, "obj_info num_cols x num_rows = " + std::to_string(std::uint64_t{cols} * rows) +
+                   ", but the header declares " + std::to_string(vertices) + " vertices");
+  }
   CheckPlyColour(path, names);
   return vertices;
 }

@@ -49,10 +49,11 @@ std::vector<std::string> Fields(const std::string& line) {
 
 // The files `pattern` (relative to `base`, unless absolute) matches, relative to `base` as the
 // pattern was, in byte order. One path component at a time, as glob(3) does (fnmatch on a
-// folder's names; a leading '.' only by a leading '.'), but counting the folder entries it looks
-// at: past kMaxPatternEntries it stops with an error, so that "/*/*/*/*" cannot walk a disk.
+// folder's names; a leading '.' only by a leading '.'), but counting in `examined` the folder
+// entries the manifest's patterns look at: past kMaxPatternEntries it stops with an error, so
+// that "/*/*/*/*" cannot walk a disk.
 std::vector<std::string> Expand(const std::string& pattern, const std::string& base,
-                                const std::string& source, int line) {
+                                const std::string& source, int line, size_t* examined) {
   const bool absolute = fs::path(pattern).is_absolute();
   const std::string prefix = absolute || base.empty() ? "" : (fs::path(base) / "").string();
   std::vector<std::string> parts;
@@ -65,7 +66,6 @@ std::vector<std::string> Expand(const std::string& pattern, const std::string& b
     return dir.empty() ? name : dir.back() == '/' ? dir + name : dir + "/" + name;
   };
   std::vector<std::string> paths{absolute ? "/" : ""};
-  size_t examined = 0;
   for (size_t k = 0; k < parts.size(); ++k) {
     const bool last = k + 1 == parts.size();
     std::vector<std::string> next;
@@ -78,12 +78,12 @@ std::vector<std::string> Expand(const std::string& pattern, const std::string& b
         }
         continue;
       }
-      for (fs::directory_iterator it(prefix + (dir.empty() ? "." : dir), ec), end;
-           !ec && it != end; it.increment(ec)) {
-        if (++examined > kMaxPatternEntries) {
+      for (fs::directory_iterator it(prefix + (dir.empty() ? "." : dir), ec), end; !ec && it != end;
+           it.increment(ec)) {
+        if (++*examined > kMaxPatternEntries) {
           Fail(source, line,
-               "pattern '" + pattern + "' looks at more than " +
-                   std::to_string(kMaxPatternEntries) + " folder entries; make it narrower");
+               "pattern '" + pattern + "': the manifest's patterns look at more than " +
+                   std::to_string(kMaxPatternEntries) + " folder entries; make them narrower");
         }
         const std::string name = it->path().filename().string();
         if (::fnmatch(parts[k].c_str(), name.c_str(), FNM_PERIOD) != 0) continue;
@@ -139,6 +139,7 @@ BatchManifest ParseBatchManifest(const std::string& text, const std::string& sou
   }
   BatchManifest manifest;
   manifest.path = source;
+  size_t examined = 0;  // folder entries the patterns looked at
   std::istringstream in(text);
   std::string line;
   int number = 0;
@@ -197,7 +198,8 @@ BatchManifest ParseBatchManifest(const std::string& text, const std::string& sou
     if (!truth_star && internal::IsPattern(truth)) {
       Fail(source, number, "truth '" + truth + "': only '*' may stand in a truth pattern");
     }
-    const std::vector<std::string> matches = internal::Expand(input, base_dir, source, number);
+    const std::vector<std::string> matches =
+        internal::Expand(input, base_dir, source, number, &examined);
     if (matches.empty()) {
       Fail(source, number,
            "pattern '" + input + "' matches no file" +

@@ -33,15 +33,16 @@ struct BatchManifest {
   std::vector<BatchItem> items;
 };
 
-/// The most folder entries one pattern of a manifest may look at while it is expanded (a lab's
-/// dataset folder has thousands): beyond, the manifest is refused naming the pattern.
-inline constexpr size_t kMaxPatternEntries = 1000000;
+/// The most folder entries the patterns of one manifest may look at while they are expanded (a
+/// lab's dataset folder has thousands; listing this many takes about a second): beyond, the
+/// manifest is refused naming the pattern.
+inline constexpr size_t kMaxPatternEntries = 250000;
 
 /// Parses manifest text; `source` names it in errors, `base_dir` is the folder relative paths
 /// start from (patterns are expanded there). Throws std::runtime_error "SOURCE:LINE: what" for a
 /// line with more than two fields, an input that is neither a cloud nor a model, a truth that is
 /// not a model, a truth with a `*` whose input is not a pattern of exactly one `*`, a pattern
-/// that matches no file or looks at more than kMaxPatternEntries folder entries, a NUL byte, and
+/// that matches no file or takes the manifest past kMaxPatternEntries folder entries, a NUL byte, and
 /// for a manifest without any item.
 BatchManifest ParseBatchManifest(const std::string& text, const std::string& source,
                                  const std::string& base_dir);

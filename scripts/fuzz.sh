@@ -18,6 +18,7 @@ fi
 # clang 14 and its libFuzzer runtime, installed by setup.sh with the rest when missing.
 export PRIMGRASP_PACKAGES="clang-14 libclang-rt-14-dev"
 export PRIMGRASP_BUILD_DIR=build-fuzz
+export PRIMGRASP_TARGETS=fuzz_targets  # the library and the targets, not the command line
 export PRIMGRASP_CMAKE_ARGS="-DCMAKE_C_COMPILER=clang-14 -DCMAKE_CXX_COMPILER=clang++-14 \
 -DPRIMGRASP_FUZZ=ON -DPRIMGRASP_SANITIZE=address;undefined -DCMAKE_BUILD_TYPE=RelWithDebInfo \
 -DPRIMGRASP_BUILD_TESTS=OFF -DPRIMGRASP_BUILD_BENCH=OFF -DPRIMGRASP_BUILD_PYTHON=OFF \

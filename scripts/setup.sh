@@ -4,6 +4,7 @@
 #   PRIMGRASP_BUILD_DIR   build folder (default: build)
 #   PRIMGRASP_CMAKE_ARGS  extra CMake arguments, e.g. "-DPRIMGRASP_WERROR=ON"
 #   PRIMGRASP_PACKAGES    more Debian packages to install (scripts/fuzz.sh: clang)
+#   PRIMGRASP_TARGETS     build only these targets (default: all)
 set -euo pipefail
 cd "$(dirname "$0")/.."
 
@@ -34,4 +35,5 @@ fi
 build="${PRIMGRASP_BUILD_DIR:-build}"
 # shellcheck disable=SC2086  # PRIMGRASP_CMAKE_ARGS is a list of words on purpose
 cmake -S . -B "$build" -DCMAKE_BUILD_TYPE=Release ${PRIMGRASP_CMAKE_ARGS:-}
-cmake --build "$build" -j2
+# shellcheck disable=SC2086  # PRIMGRASP_TARGETS is a list of targets on purpose
+cmake --build "$build" -j2 ${PRIMGRASP_TARGETS:+--target $PRIMGRASP_TARGETS}

@@ -430,5 +430,62 @@ TEST(LoadCloudRecordedTest, MugScenePutsTheMugWhereProvenanceSays) {
   for (const auto& p : r.cloud.points) ASSERT_GT(p.z(), 0.f);
 }
 
+// Headers PCL would trust into a crash or an assertion are refused first, naming what is wrong.
+TEST(LoadCloudTest, HeadersPclWouldMisreadAreRefusedByName) {
+  const std::string pcd_head =
+      "FIELDS x y z\nSIZE 4 4 4\nTYPE F F F\nWIDTH 2\nHEIGHT 1\nPOINTS 2\n";
+  const std::string ascii_points = "0 0 1\n0.1 0 1\n";
+  struct Case {
+    const char* name;
+    std::string text;
+    const char* message;
+  };
+  const Case cases[] = {
+      {"no_size.pcd",
+       "FIELDS x y z\nTYPE F F F\nWIDTH 2\nHEIGHT 1\nPOINTS 2\nDATA ascii\n" + ascii_points,
+       "SIZE has 0 entries for 3 FIELDS"},
+      {"size_3.pcd",
+       "FIELDS x y z\nSIZE 4 3 4\nTYPE F F F\nWIDTH 2\nHEIGHT 1\nPOINTS 2\nDATA ascii\n" +
+           ascii_points,
+       "SIZE of field 'y' must be 1, 2, 4 or 8; got 3"},
+      {"later_size.pcd", pcd_head + "SIZE 4 0 4\nDATA ascii\n" + ascii_points,
+       "SIZE of field 'y' must be 1, 2, 4 or 8; got 0"},
+      {"count_0.pcd", pcd_head + "COUNT 1 1 0\nDATA ascii\n" + ascii_points,
+       "COUNT of field 'z' must be >= 1"},
+      {"bad_width.pcd", "FIELDS x y z\nSIZE 4 4 4\nTYPE F F F\nWIDTH two\nDATA ascii\n",
+       "PCD header WIDTH: 'two' is not a whole number"},
+      {"compressed_1gb.pcd",
+       pcd_head + "DATA binary_compressed\n" + std::string("\x04\0\0\0\0\0\0\x40", 8) + "abcd",
+       "the body declares 1073741824 bytes uncompressed, but the header's 2 points take 24"},
+      {"no_red.ply",
+       "ply\nformat ascii 1.0\nelement vertex 1\nproperty float x\nproperty float y\n"
+       "property float z\nproperty uchar blue\nend_header\n0 0 1 7\n",
+       "vertex property 'blue' comes without a 'red' before it"},
+      {"blank_obj_info.ply",
+       "ply\nformat ascii 1.0\n obj_info is_mesh 0\nelement vertex 1\nproperty float x\n"
+       "property float y\nproperty float z\nend_header\n0 0 1\n",
+       "header line 3 ' obj_info is_mesh 0': not a PLY header line"},
+      {"shape.ply",
+       "ply\nformat ascii 1.0\nobj_info num_cols 1\nobj_info num_rows 1\nelement vertex 2\n"
+       "property float x\nproperty float y\nproperty float z\nend_header\n0 0 1\n0 0 2\n",
+       "num_cols x num_rows = 1, but the header declares 2 vertices"},
+  };
+  for (const Case& c : cases) {
+    const std::string path = TempPath(c.name);
+    WriteText(path, c.text);
+    EXPECT_THROW_MESSAGE(LoadCloud(path), std::string(c.name) + ": .*" + c.message);
+  }
+  // The well-formed versions of the same files load.
+  const std::string good = TempPath("good.pcd");
+  WriteText(good, pcd_head + "COUNT 1 1 1\nDATA ascii\n" + ascii_points);
+  EXPECT_EQ(LoadCloud(good).cloud.size(), 2u);
+  const std::string good_ply = TempPath("good.ply");
+  WriteText(good_ply,
+            "ply\nformat ascii 1.0\nobj_info num_cols 2\nobj_info num_rows 1\nelement vertex 2\n"
+            "property float x\nproperty float y\nproperty float z\nproperty uchar red\n"
+            "property uchar green\nproperty uchar blue\nend_header\n0 0 1 1 2 3\n0 0 2 4 5 6\n");
+  EXPECT_EQ(LoadCloud(good_ply).cloud.size(), 2u);
+}
+
 }  // namespace
 }  // namespace perception

@@ -13,6 +13,7 @@
 #include "hand/hand_model.h"
 #include "model/mesh.h"
 #include "model/scene.h"
+#include "pipeline/batch_manifest.h"
 #include "pipeline/batch_summary.h"
 #include "pipeline/contacts_file.h"
 #include "pipeline/grasps_file.h"
@@ -166,6 +167,13 @@ TEST_F(InputLimitsTest, HandWithTooManyLinksOrTooDeepXmlIsRefused) {
   // Comments, quoted '>' and self-closing tags do not count as nesting.
   std::string fine = std::string(PRIMGRASP_DATA_DIR) + "/hands/barrett";
   EXPECT_NO_THROW(hand::HandModel::Load(fine));
+}
+
+TEST_F(InputLimitsTest, ManifestWithANulByteIsRefusedNamingItsLine) {
+  Write("a.pcd", "");
+  const std::string text = std::string("a.pcd\n/*/*/*") + '\0' + "x.pcd\n";
+  EXPECT_THROW_MESSAGE(pipeline::ReadBatchManifest(Write("m.txt", text)),
+                       "m\\.txt:2: a NUL byte: a manifest is text");
 }
 
 }  // namespace
