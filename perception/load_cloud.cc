@@ -162,7 +162,7 @@ void CheckDeclaredSize(const std::string& path, size_t points, size_t point_byte
 // whose body readers trust it): FIELDS, SIZE, TYPE and COUNT must agree, one entry a field, each
 // a size and type PCD has; the points (the larger of WIDTH x HEIGHT and POINTS) times the bytes a
 // point takes must fit the cap and the file (CheckDeclaredSize); a compressed body's own sizes
-// must match. A header without a DATA line is left to PCL to report.
+// must match. A header without a DATA line is checked as ASCII (PCL then reports the DATA).
 void CheckPcdHeader(const std::string& path) {
   std::ifstream in(path, std::ios::binary);
   std::string line;
@@ -232,10 +232,11 @@ void CheckPcdHeader(const std::string& path) {
     }
   }
   if (!ended && read >= 65536) Fail(path, "the PCD header is longer than 64 KiB");
-  if (data < 0) return;
+  // Checked with or without a DATA line: PCL allocates at POINTS, before it looks for DATA.
+  if (data < 0) data = 0;
   // PCL reads a header whose FIELDS, SIZE, TYPE and COUNT disagree and then copies past its
   // buffers: they are checked here, one entry per field, each a size and type PCD has.
-  if (fields.empty()) Fail(path, "the PCD header has no FIELDS");
+  if (fields.empty()) Fail(path, "not a PCD file: the header has no FIELDS line");
   const auto per_field = [&](const char* key, size_t n, bool optional) {
     if ((n != 0 || !optional) && n != fields.size()) {
       Fail(path, std::string("the PCD header's ") + key + " has " + std::to_string(n) +
