@@ -45,6 +45,9 @@ if(PRIMGRASP_FUZZ)
   endif()
   # Coverage feedback for libFuzzer in every part of the library a loader may reach.
   add_compile_options(-fsanitize=fuzzer-no-link)
+  # Line tables are all a sanitizer or libFuzzer report needs (file:line); full debug information
+  # would make the objects three times larger and the build slower.
+  add_compile_options(-gline-tables-only)
 endif()
 
 set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})

@@ -2,29 +2,42 @@
 # Builds the fuzz targets (libFuzzer, AddressSanitizer + UndefinedBehaviorSanitizer, clang 14)
 # in build-fuzz, and runs them (docs/fuzzing.md).
 #   scripts/fuzz.sh                          install clang if missing, build build-fuzz
-#   scripts/fuzz.sh --run SECONDS [TARGET...]  then run each target (all by default) for SECONDS
-#                                            from its seeds; exits non-zero at the first finding
+#   scripts/fuzz.sh --test [CTEST ARGS...]   also build the perception and planning tests there and
+#                                            run them with every target's seeds and regressions
+#                                            (default: ctest -L 'perception|planning|fuzz')
+#   scripts/fuzz.sh --run SECONDS [TARGET...]  run each target (all by default) for SECONDS from
+#                                            its seeds; exits non-zero at the first finding
 #   PRIMGRASP_CMAKE_ARGS  extra CMake arguments, e.g. "-DCMAKE_CXX_COMPILER_LAUNCHER=ccache"
 #   FUZZ_FLAGS            extra libFuzzer flags for --run, e.g. "-jobs=2 -workers=2"
 set -euo pipefail
 cd "$(dirname "$0")/.."
 
+mode=build
 seconds=""
-if [ "${1:-}" = "--run" ]; then
-  seconds="${2:?--run needs SECONDS}"
-  shift 2
-fi
+case "${1:-}" in
+  --run) mode=run; seconds="${2:?--run needs SECONDS}"; shift 2 ;;
+  --test) mode=test; shift ;;
+esac
 
 # clang 14 and its libFuzzer runtime, installed by setup.sh with the rest when missing.
 export PRIMGRASP_PACKAGES="clang-14 libclang-rt-14-dev"
 export PRIMGRASP_BUILD_DIR=build-fuzz
-export PRIMGRASP_TARGETS=fuzz_targets  # the library and the targets, not the command line
+# The library and the targets, not the command line; with --test the two modules' tests too.
+export PRIMGRASP_TARGETS=fuzz_targets
+[ "$mode" = test ] && PRIMGRASP_TARGETS="fuzz_targets tests_perception tests_planning"
 export PRIMGRASP_CMAKE_ARGS="-DCMAKE_C_COMPILER=clang-14 -DCMAKE_CXX_COMPILER=clang++-14 \
 -DPRIMGRASP_FUZZ=ON -DPRIMGRASP_SANITIZE=address;undefined -DCMAKE_BUILD_TYPE=RelWithDebInfo \
--DPRIMGRASP_BUILD_TESTS=OFF -DPRIMGRASP_BUILD_BENCH=OFF -DPRIMGRASP_BUILD_PYTHON=OFF \
+-DPRIMGRASP_BUILD_TESTS=ON -DPRIMGRASP_BUILD_BENCH=OFF -DPRIMGRASP_BUILD_PYTHON=OFF \
 ${PRIMGRASP_CMAKE_ARGS:-}"
 bash scripts/setup.sh
-[ -n "$seconds" ] || exit 0
+
+if [ "$mode" = test ]; then
+  # UBSan reports carry their stack too (both sanitizers stop the test at the first report).
+  export UBSAN_OPTIONS="${UBSAN_OPTIONS:-print_stacktrace=1}"
+  [ $# -gt 0 ] || set -- -L 'perception|planning|fuzz'
+  exec ctest --test-dir build-fuzz --output-on-failure -j2 "$@"
+fi
+[ "$mode" = run ] || exit 0
 
 targets=("$@")
 if [ ${#targets[@]} -eq 0 ]; then
@@ -42,8 +55,9 @@ for t in "${targets[@]}"; do
   seeds=("fuzz/corpus/$t")
   [ -d "fuzz/regressions/$t" ] && seeds+=("fuzz/regressions/$t")
   echo "fuzz: $t for ${seconds} s" >&2
-  # New inputs go to the work corpus; a finding is written as build-fuzz/crash-*, leak-*, oom-*
-  # or timeout-* and stops the run. stderr of the loaders (PCL's reader talks) is closed.
+  # New inputs go to the work corpus; a finding is written as build-fuzz/TARGET-crash-*
+  # (-leak-, -oom-, -timeout-) and stops the run. stderr of the loaders (PCL's reader talks) is
+  # closed.
   # shellcheck disable=SC2086  # FUZZ_FLAGS is a list of flags on purpose
   "build-fuzz/fuzz_$t" -max_total_time="$seconds" -timeout=10 -rss_limit_mb=2048 \
     -malloc_limit_mb=2048 -close_fd_mask=2 -print_final_stats=1 \

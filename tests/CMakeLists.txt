@@ -14,13 +14,18 @@ target_compile_definitions(primgrasp_test_common INTERFACE
   PRIMGRASP_BINARY="$<TARGET_FILE:primgrasp>")
 
 # primgrasp_test(NAME SOURCES... LIBS libs...). Each test carries its module's folder name as a
-# ctest label, so `ctest -L 'perception|planning'` runs those modules' tests.
+# ctest label, so `ctest -L 'perception|planning'` runs those modules' tests, and the target
+# tests_MODULE builds them alone (scripts/fuzz.sh --test builds tests_perception tests_planning).
 function(primgrasp_test name)
   cmake_parse_arguments(T "" "" "SOURCES;LIBS" ${ARGN})
   add_executable(${name} ${T_SOURCES})
   target_link_libraries(${name} PRIVATE primgrasp_test_common ${T_LIBS})
   get_filename_component(module ${CMAKE_CURRENT_SOURCE_DIR} NAME)
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600 LABELS ${module})
+  if(NOT TARGET tests_${module})
+    add_custom_target(tests_${module})
+  endif()
+  add_dependencies(tests_${module} ${name})
 endfunction()
 
 add_subdirectory(model)
