@@ -13,8 +13,9 @@
 #include <system_error>
 
 #include "model/atomic_file.h"
-#include "model/yaml_limits.h"
+#include "model/input_limits.h"
 #include "model/pose.h"
+#include "model/yaml_limits.h"
 
 namespace model {
 namespace internal {
@@ -497,12 +498,7 @@ Scene LoadScene(const std::string& path) {
     throw std::runtime_error(path + ": cannot open scene file (" +
                              (fs::exists(path, ec) ? "not a regular file" : "no such file") + ")");
   }
-  const auto bytes = fs::file_size(path, ec);
-  if (!ec && bytes > kMaxSceneFileBytes) {
-    throw std::runtime_error(path + ": " + std::to_string(bytes) +
-                             " bytes, more than a scene file may have (" +
-                             std::to_string(kMaxSceneFileBytes >> 20) + " MiB)");
-  }
+  CheckFileSize(path, kMaxSceneFileBytes, "a scene file");
   std::ifstream in(path, std::ios::binary);
   std::stringstream text;
   text << in.rdbuf();

@@ -9,8 +9,9 @@
 #include <filesystem>
 #include <fstream>
 #include <functional>
-#include <limits>
 #include <iostream>
+#include <iterator>
+#include <limits>
 #include <mutex>
 #include <sstream>
 #include <stdexcept>
@@ -291,11 +292,7 @@ bool QuietOctomap(F f) {
 // stream walked, without building anything, before OctoMap sees the file.
 void CheckBtFile(const std::string& path) {
   model::CheckFileSize(path, model::kMaxOctreeFileBytes, "an octree file");
-  std::ifstream file(path, std::ios::binary);
-  std::ostringstream whole;
-  whole << file.rdbuf();
-  const std::string bytes = whole.str();
-  std::istringstream s(bytes);
+  std::ifstream s(path, std::ios::binary);
   const auto fail = [&](const std::string& what) {
     throw std::runtime_error(path + ": not an OctoMap binary octree (.bt): " + what);
   };
@@ -327,9 +324,10 @@ void CheckBtFile(const std::string& path) {
   if (size < 0 || size > static_cast<long long>(UINT32_MAX)) fail("size out of range");
   if (size == 0) return;
   constexpr int kTreeDepth = 16;  // OcTree's fixed depth: leaves are at level 16
-  const std::streamoff body = s.tellg();
-  if (body < 0) fail("the node data ends early");
-  size_t at = static_cast<size_t>(body);
+  if (s.tellg() < 0) fail("the node data ends early");
+  // The node stream, read once (the file is at most kMaxOctreeFileBytes).
+  const std::string bytes{std::istreambuf_iterator<char>(s), std::istreambuf_iterator<char>()};
+  size_t at = 0;
   long long nodes = 1;
   // Each node is two bytes, two bits per child: 01 occupied leaf, 10 free leaf, 11 inner node
   // whose own two bytes follow (depth first, children in order).
@@ -700,7 +698,8 @@ model::OccupiedVoxels LoadObstacleVoxels(const std::string& path) {
     throw std::runtime_error(path + ": the octree's occupied leaves hold " +
                              std::to_string(static_cast<long long>(voxels)) +
                              " voxels of its resolution, more than the " +
-                             std::to_string(static_cast<long long>(kMaxVoxels)) + " an obstacle map may have");
+                             std::to_string(static_cast<long long>(kMaxVoxels)) +
+                             " an obstacle map may have");
   }
   return map.OccupiedLeaves();
 }
