@@ -404,7 +404,9 @@ long PlyHeaderVertexCount(const std::string& path) {
     Fail(path, "not a PLY file (no 'ply' magic)");
   long vertices = -1;
   bool in_vertex = false, ended = false, any_element = false;
-  std::uint32_t cols = 0, rows = 0;  // obj_info num_cols, num_rows
+  // The cloud's shape as PCL sets it while it reads the header: obj_info num_cols and num_rows
+  // (atoi, each line replacing the last), and at 'element vertex', when either is 0, COUNT x 1.
+  std::uint32_t cols = 0, rows = 0;
   std::vector<std::string> names;
   for (int number = 2; !ended && std::getline(in, line); ++number) {
     if (!line.empty() && line.back() == '\r') line.pop_back();
@@ -430,7 +432,6 @@ long PlyHeaderVertexCount(const std::string& path) {
       if (w.size() != 3) bad("expected 'format KIND VERSION'");
     } else if (word == "obj_info") {
       if (w.size() != 3) bad("expected 'obj_info KEY VALUE'");
-      // PCL takes these as the cloud's shape, read with atoi, the last line winning.
       if (w[1] == "num_cols") cols = static_cast<std::uint32_t>(std::atoi(w[2].c_str()));
       if (w[1] == "num_rows") rows = static_cast<std::uint32_t>(std::atoi(w[2].c_str()));
     } else if (word == "element") {
@@ -439,8 +440,16 @@ long PlyHeaderVertexCount(const std::string& path) {
         bad("expected 'element NAME COUNT'");
       }
       any_element = true;
-      in_vertex = w[1] == "vertex" && vertices < 0;
-      if (in_vertex) vertices = count;
+      in_vertex = w[1] == "vertex";
+      if (in_vertex) {
+        // PCL starts the cloud again at each: one, so that its points are the ones counted.
+        if (vertices >= 0) bad("a second 'element vertex'");
+        vertices = count;
+        if (cols == 0 || rows == 0) {
+          cols = static_cast<std::uint32_t>(count);
+          rows = 1;
+        }
+      }
     } else if (word == "property") {
       if (!any_element) bad("a property before any element");
       const bool list = w.size() == 5 && w[1] == "list" && IsPlyType(w[2]) && IsPlyType(w[3]);
@@ -454,9 +463,9 @@ long PlyHeaderVertexCount(const std::string& path) {
   }
   if (!ended) Fail(path, "the PLY header has no end_header");
   if (vertices < 0) Fail(path, "the PLY header has no 'element vertex' line before end_header");
-  // With both, PCL lays the vertices out as cols x rows and writes past that when there are more.
-  if (cols != 0 && rows != 0 &&
-      std::uint64_t{cols} * rows != static_cast<std::uint64_t>(vertices)) {
+  // PCL lays the vertices out as cols x rows and writes past that when there are more (an
+  // obj_info line after 'element vertex' changes the shape too).
+  if (std::uint64_t{cols} * rows != static_cast<std::uint64_t>(vertices)) {
     Fail(path, "obj_info num_cols x num_rows = " + std::to_string(std::uint64_t{cols} * rows) +
                    ", but the header declares " + std::to_string(vertices) + " vertices");
   }

@@ -469,6 +469,15 @@ TEST(LoadCloudTest, HeadersPclWouldMisreadAreRefusedByName) {
        "ply\nformat ascii 1.0\nobj_info num_cols 1\nobj_info num_rows 1\nelement vertex 2\n"
        "property float x\nproperty float y\nproperty float z\nend_header\n0 0 1\n0 0 2\n",
        "num_cols x num_rows = 1, but the header declares 2 vertices"},
+      // After 'element vertex', PCL still takes obj_info as the shape: 2 x 0, no room for points.
+      {"late_rows.ply",
+       "ply\nformat ascii 1.0\nelement vertex 2\nproperty float x\nproperty float y\n"
+       "property float z\nobj_info num_rows 0\nend_header\n0 0 1\n0 0 2\n",
+       "num_cols x num_rows = 0, but the header declares 2 vertices"},
+      {"two_vertex_elements.ply",
+       "ply\nformat ascii 1.0\nelement vertex 1\nproperty float x\nelement vertex 2\n"
+       "property float x\nproperty float y\nproperty float z\nend_header\n0\n0 0 1\n0 0 2\n",
+       "header line 5 'element vertex 2': a second 'element vertex'"},
   };
   for (const Case& c : cases) {
     const std::string path = TempPath(c.name);
