@@ -224,29 +224,32 @@ BatchItemSummary RunInFolder(const BatchItem& item, const hand::HandModel& hand,
 nlohmann::ordered_json BatchOptionsJson(const BatchItemOptions& o) {
   const PlanOptions& p = o.plan;
   const CloudPlanOptions& c = o.cloud;
-  return nlohmann::ordered_json{{"object", p.object},
-                                {"density", p.density},
-                                {"parallel_planes", p.parallel_planes},
-                                {"divisions", p.divisions},
-                                {"rotations", p.rotations},
-                                {"flips", p.flips},
-                                {"seed", p.seed},
-                                {"volume", p.volume},
-                                {"support", p.support},
-                                {"hand", o.hand_dir},
-                                {"hand_material", o.hand_material},
-                                {"reproducible", o.reproducible},
-                                {"units", c.cloud.units},
-                                {"max_range", c.cloud.max_range},
-                                {"voxel_size", c.cloud.voxel_size},
-                                {"up", c.cloud.up},
-                                {"sensor", c.cloud.sensor},
-                                {"frame", c.cloud.frame},
-                                {"octree_resolution", c.octree_resolution},
-                                {"unknown", c.unknown},
-                                {"roi_margin", c.roi_margin},
-                                {"object_mesh", c.object_mesh},
-                                {"ranking", c.ranking}};
+  nlohmann::ordered_json j{{"object", p.object},
+                           {"density", p.density},
+                           {"parallel_planes", p.parallel_planes},
+                           {"divisions", p.divisions},
+                           {"rotations", p.rotations},
+                           {"flips", p.flips},
+                           {"seed", p.seed},
+                           {"volume", p.volume},
+                           {"support", p.support},
+                           {"hand", o.hand_dir},
+                           {"hand_material", o.hand_material},
+                           {"reproducible", o.reproducible},
+                           {"units", c.cloud.units},
+                           {"max_range", c.cloud.max_range},
+                           {"voxel_size", c.cloud.voxel_size},
+                           {"up", c.cloud.up},
+                           {"sensor", c.cloud.sensor},
+                           {"frame", c.cloud.frame},
+                           {"octree_resolution", c.octree_resolution},
+                           {"unknown", c.unknown},
+                           {"roi_margin", c.roi_margin},
+                           {"object_mesh", c.object_mesh},
+                           {"ranking", c.ranking}};
+  // Only when set, so that a summary written without it still matches a run that sets none.
+  if (!c.ranking_without.empty()) j["ranking_without"] = c.ranking_without;
+  return j;
 }
 
 std::string BatchOptionsDiffer(const nlohmann::ordered_json& a, const nlohmann::ordered_json& b) {

@@ -146,6 +146,14 @@ bool CloudPlanOptions::IsValid(std::string* error) const {
   if (ranking != "robust" && ranking != "mesh") {
     return fail("ranking must be \"robust\" or \"mesh\"; got \"" + ranking + "\"");
   }
+  try {
+    planning::RankingKeysWithout(ranking_without);
+  } catch (const std::invalid_argument& e) {
+    return fail(e.what());
+  }
+  if (!ranking_without.empty() && ranking != "robust") {
+    return fail("ranking_without is for ranking \"robust\"; got ranking \"" + ranking + "\"");
+  }
   if (!std::isfinite(roi_margin) || roi_margin < 0) {
     return fail("roi_margin must be finite and >= 0; got " + std::to_string(roi_margin));
   }
@@ -191,8 +199,10 @@ planning::ObjectPlan PlanFittedObject(const model::Scene& fitted, const model::S
     bare.obstacle_voxels_built = nullptr;
     // Nothing to leave out (one object, no voxels): the bare check would be the check.
     const bool same = others == 0 && check.obstacle_voxels_W.empty();
+    planning::PlannerOptions ranking = options;
+    ranking.ranking = planning::RankingKeysWithout(cs.ranking_without);
     planning::CrossCheckAndRank(hand, std::move(check),
-                                on_primitives ? "reconstructed" : "primitives", options, &plan,
+                                on_primitives ? "reconstructed" : "primitives", ranking, &plan,
                                 same ? std::nullopt : std::make_optional(std::move(bare)));
   }
   return plan;

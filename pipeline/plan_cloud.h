@@ -37,6 +37,10 @@ struct CloudPlanOptions {
   /// the object, the reconstructed mesh or the primitives, and ranked by the worse epsilon) or
   /// "mesh" (by the epsilon on the tested model alone).
   std::string ranking = "robust";
+  /// With ranking "robust": the keys of the ranking left out, a comma-separated list of "check",
+  /// "bare", "critical", "epsilon", "friction", "shifted" (planning::RankingKeys; to measure
+  /// what each earns); empty: none.
+  std::string ranking_without;
   /// The folder the objects' meshes are named in: object i's mesh_path is
   /// <mesh_dir>/<name>.ply, absolute (empty: the current folder). The caller writes them there
   /// (CloudPlan::fit.objects[i].mesh.mesh_C) when it writes the scene.
@@ -47,7 +51,7 @@ struct CloudPlanOptions {
 
   /// False (with the field and the bad value in `error`, if not null) unless unknown is
   /// "occupied" or "free", object_mesh "reconstructed" or "primitives", ranking "robust" or
-  /// "mesh", and roi_margin finite and >= 0. The octree's resolution and the cloud options are
+  /// "mesh", ranking_without names keys (and only with "robust"), and roi_margin finite and >= 0. The octree's resolution and the cloud options are
   /// checked where they are used (ObstacleMapOptions, MakeFitOptions).
   bool IsValid(std::string* error) const;
 };

@@ -14,6 +14,7 @@ add_library(primgrasp_planning
   grasp_tester.cc
   graspability.cc
   planner.cc
+  ranking_keys.cc
   arm_reach.cc
 )
 target_include_directories(primgrasp_planning PUBLIC ${PRIMGRASP_SOURCE_ROOT})

@@ -47,9 +47,9 @@ ObjectPlan PlanObject(const std::string& name, const std::vector<model::Primitiv
     gen.jaw_opening = HandSpan(hand);
     gen.standoff = tester.PreshapeReach("open") + options.standoff_margin;
   } else {
-    gen.standoff = std::max(tester.PreshapeReach("cylindrical"),
-                            tester.PreshapeReach("spherical")) +
-                   options.standoff_margin;
+    gen.standoff =
+        std::max(tester.PreshapeReach("cylindrical"), tester.PreshapeReach("spherical")) +
+        options.standoff_margin;
   }
   // The support rules' claw preshapes, where the hand has them (a hand without them gets only the
   // paper's rules).
@@ -244,14 +244,21 @@ void CrossCheckAndRank(const hand::HandModel& hand, GraspScene other, const std:
   std::sort(order.begin(), order.end(), [&](int a, int b) {
     const CrossCheck& ca = checks[a];
     const CrossCheck& cb = checks[b];
-    if (ca.quality.force_closure != cb.quality.force_closure) return ca.quality.force_closure;
-    if (ca.bare_force_closure != cb.bare_force_closure) return ca.bare_force_closure;
-    if (ca.critical_contacts != cb.critical_contacts) {
+    const RankingKeys& key = options.ranking;
+    if (key.check && ca.quality.force_closure != cb.quality.force_closure) {
+      return ca.quality.force_closure;
+    }
+    if (key.bare && ca.bare_force_closure != cb.bare_force_closure) return ca.bare_force_closure;
+    if (key.critical && ca.critical_contacts != cb.critical_contacts) {
       return ca.critical_contacts < cb.critical_contacts;
     }
-    if (ca.robust_epsilon != cb.robust_epsilon) return ca.robust_epsilon > cb.robust_epsilon;
-    if (ca.check_friction != cb.check_friction) return ca.check_friction < cb.check_friction;
-    if (ca.holding_friction != cb.holding_friction) {
+    if (key.epsilon && ca.robust_epsilon != cb.robust_epsilon) {
+      return ca.robust_epsilon > cb.robust_epsilon;
+    }
+    if (key.friction && ca.check_friction != cb.check_friction) {
+      return ca.check_friction < cb.check_friction;
+    }
+    if (key.friction && ca.holding_friction != cb.holding_friction) {
       return ca.holding_friction < cb.holding_friction;
     }
     return a < b;  // the former rank: the plan's epsilon, then volume, then generation order
@@ -260,8 +267,10 @@ void CrossCheckAndRank(const hand::HandModel& hand, GraspScene other, const std:
   // bare check (the check without a bare scene) from starts kShiftedStart off along the palm's x
   // and y axes: those whose closure survives more of the four shifts first.
   int leaders = 0;
-  while (leaders < std::min(n, kShiftedLeaders) && checks[order[leaders]].quality.force_closure &&
-         checks[order[leaders]].bare_force_closure == checks[order[0]].bare_force_closure) {
+  while (options.ranking.shifted && leaders < std::min(n, kShiftedLeaders) &&
+         checks[order[leaders]].quality.force_closure &&
+         (!options.ranking.bare ||
+          checks[order[leaders]].bare_force_closure == checks[order[0]].bare_force_closure)) {
     ++leaders;
   }
   if (leaders > 1) {

@@ -16,6 +16,7 @@
 #include "planning/grasp_generation.h"
 #include "planning/grasp_tester.h"
 #include "planning/graspability.h"
+#include "planning/ranking_keys.h"
 
 namespace planning {
 
@@ -25,6 +26,7 @@ struct PlannerOptions {
   TesterOptions tester;
   double standoff_margin = 0.025;  ///< m beyond the open hand's reach: the start is clear of it.
   int threads = 1;                 ///< >= 1.
+  RankingKeys ranking;             ///< The keys CrossCheckAndRank orders by (all by default).
   bool IsValid(std::string* error) const;
 };
 
@@ -129,6 +131,7 @@ ObjectPlan PlanObject(const std::string& name, const std::vector<model::Primitiv
 /// the order above).
 /// So a grasp that holds on both models comes before one that holds on one only, and when the
 /// check rejects every grasp, the one nearest to holding comes first.
+/// Each key can be left out (`options.ranking`, RankingKeys): it then no longer orders.
 /// Deterministic for any `options.threads`.
 void CrossCheckAndRank(const hand::HandModel& hand, GraspScene other, const std::string& checked_on,
                        const PlannerOptions& options, ObjectPlan* plan,

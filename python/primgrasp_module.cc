@@ -405,7 +405,8 @@ PYBIND11_MODULE(primgrasp, m) {
          bool support, const std::string& hand, const std::string& hand_material,
          const std::string& units, double max_range, double voxel_size,
          const std::vector<double>& up, double octree_resolution, const std::string& unknown,
-         const std::string& object_mesh, const std::string& ranking) {
+         const std::string& object_mesh, const std::string& ranking,
+         const std::string& ranking_without) {
         const PlanArgs a =
             MakePlanArgs(object, density, threads, seed, volume, support, hand, hand_material);
         pipeline::CloudPlanOptions cs;
@@ -417,6 +418,7 @@ PYBIND11_MODULE(primgrasp, m) {
         cs.unknown = unknown;
         cs.object_mesh = object_mesh;
         cs.ranking = ranking;
+        cs.ranking_without = ranking_without;
         return PlanCloudPy(cloud, sensor_pose, a, cs);
       },
       py::arg("cloud"), py::arg("sensor_pose") = py::none(), py::arg("threads") = 0,
@@ -426,6 +428,7 @@ PYBIND11_MODULE(primgrasp, m) {
       py::arg("voxel_size") = 0.003, py::arg("up") = std::vector<double>{},
       py::arg("octree_resolution") = 0.005, py::arg("unknown") = "occupied",
       py::arg("object_mesh") = "reconstructed", py::arg("ranking") = "robust",
+      py::arg("ranking_without") = "",
       "Fits a cloud (a PCD/PLY path, or an (N, 3) array of points in metres) and plans its "
       "objects, as `primgrasp plan CLOUD` does. sensor_pose (4x4, points only): the sensor's "
       "pose in the cloud's frame.");

@@ -12,7 +12,9 @@
 # Environment: PRIMGRASP_BIN (default build/primgrasp), PLAN_ARGS (more `plan` options),
 # HAND (a bundled hand, e.g. franka, or a hand folder: --hand for every plan and evaluate),
 # HAND_MATERIAL (e.g. rubber: --hand-material for every plan and evaluate), GENERATE_ARGS (more
-# `generate` options), TALLY_ONLY=1 (only count the results already in OUT).
+# `generate` options), TALLY_ONLY=1 (only count the results already in OUT), REUSE_TRUTH=1 (keep
+# a seed's generated scene and the plan of its truth when OUT has them: they do not depend on
+# PLAN_ARGS's ranking options; scripts/ranking_ablation.sh).
 set -euo pipefail
 first=${1:-1}
 last=${2:-20}
@@ -25,10 +27,12 @@ mkdir -p "$out"
 for seed in $(seq "$first" "$last"); do
   [ -n "${TALLY_ONLY:-}" ] && break  # TALLY_ONLY=1: count an earlier run again
   d="$out/$seed"
-  "$bin" generate --seed "$seed" --objects 1-3 ${GENERATE_ARGS:-} --out "$d/scene" > /dev/null
-  "$bin" plan "$d/scene/truth.yaml" --out "$d/truth_plan" --seed "$seed" --no-pictures \
-    --reproducible "${hand[@]}" ${PLAN_ARGS:-} > "$d/truth_plan.txt" 2>&1 ||
-    echo "seed $seed: plan of the truth failed: $(tail -1 "$d/truth_plan.txt")"
+  if [ -z "${REUSE_TRUTH:-}" ] || [ ! -f "$d/truth_plan/grasps.json" ]; then
+    "$bin" generate --seed "$seed" --objects 1-3 ${GENERATE_ARGS:-} --out "$d/scene" > /dev/null
+    "$bin" plan "$d/scene/truth.yaml" --out "$d/truth_plan" --seed "$seed" --no-pictures \
+      --reproducible "${hand[@]}" ${PLAN_ARGS:-} > "$d/truth_plan.txt" 2>&1 ||
+      echo "seed $seed: plan of the truth failed: $(tail -1 "$d/truth_plan.txt")"
+  fi
   "$bin" plan "$d/scene/cloud.pcd" --out "$d/plan" --seed "$seed" --no-pictures --reproducible "${hand[@]}" ${PLAN_ARGS:-} \
     > "$d/plan.txt" 2>&1 || { echo "seed $seed: plan failed: $(tail -1 "$d/plan.txt")"; continue; }
   "$bin" evaluate "$d/plan/grasps.json" --model "$d/scene/truth.yaml" "${hand[@]}" --json > "$d/evaluate.json"

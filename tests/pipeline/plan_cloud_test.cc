@@ -93,6 +93,15 @@ TEST_F(PlanCloudTest, BadInputThrowsNamingIt) {
   EXPECT_THROW_MESSAGE(pipeline::PlanCloud(points, hand_, options_, cloud_options_),
                        "CloudPlanOptions: ranking must be \"robust\" or \"mesh\"; got \"best\"");
   cloud_options_.ranking = "robust";
+  cloud_options_.ranking_without = "critical,size";
+  EXPECT_THROW_MESSAGE(pipeline::PlanCloud(points, hand_, options_, cloud_options_),
+                       "CloudPlanOptions: ranking_without: unknown key \"size\"");
+  cloud_options_.ranking = "mesh";
+  cloud_options_.ranking_without = "critical";
+  EXPECT_THROW_MESSAGE(pipeline::PlanCloud(points, hand_, options_, cloud_options_),
+                       "ranking_without is for ranking \"robust\"; got ranking \"mesh\"");
+  cloud_options_.ranking = "robust";
+  cloud_options_.ranking_without = "";
   options_.object = "nothing";
   EXPECT_THROW_MESSAGE(pipeline::PlanCloud(cloud_path_, hand_, options_, cloud_options_),
                        "no object named 'nothing'");

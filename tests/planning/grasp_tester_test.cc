@@ -539,6 +539,82 @@ TEST(PlannerTest, TheLeadingGraspsAreRankedByHowManyShiftedStartsHoldOnTheCheck)
   }
 }
 
+// The can of the bare-scene test above with its wall: some grasps that hold on the check fail in
+// the bare scene.
+GraspScene WalledCan() {
+  GraspScene bare = CylinderScene(0.035, 0.15);
+  model::TriangleMesh wall = model::Tessellate(model::Box(0.05, 0.6, 0.6));
+  for (auto& v : wall.vertices) v.x() += 0.115;
+  bare.obstacles_W.push_back(wall);
+  return bare;
+}
+
+// Whether `a` ranks before `b` by the keys of `keys` (CrossCheckAndRank's order without the plan's
+// own order, the last tie-break).
+bool KeysRankBefore(const RankingKeys& keys, const CrossCheck& a, const CrossCheck& b) {
+  if (keys.check && a.quality.force_closure != b.quality.force_closure) {
+    return a.quality.force_closure;
+  }
+  if (keys.bare && a.bare_force_closure != b.bare_force_closure) return a.bare_force_closure;
+  if (keys.critical && a.critical_contacts != b.critical_contacts) {
+    return a.critical_contacts < b.critical_contacts;
+  }
+  if (keys.epsilon && a.robust_epsilon != b.robust_epsilon) {
+    return a.robust_epsilon > b.robust_epsilon;
+  }
+  if (keys.friction && a.check_friction != b.check_friction) {
+    return a.check_friction < b.check_friction;
+  }
+  return keys.friction && a.holding_friction < b.holding_friction;
+}
+
+TEST(PlannerTest, AKeyLeftOutOfTheRankingNoLongerOrders) {
+  PlannerOptions options;
+  options.tester.compute_volume = false;
+  const ObjectPlan plan = PlanCan(options);
+  for (const char* without : {"shifted", "bare,shifted", "epsilon,shifted", "check,bare,shifted"}) {
+    PlannerOptions o = options;
+    o.ranking = RankingKeysWithout(without);
+    ObjectPlan r = plan;
+    CrossCheckAndRank(Barrett(), CylinderScene(0.035, 0.15), "plastic", o, &r, WalledCan());
+    ASSERT_EQ(r.ranked.size(), plan.ranked.size());
+    for (size_t i = 0; i < r.checks.size(); ++i) {
+      // Without "shifted" the leading grasps are not run from their shifted starts.
+      EXPECT_EQ(r.checks[i].shifted_holds, 0) << without << ", rank " << i + 1;
+      if (i > 0) {
+        EXPECT_FALSE(KeysRankBefore(o.ranking, r.checks[i], r.checks[i - 1]))
+            << without << ": rank " << i + 1 << " goes before rank " << i;
+      }
+    }
+    // The keys left out do not order: each of these left out in turn leaves some pair in the order
+    // that key alone would swap.
+    const RankingKeys all;
+    int against = 0;
+    for (size_t i = 1; i < r.checks.size(); ++i) {
+      against += KeysRankBefore(all, r.checks[i], r.checks[i - 1]);
+    }
+    if (std::string(without) == "shifted") {
+      EXPECT_EQ(against, 0);
+    } else {
+      EXPECT_GT(against, 0) << without;
+    }
+  }
+}
+
+TEST(PlannerTest, RankingKeysAreLeftOutByName) {
+  const RankingKeys none = RankingKeysWithout("");
+  EXPECT_TRUE(none.check && none.bare && none.critical && none.epsilon && none.friction &&
+              none.shifted);
+  const RankingKeys two = RankingKeysWithout("critical,shifted");
+  EXPECT_TRUE(two.check && two.bare && two.epsilon && two.friction);
+  EXPECT_FALSE(two.critical || two.shifted);
+  EXPECT_THROW_MESSAGE(RankingKeysWithout("critical,volume"),
+                       "unknown key \"volume\" \\(the keys: check, bare");
+  EXPECT_THROW_MESSAGE(RankingKeysWithout("bare,bare"), "\"bare\" given twice");
+  EXPECT_THROW_MESSAGE(RankingKeysWithout("bare,"), "a trailing comma");
+  EXPECT_THROW_MESSAGE(RankingKeysWithout(",bare"), "unknown key \"\"");
+}
+
 TEST(PlannerTest, WhenNoGraspHoldsOnBothModelsThoseHoldingOnTheCheckComeFirst) {
   // Planned on a frictionless can, no grasp has force closure; the check, on the same can of
   // plastic, is run for every grasp, and those that hold there come first.
