@@ -257,11 +257,17 @@ void CheckPcdHeader(const std::string& path) {
     if (!counts.empty() && counts[i] == 0) {
       Fail(path, "COUNT of field '" + fields[i] + "' must be >= 1");
     }
+    // PCL keeps a count in 32 bits and multiplies it by the size unchecked: a count past that
+    // wraps the point's size (a 12-point header asked for 51 GB). Descriptors use a few hundred.
+    constexpr size_t kMaxCount = size_t{1} << 20;
+    if (!counts.empty() && counts[i] > kMaxCount) {
+      Fail(path, "COUNT of field '" + fields[i] + "' must be at most " +
+                     std::to_string(kMaxCount) + "; got " + std::to_string(counts[i]));
+    }
   }
   size_t point_bytes = 0;
   for (size_t i = 0; i < sizes.size(); ++i) {
-    point_bytes += std::min<size_t>(sizes[i], 8) *
-                   std::min<size_t>(i < counts.size() ? counts[i] : 1, 1 << 20);
+    point_bytes += sizes[i] * (i < counts.size() ? counts[i] : 1);
   }
   const size_t cells = height > 0 && width > SIZE_MAX / height ? SIZE_MAX : width * height;
   const size_t declared = std::max(cells, points);
