@@ -138,6 +138,10 @@ void ExtractXyz(const std::string& path, const pcl::PCLPointCloud2& c, LoadResul
   }
 }
 
+// PCL keeps a field's COUNT in 32 bits and multiplies it by the size unchecked: a count past that
+// wraps the point's size (a 12-point header asked for 51 GB). Descriptors use a few hundred.
+constexpr size_t kMaxPcdCount = size_t{1} << 20;
+
 // What a header may declare before PCL allocates for it, so that a small file cannot ask for
 // gigabytes: at most kMaxCloudBytes of point data, and no more than the file can hold (binary:
 // every byte; ASCII: at least a byte a point; binary_compressed: LZF expands at most ~100 times).
@@ -216,12 +220,28 @@ void CheckPcdHeader(const std::string& path) {
       types.assign(st.begin() + 1, st.end());
     } else if (is("COUNT")) {
       counts = numbers();
+      // PCL sizes the point at each COUNT line and allocates at POINTS, with what the lines so
+      // far say (a later line does not undo it): each line is bounded as it comes.
+      for (size_t c : counts) {
+        if (c > kMaxPcdCount) {
+          Fail(path, "COUNT must be at most " + std::to_string(kMaxPcdCount) + "; got " +
+                         std::to_string(c));
+        }
+      }
     } else if (is("WIDTH")) {
       width = one();
     } else if (is("HEIGHT")) {
       height = one();
     } else if (is("POINTS")) {
       points = one();
+      size_t step = 0;  // at most 8 bytes an element
+      for (size_t c : counts) step += 8 * c;
+      step = std::max<size_t>(step, 8 * fields.size());
+      if (step > 0 && points > kMaxCloudBytes / step) {
+        Fail(path, "the header declares " + std::to_string(points) + " points of up to " +
+                       std::to_string(step) + " bytes, more than the " +
+                       std::to_string(kMaxCloudBytes >> 20) + " MiB a cloud may hold");
+      }
     } else if (is("DATA")) {
       const std::string kind = st.size() > 1 ? st[1] : "";
       data = kind.rfind("binary_compressed", 0) == 0 ? 2 : kind.rfind("binary", 0) == 0 ? 1 : 0;
@@ -257,13 +277,7 @@ void CheckPcdHeader(const std::string& path) {
     if (!counts.empty() && counts[i] == 0) {
       Fail(path, "COUNT of field '" + fields[i] + "' must be >= 1");
     }
-    // PCL keeps a count in 32 bits and multiplies it by the size unchecked: a count past that
-    // wraps the point's size (a 12-point header asked for 51 GB). Descriptors use a few hundred.
-    constexpr size_t kMaxCount = size_t{1} << 20;
-    if (!counts.empty() && counts[i] > kMaxCount) {
-      Fail(path, "COUNT of field '" + fields[i] + "' must be at most " +
-                     std::to_string(kMaxCount) + "; got " + std::to_string(counts[i]));
-    }
+
   }
   size_t point_bytes = 0;
   for (size_t i = 0; i < sizes.size(); ++i) {

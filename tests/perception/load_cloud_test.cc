@@ -453,7 +453,7 @@ TEST(LoadCloudTest, HeadersPclWouldMisreadAreRefusedByName) {
       {"count_0.pcd", pcd_head + "COUNT 1 1 0\nDATA ascii\n" + ascii_points,
        "COUNT of field 'z' must be >= 1"},
       {"count_huge.pcd", pcd_head + "COUNT 1 166666666666666 1\nDATA ascii\n" + ascii_points,
-       "COUNT of field 'y' must be at most 1048576; got 166666666666666"},
+       "COUNT must be at most 1048576; got 166666666666666"},
       {"bad_width.pcd", "FIELDS x y z\nSIZE 4 4 4\nTYPE F F F\nWIDTH two\nDATA ascii\n",
        "PCD header WIDTH: 'two' is not a whole number"},
       {"compressed_1gb.pcd",
