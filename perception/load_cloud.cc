@@ -277,7 +277,6 @@ void CheckPcdHeader(const std::string& path) {
     if (!counts.empty() && counts[i] == 0) {
       Fail(path, "COUNT of field '" + fields[i] + "' must be >= 1");
     }
-
   }
   size_t point_bytes = 0;
   for (size_t i = 0; i < sizes.size(); ++i) {

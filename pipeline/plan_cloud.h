@@ -51,8 +51,9 @@ struct CloudPlanOptions {
 
   /// False (with the field and the bad value in `error`, if not null) unless unknown is
   /// "occupied" or "free", object_mesh "reconstructed" or "primitives", ranking "robust" or
-  /// "mesh", ranking_without names keys (and only with "robust"), and roi_margin finite and >= 0. The octree's resolution and the cloud options are
-  /// checked where they are used (ObstacleMapOptions, MakeFitOptions).
+  /// "mesh", ranking_without names keys (and only with "robust"), and roi_margin finite and
+  /// >= 0. The octree's resolution and the cloud options are checked where they are used
+  /// (ObstacleMapOptions, MakeFitOptions).
   bool IsValid(std::string* error) const;
 };
 
