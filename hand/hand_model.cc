@@ -9,6 +9,7 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <functional>
@@ -104,6 +105,45 @@ std::string ReadFile(const std::string& path) {
   return s.str();
 }
 
+// The byte offset of the first byte of `text` that is a NUL or not part of well-formed UTF-8
+// (Unicode's table 3-7: no overlong forms, surrogates or code points past U+10FFFF), or npos.
+// TinyXML reads a URDF as UTF-8 and takes a lead byte's length on trust: a sequence cut short by
+// the end of the text sends it reading past the end of the buffer.
+size_t FirstNonUtf8Byte(const std::string& text) {
+  const auto* s = reinterpret_cast<const unsigned char*>(text.data());
+  const size_t n = text.size();
+  for (size_t i = 0; i < n;) {
+    const unsigned char b = s[i];
+    if (b == 0) return i;
+    if (b < 0x80) {
+      ++i;
+      continue;
+    }
+    // The sequence's length and the range of its second byte; the bytes after it are 0x80-0xBF.
+    size_t len = 0;
+    unsigned char lo = 0x80, hi = 0xBF;
+    if (b >= 0xC2 && b <= 0xDF) {
+      len = 2;
+    } else if (b >= 0xE0 && b <= 0xEF) {
+      len = 3;
+      if (b == 0xE0) lo = 0xA0;
+      if (b == 0xED) hi = 0x9F;
+    } else if (b >= 0xF0 && b <= 0xF4) {
+      len = 4;
+      if (b == 0xF0) lo = 0x90;
+      if (b == 0xF4) hi = 0x8F;
+    } else {
+      return i;
+    }
+    if (n - i < len || s[i + 1] < lo || s[i + 1] > hi) return i;
+    for (size_t k = 2; k < len; ++k) {
+      if (s[i + k] < 0x80 || s[i + k] > 0xBF) return i;
+    }
+    i += len;
+  }
+  return std::string::npos;
+}
+
 // The deepest element nesting of `xml` (comments, CDATA, declarations and quoted attribute
 // values skipped). TinyXML parses recursively, so depth is checked before it sees the text.
 int XmlDepth(const std::string& xml) {
@@ -144,6 +184,14 @@ int XmlDepth(const std::string& xml) {
 
 urdf::ModelInterfaceSharedPtr ParseUrdf(const std::string& path) {
   const std::string xml = ReadFile(path);
+  if (const size_t at = FirstNonUtf8Byte(xml); at != std::string::npos) {
+    const auto line = 1 + std::count(xml.begin(), xml.begin() + static_cast<ptrdiff_t>(at), '\n');
+    char byte[8];
+    std::snprintf(byte, sizeof byte, "0x%02X", static_cast<unsigned char>(xml[at]));
+    throw std::runtime_error(path + ":" + std::to_string(line) + ": not UTF-8 text: byte " + byte +
+                             (xml[at] == 0 ? " (a NUL)" : " does not begin a whole character") +
+                             " at offset " + std::to_string(at));
+  }
   constexpr int kMaxXmlDepth = 64;  // a URDF nests 4 deep
   if (XmlDepth(xml) > kMaxXmlDepth) {
     throw std::runtime_error(path + ": XML nested deeper than " + std::to_string(kMaxXmlDepth) +

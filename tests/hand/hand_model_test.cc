@@ -192,6 +192,13 @@ const BadCase kBadCases[] = {
      "hand\\.urdf: joint 'f3_proximal': <limit> lower 3 > upper 2\\.51327"},
     {"UrdfNotXml", "hand.urdf", "<robot name=\"barrett_bh8\">",
      "<robot name=\"barrett_bh8\"", "hand\\.urdf:[0-9]+: invalid XML: Error reading Attributes"},
+    // TinyXML trusts a UTF-8 lead byte's length: cut short at the end, it read past the text.
+    {"UrdfUtf8CutShortAtTheEnd", "hand.urdf", "</robot>\n", "</robot>\n<a>\xD3",
+     "hand\\.urdf:[0-9]+: not UTF-8 text: byte 0xD3 does not begin a whole character at offset "
+     "[0-9]+"},
+    {"UrdfLatin1Comment", "hand.urdf", "<robot name=\"barrett_bh8\">",
+     "<robot name=\"barrett_bh8\"><!-- caf\xE9 -->",
+     "hand\\.urdf:21: not UTF-8 text: byte 0xE9 does not begin a whole character"},
     {"UrdfMeshGeometry", "hand.urdf",
      "<geometry><cylinder radius=\"0.0445\" length=\"0.083\"/></geometry>",
      "<geometry><mesh filename=\"palm.stl\"/></geometry>",
@@ -277,6 +284,19 @@ INSTANTIATE_TEST_SUITE_P(AllCases, MalformedHandTest,
                          ::testing::ValuesIn(kBadCases), [](const auto& info) {
                            return std::string(info.param.name);
                          });
+
+TEST(HandModelTest, AUrdfIsUtf8TextWithoutNul) {
+  // Whole characters of 2, 3 and 4 bytes load; a NUL is refused with its line.
+  HandDir utf8("Utf8");
+  ASSERT_TRUE(utf8.Edit("hand.urdf", "<robot name=\"barrett_bh8\">",
+                        "<robot name=\"barrett_bh8\">"
+                        "<!-- 90\xC2\xB0 \xE2\x86\x92 \xF0\x9F\xA4\x96 -->"));
+  EXPECT_EQ(HandModel::Load(utf8.path()).name(), "barrett_bh8");
+  HandDir nul("Nul");
+  ASSERT_TRUE(nul.Edit("hand.urdf", "</robot>\n", std::string("</robot>\n\0\n", 11)));
+  EXPECT_THROW_MESSAGE(HandModel::Load(nul.path()),
+                       "hand\\.urdf:[0-9]+: not UTF-8 text: byte 0x00 \\(a NUL\\) at offset");
+}
 
 TEST(HandModelTest, MissingFilesAreNamed) {
   HandDir no_yaml("NoYaml");
