@@ -13,6 +13,7 @@
 #include <filesystem>
 #include <fstream>
 #include <functional>
+#include <map>
 #include <mutex>
 #include <set>
 #include <sstream>
@@ -182,6 +183,56 @@ int XmlDepth(const std::string& xml) {
   return deepest;
 }
 
+// The joints' parent and child links form a tree: no link is the child of two joints, and none is
+// its own ancestor. urdfdom links each parent to its children with shared pointers and does not
+// look for cycles, so a joint from a link to itself (or a loop of joints) leaks the whole model.
+void CheckJointTree(const std::string& path, const TiXmlDocument& doc) {
+  const TiXmlElement* robot = doc.FirstChildElement("robot");
+  if (!robot) return;  // urdfdom says so
+  struct Parent {
+    std::string link, joint;
+    int row;
+  };
+  std::map<std::string, Parent> parent_of;  // by child link
+  for (const TiXmlElement* j = robot->FirstChildElement("joint"); j;
+       j = j->NextSiblingElement("joint")) {
+    const TiXmlElement* parent = j->FirstChildElement("parent");
+    const TiXmlElement* child = j->FirstChildElement("child");
+    const char* parent_link = parent ? parent->Attribute("link") : nullptr;
+    const char* child_link = child ? child->Attribute("link") : nullptr;
+    if (!parent_link || !child_link) continue;  // urdfdom names what is missing
+    const char* name = j->Attribute("name");
+    const Parent p{parent_link, name ? name : "", j->Row()};
+    const auto [at, added] = parent_of.emplace(child_link, p);
+    if (!added) {
+      throw std::runtime_error(path + ":" + std::to_string(p.row) + ": joint '" + p.joint +
+                               "': link '" + child_link + "' is already the child of joint '" +
+                               at->second.joint + "'; a hand's links form a tree");
+    }
+  }
+  // Each link has at most one parent, so walking up from each link finds every loop.
+  std::map<std::string, int> state;  // 1: on the walk now, 2: known to reach a root
+  for (const auto& start : parent_of) {
+    std::vector<const std::string*> walk;
+    for (const std::string* link = &start.first;;) {
+      int& seen = state[*link];
+      if (seen == 2) break;
+      if (seen == 1) {
+        const Parent& p = parent_of.at(*link);
+        throw std::runtime_error(path + ":" + std::to_string(p.row) + ": joint '" + p.joint +
+                                 "': link '" + *link +
+                                 "' is its own ancestor; a hand's links form a tree");
+      }
+      seen = 1;
+      walk.push_back(link);
+      const auto up = parent_of.find(*link);
+      if (up == parent_of.end()) break;
+      link = &up->second.link;
+    }
+    for (const std::string* link : walk) state[*link] = 2;
+  }
+}
+
 urdf::ModelInterfaceSharedPtr ParseUrdf(const std::string& path) {
   const std::string xml = ReadFile(path);
   if (const size_t at = FirstNonUtf8Byte(xml); at != std::string::npos) {
@@ -205,6 +256,7 @@ urdf::ModelInterfaceSharedPtr ParseUrdf(const std::string& path) {
       throw std::runtime_error(path + ":" + std::to_string(doc.ErrorRow()) +
                                ": invalid XML: " + doc.ErrorDesc());
     }
+    CheckJointTree(path, doc);
   }
   CaptureHandler handler;
   urdf::ModelInterfaceSharedPtr model;

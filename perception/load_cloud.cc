@@ -84,7 +84,8 @@ size_t DataTypeSize(std::uint8_t datatype) {
 }
 
 // Copies the x, y, z fields of a generic cloud (any field order, extra fields ignored), dropping
-// non-finite points. Checks that the data really holds width * height points.
+// non-finite points and points beyond kMaxCoordinate. Checks that the data really holds
+// width * height points.
 void ExtractXyz(const std::string& path, const pcl::PCLPointCloud2& c, LoadResult* r) {
   const pcl::PCLPointField* f[3] = {nullptr, nullptr, nullptr};
   const char* names[3] = {"x", "y", "z"};
@@ -125,14 +126,16 @@ void ExtractXyz(const std::string& path, const pcl::PCLPointCloud2& c, LoadResul
       const Eigen::Vector3d q(ReadScalar(p + f[0]->offset, f[0]->datatype),
                               ReadScalar(p + f[1]->offset, f[1]->datatype),
                               ReadScalar(p + f[2]->offset, f[2]->datatype));
-      if (q.allFinite() && q.cast<float>().allFinite()) {
+      if (!q.allFinite()) {
+        ++r->non_finite_dropped;
+      } else if (q.cwiseAbs().maxCoeff() > kMaxCoordinate) {
+        ++r->far_dropped;
+      } else {
         r->cloud.points.push_back(q.cast<float>());
         if (rgb != nullptr) {
           const std::uint8_t* b = p + rgb->offset;
           r->colors.push_back({b[2], b[1], b[0]});
         }
-      } else {
-        ++r->non_finite_dropped;
       }
     }
   }
@@ -246,7 +249,22 @@ void CheckPcdHeader(const std::string& path) {
       const std::string kind = st.size() > 1 ? st[1] : "";
       data = kind.rfind("binary_compressed", 0) == 0 ? 2 : kind.rfind("binary", 0) == 0 ? 1 : 0;
       body = in.tellg();
-    } else if (!is("VERSION") && !is("VIEWPOINT")) {
+    } else if (is("VIEWPOINT")) {
+      // PCL reads the seven values with a stream and leaves the ones after a bad one unset.
+      if (st.size() != 8) {
+        Fail(path, "PCD header VIEWPOINT: expected 7 numbers (tx ty tz qw qx qy qz); got " +
+                       std::to_string(st.size() - 1));
+      }
+      for (size_t i = 1; i < st.size(); ++i) {
+        const std::string& token = st[i];
+        const size_t from = token.size() > 1 && token[0] == '+' ? 1 : 0;
+        float v = 0;
+        const auto [end, ec] = std::from_chars(token.data() + from, token.data() + token.size(), v);
+        if (ec != std::errc() || end != token.data() + token.size() || !std::isfinite(v)) {
+          Fail(path, "PCD header VIEWPOINT: '" + token.substr(0, 20) + "' is not a finite number");
+        }
+      }
+    } else if (!is("VERSION")) {
       ended = true;
       break;
     }
@@ -588,7 +606,8 @@ LoadResult LoadCloud(const std::string& path, const LoadOptions& options) {
     Fail(path, "unknown cloud format '" + ext + "' (expected .pcd or .ply)");
   }
   if (r.cloud.empty()) {
-    Fail(path, "no finite points (" + std::to_string(r.points_read) + " read, all NaN or Inf)");
+    Fail(path, "no finite points (" + std::to_string(r.points_read) + " read, all NaN or Inf" +
+                   (r.far_dropped > 0 ? " or beyond 1e9" : "") + ")");
   }
 
   double diag = 0, spacing = 0;
@@ -608,6 +627,7 @@ LoadResult LoadCloud(const std::string& path, const LoadOptions& options) {
   r.message = path + ": " + std::to_string(r.points_read) + " points (" + std::to_string(r.width) +
               "x" + std::to_string(r.height) + (r.organized ? ", organized" : "") + "), " +
               std::to_string(r.non_finite_dropped) + " non-finite dropped, " +
+              (r.far_dropped > 0 ? std::to_string(r.far_dropped) + " beyond 1e9 dropped, " : "") +
               std::to_string(r.cloud.size()) + " kept; units " + r.units_detected + why;
   if (r.sensor_origin) {
     r.message += "; VIEWPOINT origin [" + std::to_string(r.sensor_origin->x()) + ", " +

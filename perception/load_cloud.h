@@ -46,6 +46,8 @@ struct LoadResult {
   size_t points_read = 0;
   /// Points with a NaN or Inf coordinate, dropped.
   size_t non_finite_dropped = 0;
+  /// Finite points with a coordinate beyond kMaxCoordinate, dropped (sentinel values, garbage).
+  size_t far_dropped = 0;
   /// True when the file is an organized (image-shaped, height > 1) PCD.
   bool organized = false;
   /// The file's width and height (PLY: vertices x 1).
@@ -60,7 +62,8 @@ struct LoadResult {
 ///   fields such as `label` or `rgba` ignored; x/y/z as float or double) through PCL;
 /// - `.ply` (ascii or binary_little_endian; a point cloud, or a mesh whose vertices are taken)
 ///   through model::ReadPly.
-/// Points with a non-finite coordinate are dropped and counted. Units: see DetectUnits.
+/// Points with a non-finite coordinate, or one beyond kMaxCoordinate, are dropped and counted.
+/// Units: see DetectUnits.
 /// Throws std::invalid_argument for invalid options and std::runtime_error naming the file and
 /// the fault when it is missing, unreadable, empty, truncated, garbled, has no x/y/z, or holds no
 /// finite point.
@@ -81,6 +84,11 @@ std::string DetectUnits(const PointCloud& cloud, double* diagonal = nullptr,
 /// header that declares more, or more than the file's size can hold, is refused before any
 /// allocation.
 inline constexpr size_t kMaxCloudBytes = size_t{1} << 30;
+
+/// The largest coordinate magnitude a point may have, in the file's units: a million kilometres
+/// in metres, far past any sensor. Points beyond it are dropped (LoadResult::far_dropped): near
+/// float's limit the spans FLANN's k-d tree computes overflow, and it aborts on an assertion.
+inline constexpr double kMaxCoordinate = 1e9;
 
 inline constexpr double kMmMinDiagonal = 20.0;
 inline constexpr double kMmMinSpacing = 0.05;

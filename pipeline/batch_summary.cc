@@ -6,6 +6,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <limits>
 #include <map>
 #include <sstream>
 #include <stdexcept>
@@ -99,8 +100,9 @@ nlohmann::json ParseBatchSummaryLine(const std::string& line, const std::string&
   const std::string where = source + ":" + std::to_string(line_number) + ": ";
   const nlohmann::json j = ParseJsonText(line, source + ":" + std::to_string(line_number));
   if (!j.is_object()) throw std::runtime_error(where + "expected a JSON object");
-  if (!j.contains("index") || !j["index"].is_number_integer() || j["index"].get<long>() < 0) {
-    throw std::runtime_error(where + "index: expected a whole number >= 0");
+  if (!j.contains("index") || !j["index"].is_number_integer() || j["index"].get<long>() < 0 ||
+      j["index"].get<long>() > std::numeric_limits<int>::max()) {
+    throw std::runtime_error(where + "index: expected a whole number >= 0 (an int)");
   }
   for (const char* key : {"item", "status"}) {
     if (!j.contains(key) || !j[key].is_string()) {

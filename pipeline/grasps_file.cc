@@ -2,6 +2,9 @@
 
 #include <nlohmann/json.hpp>
 
+#include <cmath>
+#include <limits>
+
 #include "pipeline/json_read.h"
 
 namespace pipeline {
@@ -29,7 +32,8 @@ GraspsFile ReadGraspsFile(const std::string& path) {
       const nlohmann::json& j = grasps[k];
       ListedGrasp lg;
       const double rank = Number(Required(j, "rank", path, g + ".rank"), path, g + ".rank");
-      if (rank < 1 || rank != static_cast<int>(rank)) {
+      // Range first: converting a double past int's range to int is undefined.
+      if (!(rank >= 1 && rank <= std::numeric_limits<int>::max()) || rank != std::floor(rank)) {
         Bad(path, g + ".rank", "expected a whole number >= 1; got " + Shown(j.at("rank")));
       }
       lg.rank = static_cast<int>(rank);

@@ -131,6 +131,17 @@ TEST_F(EvaluateCliTest, BadGraspFilesNameTheFileAndTheField) {
   EXPECT_NE(r.err.find("wrong.json: objects[0].grasps[0].start_pose.position: expected 3 numbers"),
             std::string::npos)
       << r.err;
+  // A rank past int's range (converting it to int would be undefined) is refused like 1.5.
+  for (const char* rank : {"2.16824e13", "1.5"}) {
+    Write("rank.json", std::string(R"({"format": "primgrasp-grasps-1", "hand": "barrett_bh8",
+        "objects": [{"name": "mug", "grasps": [{"rank": )") + rank + R"(,
+        "preshape": "cylindrical"}]}]})");
+    r = Primgrasp("evaluate rank.json" + model);
+    EXPECT_NE(r.exit_code, 0);
+    EXPECT_NE(r.err.find("rank.json: objects[0].grasps[0].rank: expected a whole number >= 1"),
+              std::string::npos)
+        << r.err;
+  }
   Write("other.json", R"({"format": "primgrasp-grasps-2", "hand": "x", "objects": []})");
   r = Primgrasp("evaluate other.json" + model);
   EXPECT_NE(r.exit_code, 0);

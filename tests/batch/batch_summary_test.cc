@@ -113,8 +113,13 @@ TEST_F(BatchSummaryFileTest, ACorruptLineBeforeTheLastNamesTheFileAndLine) {
     pipeline::ReadBatchSummary(path_.string(), true);
     FAIL() << "no error";
   } catch (const std::runtime_error& e) {
-    EXPECT_EQ(std::string(e.what()), path_.string() + ":2: index: expected a whole number >= 0");
+    EXPECT_EQ(std::string(e.what()),
+              path_.string() + ":2: index: expected a whole number >= 0 (an int)");
   }
+  // An index past int's range is refused, not wrapped onto another item's.
+  std::ofstream(path_) << "{\"index\": 4294967296, \"item\": \"a\", \"status\": \"ok\"}\n"
+                       << "{\"index\": 1, \"item\": \"b\", \"status\": \"ok\"}\n";
+  EXPECT_THROW(pipeline::ReadBatchSummary(path_.string(), true), std::runtime_error);
 }
 
 TEST(BatchSummaryTest, SortingPutsManifestOrderAndRefusesAnItemListedTwice) {

@@ -199,6 +199,21 @@ const BadCase kBadCases[] = {
     {"UrdfLatin1Comment", "hand.urdf", "<robot name=\"barrett_bh8\">",
      "<robot name=\"barrett_bh8\"><!-- caf\xE9 -->",
      "hand\\.urdf:21: not UTF-8 text: byte 0xE9 does not begin a whole character"},
+    // urdfdom links parents and children with shared pointers: a loop leaked the model.
+    {"UrdfJointFromALinkToItself", "hand.urdf",
+     "<parent link=\"f1_knuckle\"/>\n    <child link=\"f1_proximal_link\"/>",
+     "<parent link=\"f1_proximal_link\"/>\n    <child link=\"f1_proximal_link\"/>",
+     "hand\\.urdf:50: joint 'f1_proximal': link 'f1_proximal_link' is its own ancestor; a "
+     "hand's links form a tree"},
+    {"UrdfLoopOfTwoJoints", "hand.urdf",
+     "<parent link=\"palm\"/>\n    <child link=\"f1_knuckle\"/>",
+     "<parent link=\"f1_proximal_link\"/>\n    <child link=\"f1_knuckle\"/>",
+     "hand\\.urdf:50: joint 'f1_proximal': link 'f1_proximal_link' is its own ancestor"},
+    {"UrdfLinkWithTwoParents", "hand.urdf",
+     "<parent link=\"palm\"/>\n    <child link=\"f2_knuckle\"/>",
+     "<parent link=\"palm\"/>\n    <child link=\"f1_knuckle\"/>",
+     "hand\\.urdf:107: joint 'f2_spread': link 'f1_knuckle' is already the child of joint "
+     "'f1_spread'; a hand's links form a tree"},
     {"UrdfMeshGeometry", "hand.urdf",
      "<geometry><cylinder radius=\"0.0445\" length=\"0.083\"/></geometry>",
      "<geometry><mesh filename=\"palm.stl\"/></geometry>",

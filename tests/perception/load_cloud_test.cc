@@ -201,6 +201,36 @@ TEST(LoadCloudTest, NonFinitePointsAreDroppedAndCounted) {
   }
 }
 
+TEST(LoadCloudTest, PointsBeyondTheCoordinateLimitAreDroppedAndCounted) {
+  // Points at +-3e38 span more than a float holds: FLANN's k-d tree (units detection, and every
+  // later neighbour search) aborted on an assertion.
+  const auto patch = Patch();
+  pcl::PointCloud<pcl::PointXYZ> cloud, kept;
+  for (size_t i = 0; i < 20; ++i) cloud.push_back(patch[i]);
+  for (const float x : {3e38f, -3e38f}) {
+    for (int i = 0; i < 20; ++i) cloud.push_back(pcl::PointXYZ(x, 0.f, 0.8f));
+  }
+  cloud[5].z = 2e9f;
+  for (size_t i = 0; i < 20; ++i) {
+    if (i != 5) kept.push_back(patch[i]);
+  }
+  const std::string path = TempPath("far.pcd");
+  ASSERT_EQ(pcl::io::savePCDFileBinary(path, cloud), 0);
+  const LoadResult r = LoadCloud(path);
+  EXPECT_EQ(r.points_read, 60u);
+  EXPECT_EQ(r.non_finite_dropped, 0u);
+  EXPECT_EQ(r.far_dropped, 41u);
+  EXPECT_TRUE(SamePoints(r.cloud, kept, kFloatTol));
+  EXPECT_NE(r.message.find("0 non-finite dropped, 41 beyond 1e9 dropped, 19 kept"),
+            std::string::npos)
+      << r.message;
+  // A coordinate at the limit is kept (1e9 is a float exactly).
+  cloud.resize(20);
+  cloud[5].z = 1e9f;
+  ASSERT_EQ(pcl::io::savePCDFileBinary(path, cloud), 0);
+  EXPECT_EQ(LoadCloud(path).far_dropped, 0u);
+}
+
 TEST(LoadCloudTest, MillimetreCloudIsDetectedAndConverted) {
   const auto metres = Patch();
   const std::string path = TempPath("patch_mm.pcd");
@@ -459,6 +489,14 @@ TEST(LoadCloudTest, HeadersPclWouldMisreadAreRefusedByName) {
       {"compressed_1gb.pcd",
        pcd_head + "DATA binary_compressed\n" + std::string("\x04\0\0\0\0\0\0\x40", 8) + "abcd",
        "the body declares 1073741824 bytes uncompressed, but the header's 2 points take 24"},
+      // PCL reads VIEWPOINT with a stream: after a value that is not a number it leaves the
+      // rest of the pose unset (uninitialised memory for the sensor's origin).
+      {"viewpoint_words.pcd", pcd_head + "VIEWPOINT a b c d e f g\nDATA ascii\n" + ascii_points,
+       "PCD header VIEWPOINT: 'a' is not a finite number"},
+      {"viewpoint_six.pcd", pcd_head + "VIEWPOINT 0 0 0 1 0 0\nDATA ascii\n" + ascii_points,
+       "PCD header VIEWPOINT: expected 7 numbers \\(tx ty tz qw qx qy qz\\); got 6"},
+      {"viewpoint_nan.pcd", pcd_head + "VIEWPOINTS 0 nan 0 1 0 0 0\nDATA ascii\n" + ascii_points,
+       "PCD header VIEWPOINT: 'nan' is not a finite number"},
       {"no_red.ply",
        "ply\nformat ascii 1.0\nelement vertex 1\nproperty float x\nproperty float y\n"
        "property float z\nproperty uchar blue\nend_header\n0 0 1 7\n",
@@ -488,8 +526,12 @@ TEST(LoadCloudTest, HeadersPclWouldMisreadAreRefusedByName) {
   }
   // The well-formed versions of the same files load.
   const std::string good = TempPath("good.pcd");
-  WriteText(good, pcd_head + "COUNT 1 1 1\nDATA ascii\n" + ascii_points);
-  EXPECT_EQ(LoadCloud(good).cloud.size(), 2u);
+  WriteText(good, pcd_head + "COUNT 1 1 1\nVIEWPOINT 0.5 -1e-1 +2 1 0 0 0\nDATA ascii\n" +
+                      ascii_points);
+  const LoadResult loaded = LoadCloud(good);
+  EXPECT_EQ(loaded.cloud.size(), 2u);
+  ASSERT_TRUE(loaded.sensor_origin.has_value());
+  EXPECT_NEAR((*loaded.sensor_origin - Eigen::Vector3d(0.5, -0.1, 2)).norm(), 0, 1e-7);
   const std::string good_ply = TempPath("good.ply");
   WriteText(good_ply,
             "ply\nformat ascii 1.0\nobj_info num_cols 2\nobj_info num_rows 1\nelement vertex 2\n"
