@@ -165,6 +165,8 @@ void CheckDeclaredSize(const std::string& path, size_t points, size_t point_byte
   }
 }
 
+bool IsPcdSize(size_t size) { return size == 1 || size == 2 || size == 4 || size == 8; }
+
 // The PCD header, read before PCL (whose readHeader already allocates for what it declares, and
 // whose body readers trust it): FIELDS, SIZE, TYPE and COUNT must agree, one entry a field, each
 // a size and type PCD has; the points (the larger of WIDTH x HEIGHT and POINTS) times the bytes a
@@ -206,6 +208,16 @@ void CheckPcdHeader(const std::string& path) {
       }
       return v;
     };
+    // A float as PCL's stream reads it (a leading '+' allowed), finite.
+    const auto real = [&](const std::string& token) {
+      const size_t from = token.size() > 1 && token[0] == '+' ? 1 : 0;
+      float v = 0;
+      const auto [end, ec] = std::from_chars(token.data() + from, token.data() + token.size(), v);
+      if (ec != std::errc() || end != token.data() + token.size() || !std::isfinite(v)) {
+        Fail(path, "PCD header " + key + ": '" + token.substr(0, 20) + "' is not a finite number");
+      }
+      return v;
+    };
     const auto numbers = [&] {
       std::vector<size_t> out;
       for (size_t i = 1; i < st.size(); ++i) out.push_back(number(st[i]));
@@ -219,6 +231,14 @@ void CheckPcdHeader(const std::string& path) {
       fields.assign(st.begin() + 1, st.end());
     } else if (is("SIZE")) {
       sizes = numbers();
+      // PCL sizes the point at each SIZE line too (and allocates at POINTS with it), so each
+      // line's sizes are checked as it comes, which keeps POINTS' bound below at 8 bytes a value.
+      for (size_t i = 0; i < sizes.size(); ++i) {
+        if (!IsPcdSize(sizes[i])) {
+          Fail(path, "SIZE" + (i < fields.size() ? " of field '" + fields[i] + "'" : "") +
+                         " must be 1, 2, 4 or 8; got " + std::to_string(sizes[i]));
+        }
+      }
     } else if (is("TYPE")) {
       types.assign(st.begin() + 1, st.end());
     } else if (is("COUNT")) {
@@ -255,15 +275,7 @@ void CheckPcdHeader(const std::string& path) {
         Fail(path, "PCD header VIEWPOINT: expected 7 numbers (tx ty tz qw qx qy qz); got " +
                        std::to_string(st.size() - 1));
       }
-      for (size_t i = 1; i < st.size(); ++i) {
-        const std::string& token = st[i];
-        const size_t from = token.size() > 1 && token[0] == '+' ? 1 : 0;
-        float v = 0;
-        const auto [end, ec] = std::from_chars(token.data() + from, token.data() + token.size(), v);
-        if (ec != std::errc() || end != token.data() + token.size() || !std::isfinite(v)) {
-          Fail(path, "PCD header VIEWPOINT: '" + token.substr(0, 20) + "' is not a finite number");
-        }
-      }
+      for (size_t i = 1; i < st.size(); ++i) real(st[i]);
     } else if (!is("VERSION")) {
       ended = true;
       break;
@@ -285,10 +297,6 @@ void CheckPcdHeader(const std::string& path) {
   per_field("TYPE", types.size(), false);
   per_field("COUNT", counts.size(), true);
   for (size_t i = 0; i < fields.size(); ++i) {
-    if (sizes[i] != 1 && sizes[i] != 2 && sizes[i] != 4 && sizes[i] != 8) {
-      Fail(path, "SIZE of field '" + fields[i] + "' must be 1, 2, 4 or 8; got " +
-                     std::to_string(sizes[i]));
-    }
     if (types[i] != "I" && types[i] != "U" && types[i] != "F") {
       Fail(path, "TYPE of field '" + fields[i] + "' must be I, U or F; got '" + types[i] + "'");
     }
@@ -402,7 +410,6 @@ void ReadPcd(const std::string& path, LoadResult* r) {
   r->height = static_cast<int>(cloud.height);
   r->organized = cloud.height > 1;
   const Eigen::Vector3d o = origin.head<3>().cast<double>();
-  if (!o.allFinite()) Fail(path, "VIEWPOINT: the origin is not finite");
   if (!o.isZero()) r->sensor_origin = o;
   r->sensor_orientation = orientation.cast<double>();
   ExtractXyz(path, cloud, r);
@@ -605,9 +612,11 @@ LoadResult LoadCloud(const std::string& path, const LoadOptions& options) {
   } else {
     Fail(path, "unknown cloud format '" + ext + "' (expected .pcd or .ply)");
   }
+  // kMaxCoordinate as the messages write it, "1e9".
+  const std::string far = "1e" + std::to_string(std::lround(std::log10(kMaxCoordinate)));
   if (r.cloud.empty()) {
     Fail(path, "no finite points (" + std::to_string(r.points_read) + " read, all NaN or Inf" +
-                   (r.far_dropped > 0 ? " or beyond 1e9" : "") + ")");
+                   (r.far_dropped > 0 ? " or beyond " + far : "") + ")");
   }
 
   double diag = 0, spacing = 0;
@@ -627,7 +636,7 @@ LoadResult LoadCloud(const std::string& path, const LoadOptions& options) {
   r.message = path + ": " + std::to_string(r.points_read) + " points (" + std::to_string(r.width) +
               "x" + std::to_string(r.height) + (r.organized ? ", organized" : "") + "), " +
               std::to_string(r.non_finite_dropped) + " non-finite dropped, " +
-              (r.far_dropped > 0 ? std::to_string(r.far_dropped) + " beyond 1e9 dropped, " : "") +
+              (r.far_dropped > 0 ? std::to_string(r.far_dropped) + " beyond " + far + " dropped, " : "") +
               std::to_string(r.cloud.size()) + " kept; units " + r.units_detected + why;
   if (r.sensor_origin) {
     r.message += "; VIEWPOINT origin [" + std::to_string(r.sensor_origin->x()) + ", " +

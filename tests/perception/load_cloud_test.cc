@@ -480,6 +480,12 @@ TEST(LoadCloudTest, HeadersPclWouldMisreadAreRefusedByName) {
        "SIZE of field 'y' must be 1, 2, 4 or 8; got 3"},
       {"later_size.pcd", pcd_head + "SIZE 4 0 4\nDATA ascii\n" + ascii_points,
        "SIZE of field 'y' must be 1, 2, 4 or 8; got 0"},
+      // PCL sizes the point with the SIZE line in force at POINTS and allocates there; a later
+      // SIZE line does not undo it (this header asked for 25.8 GB).
+      {"size_before_points.pcd",
+       "FIELDS x y z\nSIZE 8888888888888888887 4 4\nTYPE F F F\nCOUNT 1 1 1\nWIDTH 12\n"
+       "HEIGHT 1\nPOINTS 12\nSIZE 4 4 4\nDATA ascii\n",
+       "SIZE of field 'x' must be 1, 2, 4 or 8; got 8888888888888888887"},
       {"count_0.pcd", pcd_head + "COUNT 1 1 0\nDATA ascii\n" + ascii_points,
        "COUNT of field 'z' must be >= 1"},
       {"count_huge.pcd", pcd_head + "COUNT 1 166666666666666 1\nDATA ascii\n" + ascii_points,
@@ -496,7 +502,7 @@ TEST(LoadCloudTest, HeadersPclWouldMisreadAreRefusedByName) {
       {"viewpoint_six.pcd", pcd_head + "VIEWPOINT 0 0 0 1 0 0\nDATA ascii\n" + ascii_points,
        "PCD header VIEWPOINT: expected 7 numbers \\(tx ty tz qw qx qy qz\\); got 6"},
       {"viewpoint_nan.pcd", pcd_head + "VIEWPOINTS 0 nan 0 1 0 0 0\nDATA ascii\n" + ascii_points,
-       "PCD header VIEWPOINT: 'nan' is not a finite number"},
+       "PCD header VIEWPOINTS: 'nan' is not a finite number"},
       {"no_red.ply",
        "ply\nformat ascii 1.0\nelement vertex 1\nproperty float x\nproperty float y\n"
        "property float z\nproperty uchar blue\nend_header\n0 0 1 7\n",
