@@ -62,17 +62,21 @@ std::string Degrees(double rad) {
 // Why `p` cannot be held, or empty.
 std::string Unholdable(const model::Primitive& p, double span, double mu,
                        const std::optional<SupportPlane>& support) {
+  const auto* cone = std::get_if<model::Cone>(&p.shape);
+  const double half_angle = cone ? std::atan2(cone->radius(), cone->height()) : 0;
+  // A cone no steeper than the friction cone can be pinched across its side at any section,
+  // down to the apex: the contacts' push along the axis is within friction. Its base's width
+  // does not bound what the hand must span.
+  const bool pinched_anywhere = cone && half_angle <= std::atan(mu);
   const double width = NarrowestWidth(p, support);
-  if (width > span) {
+  if (width > span && !pinched_anywhere) {
     return "narrowest width " + Metres(width) + " exceeds the hand's span " + Metres(span);
   }
-  const auto* cone = std::get_if<model::Cone>(&p.shape);
   if (!cone || !support) return "";
   const Eigen::Vector3d n = support->nhat_W;
   const Eigen::Vector3d a = p.X_WP.linear().col(2);
   const double base = (p.X_WP.translation() - support->p_W).dot(n) -
                       SupportExtent(p.shape, p.X_WP.linear().transpose() * -n);
-  const double half_angle = std::atan2(cone->radius(), cone->height());
   if (a.dot(n) >= kUprightCos && base <= kOnSupport && half_angle > std::atan(mu)) {
     std::ostringstream os;
     os << "a cone standing on its base, half-angle " << Degrees(half_angle)

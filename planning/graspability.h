@@ -8,6 +8,8 @@
 /// - `span`: its narrowest width exceeds the hand's span (HandSpan). On a support the widths are
 ///   taken across the support's normal (the fingers cannot reach under the object), at 1° steps
 ///   of direction; without one, along the primitive's own axes and across its symmetry axis.
+///   A cone whose half-angle is within the friction cone, atan(mu), is exempt: a pinch across its
+///   side holds at any section, and its sections narrow to the apex.
 /// - `cone`: it is a cone standing on its base on the support (axis within 20° of the normal, apex
 ///   up, base within 1 cm of the plane) whose half-angle exceeds the friction cone, atan(mu): every
 ///   force a contact on its side can apply points down, into the table, and its base is on the

@@ -106,6 +106,25 @@ TEST(GraspabilityTest, ALyingConeIsNotRuledOut) {
                   .graspable);
 }
 
+TEST(GraspabilityTest, AConeWithinTheFrictionConeIsNotBoundByItsBaseWidth) {
+  // A lying cone 9.6 cm across its base (9.3 cm its narrowest width), 18 cm long (half-angle 14.9
+  // degrees), and a jaw of 8 cm: a pinch across its side nearer the apex holds with plastic's
+  // friction (atan 0.3 = 16.7 degrees), not with glass's (atan 0.2 = 11.3 degrees), where the
+  // base's width rules it out.
+  const Eigen::Matrix3d R =
+      Eigen::AngleAxisd(M_PI / 2, Eigen::Vector3d::UnitY()).toRotationMatrix();
+  const model::Primitive lying = At("c", model::Cone(0.048, 0.18), {0, 0, 0.048}, R);
+  EXPECT_TRUE(AssessGraspability({lying}, 0.08, kPlastic, kTable).graspable);
+  const Graspability glass = AssessGraspability({lying}, 0.08, 0.2, kTable);
+  EXPECT_FALSE(glass.graspable);
+  EXPECT_NE(glass.reason.find("narrowest width 0.093 m exceeds the hand's span 0.080 m"),
+            std::string::npos)
+      << glass.reason;
+  // Standing, the same: its top is narrow enough, and friction lifts it.
+  EXPECT_TRUE(AssessGraspability({UprightCone(0.048, 14.9)}, 0.08, kPlastic, kTable).graspable);
+  EXPECT_FALSE(AssessGraspability({UprightCone(0.048, 14.9)}, 0.08, 0.2, kTable).graspable);
+}
+
 TEST(GraspabilityTest, AFlaskIsGraspableByItsNeckAndNamesEachPartWhenNot) {
   const double span = HandSpan(Barrett());
   const model::Primitive body = UprightCone(0.05, 14);  // glass: atan 0.2 = 11.3°

@@ -150,6 +150,25 @@ TEST(JawPlannerTest, AnObjectNarrowerThanTheOpeningIsPlannedWithForceClosure) {
   for (const auto& r : plan.ranked) EXPECT_EQ(r.candidate.rule, "box_pinch");
 }
 
+TEST(JawPlannerTest, AConeWiderThanTheOpeningAtItsBaseIsPinchedNearerItsApex) {
+  // 9.6 cm across the base, 18 cm long: half-angle 14.9 degrees, within plastic's friction cone.
+  const model::Cone cone(0.048, 0.18);
+  GraspScene s;
+  s.object_W = model::Tessellate(cone, 48);
+  s.object_material = "plastic";
+  s.torque_scale = std::hypot(0.048, 0.09);
+  PlannerOptions o;
+  o.tester.compute_volume = false;
+  const ObjectPlan plan = PlanObject("cone", {Make("body", cone)}, Franka(), s, o);
+  EXPECT_TRUE(plan.graspable) << plan.reason;
+  ASSERT_FALSE(plan.ranked.empty());
+  EXPECT_TRUE(plan.ranked[0].quality.force_closure);
+  for (const auto& r : plan.ranked) {
+    EXPECT_EQ(r.candidate.rule, "cone_side_pinch");
+    EXPECT_LE(r.candidate.opening, kOpening + kTol);
+  }
+}
+
 TEST(JawPlannerTest, AnObjectWiderThanTheOpeningEveryWayIsUngraspableWithAReason) {
   const Eigen::Vector3d size(0.2, 0.15, 0.1);
   PlannerOptions o;
