@@ -67,17 +67,19 @@ std::string Unholdable(const model::Primitive& p, double span, double mu,
   // A cone no steeper than the friction cone can be pinched across its side at any section,
   // down to the apex: the contacts' push along the axis is within friction. Its base's width
   // does not bound what the hand must span.
-  const bool pinched_anywhere = cone && half_angle <= std::atan(mu);
-  const double width = NarrowestWidth(p, support);
-  if (width > span && !pinched_anywhere) {
-    return "narrowest width " + Metres(width) + " exceeds the hand's span " + Metres(span);
+  const bool within_friction = cone && half_angle <= std::atan(mu);
+  if (!within_friction) {
+    const double width = NarrowestWidth(p, support);
+    if (width > span) {
+      return "narrowest width " + Metres(width) + " exceeds the hand's span " + Metres(span);
+    }
   }
-  if (!cone || !support) return "";
+  if (!cone || !support || within_friction) return "";
   const Eigen::Vector3d n = support->nhat_W;
   const Eigen::Vector3d a = p.X_WP.linear().col(2);
   const double base = (p.X_WP.translation() - support->p_W).dot(n) -
                       SupportExtent(p.shape, p.X_WP.linear().transpose() * -n);
-  if (a.dot(n) >= kUprightCos && base <= kOnSupport && half_angle > std::atan(mu)) {
+  if (a.dot(n) >= kUprightCos && base <= kOnSupport) {
     std::ostringstream os;
     os << "a cone standing on its base, half-angle " << Degrees(half_angle)
        << " steeper than the friction cone (atan " << std::setprecision(3) << mu << " = "
