@@ -1,6 +1,7 @@
 // `primgrasp simulate GRASPS.json --model MODEL.yaml`: tries planned grasps in physics (MuJoCo)
 // under gravity, lifting and shaking the object, and says which hold.
 
+#include <cstdint>
 #include <filesystem>
 #include <iomanip>
 #include <iostream>
@@ -93,6 +94,14 @@ void AddSimulateCommand(CLI::App& app, Runner* runner) {
   sub->add_option("--density", args->options.physics.density,
                   "Density of the objects' primitives, kg/m^3 (default 500)")
       ->check(CLI::PositiveNumber);
+  sub->add_option("--gear-hold", args->options.physics.gear_hold_torque,
+                  "N*m a closing finger joint's gear resists being opened (default 10: the "
+                  "Barrett hand's worm gears do not back-drive); 0: back-drivable")
+      ->check(CLI::NonNegativeNumber);
+  sub->add_flag(
+      "--close-freely", [args](std::int64_t) { args->options.close_to_plan = false; },
+      "Close every finger at one rate from the preshape until blocked, instead of together to "
+      "the grasp's planned DOF values before the squeeze");
   sub->add_option("--write-xml", args->xml_dir,
                   "Write each grasp's MuJoCo model to DIR/<object>_rank<K>.xml (keyframe 'start')");
   sub->add_flag("--json", args->json,

@@ -90,7 +90,9 @@ SimulationResult SimulateGrasp(const MjcfScene& scene, const PhysicsOptions& opt
   m->actuator_biasprm[slide_act[2] * mjNBIAS] =
       m->body_subtreemass[carrier] * std::sqrt(mju_dot3(m->opt.gravity, m->opt.gravity));
 
-  if (m->nu != 3 + static_cast<int>(scene.actuator_start.size())) {
+  if (m->nu != 3 + static_cast<int>(scene.actuator_start.size()) ||
+      scene.actuator_contact.size() != scene.actuator_start.size() ||
+      scene.actuator_closed.size() != scene.actuator_start.size()) {
     throw std::runtime_error("MuJoCo model: the actuators are not the scene's");
   }
 
@@ -123,16 +125,39 @@ SimulationResult SimulateGrasp(const MjcfScene& scene, const PhysicsOptions& opt
   };
 
   Eigen::Vector3d offset_G = Eigen::Vector3d::Zero();
-  double closing = 0;  // 0: the preshape's targets, 1: the closed ones
+  // The finger targets: closing 0 -> 1 takes them from the preshape to the planned grasp, then
+  // squeezing 0 -> 1 from there to the closed targets.
+  double closing = 0, squeezing = 0;
   SimulationResult result;
   int judged = -1;
   Eigen::Isometry3d X_HO_ref = Eigen::Isometry3d::Identity();
   std::string phase = "settle";
+  // The closing joints' gears: each holds the furthest its joint has closed since the fingers
+  // began to close (hold_q), resisting an opening load up to gear_hold_torque.
+  std::vector<int> gear_qpos, gear_dof;
+  std::vector<double> hold_q;
+  for (size_t u = 0; u < scene.actuator_start.size(); ++u) {
+    if (scene.actuator_closed[u] <= scene.actuator_start[u]) continue;  // the spread
+    const int joint = m->actuator_trnid[2 * (3 + static_cast<int>(u))];
+    gear_qpos.push_back(m->jnt_qposadr[joint]);
+    gear_dof.push_back(m->jnt_dofadr[joint]);
+    hold_q.push_back(-mjMAXVAL);
+  }
+  bool gears_hold = false;
   auto step = [&] {
     for (int a = 0; a < 3; ++a) d->ctrl[slide_act[a]] = offset_G[a];
+    for (size_t k = 0; k < gear_dof.size() && gears_hold; ++k) {
+      const double q = d->qpos[gear_qpos[k]];
+      hold_q[k] = std::max(hold_q[k], q);
+      const double hold =
+          options.gear_hold_kp * (hold_q[k] - q) - options.gear_hold_kv * d->qvel[gear_dof[k]];
+      d->qfrc_applied[gear_dof[k]] =
+          q < hold_q[k] ? std::clamp(hold, 0.0, options.gear_hold_torque) : 0.0;
+    }
     for (size_t u = 0; u < scene.actuator_start.size(); ++u) {
-      d->ctrl[3 + u] =
-          scene.actuator_start[u] + closing * (scene.actuator_closed[u] - scene.actuator_start[u]);
+      const double contact =
+          scene.actuator_start[u] + closing * (scene.actuator_contact[u] - scene.actuator_start[u]);
+      d->ctrl[3 + u] = contact + squeezing * (scene.actuator_closed[u] - scene.actuator_contact[u]);
     }
     mj_step(m, d);
     if (d->warning[mjWARN_BADQACC].number > 0) result.unstable = true;
@@ -178,12 +203,18 @@ SimulationResult SimulateGrasp(const MjcfScene& scene, const PhysicsOptions& opt
   for (int a = 0; a < 3; ++a) offset_G[a] = d->qpos[slide_qpos[a]];
   // Close, then squeeze.
   phase = "close";
+  gears_hold = options.gear_hold_torque > 0;
   const int close_steps = std::max(1, steps(options.close_time));
   for (int i = 1; i <= close_steps; ++i) {
     closing = static_cast<double>(i) / close_steps;
     step();
   }
-  for (int i = steps(options.squeeze_time); i > 0; --i) step();
+  const int squeeze_steps = steps(options.squeeze_time);
+  squeezing = squeeze_steps > 0 ? 0 : 1;
+  for (int i = 1; i <= squeeze_steps; ++i) {
+    squeezing = static_cast<double>(i) / squeeze_steps;
+    step();
+  }
   hand_contacts();
   for (int u = 3; u < m->nu; ++u) {
     result.closed_joints.push_back(d->qpos[m->jnt_qposadr[m->actuator_trnid[2 * u]]]);

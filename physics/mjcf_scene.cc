@@ -5,6 +5,7 @@
 #include <cstdlib>
 #include <iomanip>
 #include <limits>
+#include <optional>
 #include <sstream>
 #include <stdexcept>
 
@@ -106,7 +107,7 @@ struct PairGeom {
 
 MjcfScene BuildMjcf(const model::Scene& scene, const hand::HandModel& hand,
                     const Eigen::Isometry3d& X_WH_start, const Eigen::VectorXd& preshape,
-                    const PhysicsOptions& options) {
+                    const PhysicsOptions& options, const std::optional<Eigen::VectorXd>& planned) {
   using internal::Num;
   using internal::PoseAttrs;
   using internal::Quat;
@@ -116,6 +117,11 @@ MjcfScene BuildMjcf(const model::Scene& scene, const hand::HandModel& hand,
   if (scene.objects.empty()) throw std::invalid_argument("objects: none to grasp");
   if (preshape.size() != static_cast<int>(hand.dofs().size())) {
     throw std::invalid_argument("preshape: " + std::to_string(preshape.size()) +
+                                " values for a hand of " + std::to_string(hand.dofs().size()) +
+                                " DOFs");
+  }
+  if (planned && planned->size() != static_cast<int>(hand.dofs().size())) {
+    throw std::invalid_argument("dofs: " + std::to_string(planned->size()) +
                                 " values for a hand of " + std::to_string(hand.dofs().size()) +
                                 " DOFs");
   }
@@ -227,6 +233,7 @@ MjcfScene BuildMjcf(const model::Scene& scene, const hand::HandModel& hand,
     key_ctrl << "0 ";
   }
   const hand::HandState start = hand::StateFromDofs(hand, preshape);
+  const hand::HandState plan = hand::StateFromDofs(hand, planned ? *planned : preshape);
   const std::vector<hand::Link>& links = hand.links();
   const std::vector<hand::Joint>& joints = hand.joints();
   // Which joints a DOF drives, which are a finger's distal joint (driven on their own with
@@ -281,17 +288,22 @@ MjcfScene BuildMjcf(const model::Scene& scene, const hand::HandModel& hand,
                     << Num(-torque) << " " << Num(torque) << "\"/>\n";
           key_ctrl << Num(start.q[ji]) << " ";
           out.actuator_start.push_back(start.q[ji]);
-          if (!distal) {
-            out.actuator_closed.push_back(spread ? start.q[ji] : j.upper);
-          } else {
+          double closed = spread ? start.q[ji] : j.upper;
+          if (distal) {
             const hand::Joint& proximal = joints[distal_of[ji]];
             const bool proximal_closes =
                 dof_of_joint[distal_of[ji]] >= 0 && closes[dof_of_joint[distal_of[ji]]];
-            out.actuator_closed.push_back(
-                proximal_closes
-                    ? std::clamp(j.multiplier * proximal.upper + j.offset, j.lower, j.upper)
-                    : start.q[ji]);
+            closed = proximal_closes
+                         ? std::clamp(j.multiplier * proximal.upper + j.offset, j.lower, j.upper)
+                         : start.q[ji];
           }
+          out.actuator_closed.push_back(closed);
+          // The planned value lies between the preshape's and the closed one's (a closing joint
+          // only closes); without a plan the fingers close freely to the closed targets.
+          out.actuator_contact.push_back(planned
+                                             ? std::clamp(plan.q[ji], std::min(start.q[ji], closed),
+                                                          std::max(start.q[ji], closed))
+                                             : closed);
         } else if (j.mimic_of >= 0) {
           equality << "    <joint joint1=\"hand/" << j.name << "\" joint2=\"hand/"
                    << joints[j.mimic_of].name << "\" polycoef=\"" << Num(j.offset) << " "

@@ -13,6 +13,7 @@
 /// the objects.
 
 #include <Eigen/Geometry>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -33,13 +34,19 @@ struct MjcfScene {
   /// limit; with breakaway a distal joint has its own actuator, closing to its coupling's value
   /// there; the spread holds the preshape.
   std::vector<double> actuator_start, actuator_closed;
+  /// Per actuator, its target at the planned grasp (BuildMjcf's `planned` DOFs, between the start
+  /// and the closed target); the closed target when no plan is given.
+  std::vector<double> actuator_contact;
 };
 
 /// The model of `scene` with `hand` at palm pose X_WH_start and DOF values `preshape` (the hand's
-/// DOF order). Throws std::invalid_argument naming the field when the scene has no object, its
-/// frame has no known gravity direction, a material is unknown, or the preshape has the wrong size.
+/// DOF order); `planned`, when given, the DOF values of the planned grasp, which the fingers close
+/// to together before they squeeze. Throws std::invalid_argument naming the field when the scene
+/// has no object, its frame has no known gravity direction, a material is unknown, or the preshape
+/// or the plan has the wrong size.
 MjcfScene BuildMjcf(const model::Scene& scene, const hand::HandModel& hand,
                     const Eigen::Isometry3d& X_WH_start, const Eigen::VectorXd& preshape,
-                    const PhysicsOptions& options);
+                    const PhysicsOptions& options,
+                    const std::optional<Eigen::VectorXd>& planned = std::nullopt);
 
 }  // namespace physics

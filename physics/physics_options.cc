@@ -31,11 +31,17 @@ bool PhysicsOptions::IsValid(std::string* error) const {
   for (const auto& [field, v] : positive) {
     if (!std::isfinite(v) || v <= 0) return bad(field, v, "finite and > 0");
   }
-  const std::pair<const char*, double> non_negative[] = {
-      {"torsion", torsion},           {"palm_kv", palm_kv},
-      {"finger_kv", finger_kv},       {"settle_time", settle_time},
-      {"squeeze_time", squeeze_time}, {"lift_height", lift_height},
-      {"hold_time", hold_time},       {"shake_amplitude", shake_amplitude}};
+  const std::pair<const char*, double> non_negative[] = {{"torsion", torsion},
+                                                         {"palm_kv", palm_kv},
+                                                         {"finger_kv", finger_kv},
+                                                         {"settle_time", settle_time},
+                                                         {"squeeze_time", squeeze_time},
+                                                         {"lift_height", lift_height},
+                                                         {"hold_time", hold_time},
+                                                         {"shake_amplitude", shake_amplitude},
+                                                         {"gear_hold_torque", gear_hold_torque},
+                                                         {"gear_hold_kp", gear_hold_kp},
+                                                         {"gear_hold_kv", gear_hold_kv}};
   for (const auto& [field, v] : non_negative) {
     if (!std::isfinite(v) || v < 0) return bad(field, v, "finite and >= 0");
   }

@@ -27,6 +27,12 @@ struct PhysicsOptions {
   double proximal_torque = 1.0;   ///< N·m: the most a flexion motor applies (the grip).
   double distal_torque = 0.5;     ///< N·m: the most a distal joint applies (breakaway drive).
   double spread_torque = 2.0;     ///< N·m: the spread motor's limit (it holds the preshape).
+  /// N·m: the most a closing joint's gear resists being opened from the furthest it has closed
+  /// (the Barrett hand's fingers are driven through worm gears, which do not back-drive); 0: the
+  /// joints are back-driven as soon as a load exceeds the motor's torque.
+  double gear_hold_torque = 10.0;
+  double gear_hold_kp = 200;  ///< N·m/rad: the stiffness of that hold.
+  double gear_hold_kv = 2;    ///< N·m·s/rad: its damping.
   // The motion.
   double settle_time = 0.1;       ///< s the object rests on the table before the hand moves.
   double approach_speed = 0.1;    ///< m/s along the approach (+z_H) until the hand touches.

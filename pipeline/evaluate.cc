@@ -70,6 +70,12 @@ void CheckGraspsForScene(const GraspsFile& file, const std::string& grasps_path,
                                  std::to_string(g.rank) + ": preshape: '" + g.candidate.preshape +
                                  "' is not a preshape of " + hand.name());
       }
+      if (g.dofs && g.dofs->size() != static_cast<Eigen::Index>(hand.dofs().size())) {
+        throw std::runtime_error(
+            grasps_path + ": objects '" + o.name + "' rank " + std::to_string(g.rank) +
+            ": dofs: " + std::to_string(g.dofs->size()) + " values, but " + hand.name() + " has " +
+            std::to_string(hand.dofs().size()) + " DOFs");
+      }
     }
   }
 }

@@ -46,7 +46,8 @@ struct GraspsEvaluation {
 
 /// Checks that the grasps of `file` (read from `grasps_path`) can be executed in `scene` (read
 /// from `model_path`) with `hand`: the same frame and hand, at least one object, every preshape the
-/// hand's. Throws std::runtime_error naming the file and field otherwise.
+/// hand's, and planned `dofs` (when given) as many as the hand's DOFs. Throws std::runtime_error
+/// naming the file and field otherwise.
 void CheckGraspsForScene(const GraspsFile& file, const std::string& grasps_path,
                          const model::Scene& scene, const std::string& model_path,
                          const hand::HandModel& hand);

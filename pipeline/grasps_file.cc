@@ -50,6 +50,16 @@ GraspsFile ReadGraspsFile(const std::string& path) {
       }
       lg.candidate.X_WH_start =
           Pose(Required(j, "start_pose", path, g + ".start_pose"), path, g + ".start_pose");
+      if (j.contains("dofs")) {
+        const nlohmann::json& dofs = j.at("dofs");
+        if (!dofs.is_array()) Bad(path, g + ".dofs", "expected an array; got " + Shown(dofs));
+        Eigen::VectorXd q(static_cast<Eigen::Index>(dofs.size()));
+        for (size_t d = 0; d < dofs.size(); ++d) {
+          q[static_cast<Eigen::Index>(d)] =
+              Number(dofs[d], path, g + ".dofs[" + std::to_string(d) + "]");
+        }
+        lg.dofs = q;
+      }
       o.grasps.push_back(lg);
     }
     f.objects.push_back(std::move(o));

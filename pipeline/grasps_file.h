@@ -2,8 +2,9 @@
 /// @file
 /// The parts of grasps.json ("primgrasp-grasps-1", docs/grasps_format.md) that re-executing a
 /// grasp needs: per object, each listed grasp's rank and its candidate (preshape, primitive, rule,
-/// start pose H in the file's frame).
+/// start pose H in the file's frame) and the planned DOF values.
 
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -14,6 +15,8 @@ namespace pipeline {
 struct ListedGrasp {
   int rank = 0;
   planning::GraspCandidate candidate;
+  /// The hand's DOF values at the planned grasp (`dofs`, rad or m), when the file gives them.
+  std::optional<Eigen::VectorXd> dofs;
 };
 
 struct ListedObject {

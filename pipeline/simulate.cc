@@ -45,7 +45,8 @@ GraspsSimulation SimulateGraspsFile(const std::string& grasps_path, const std::s
   model::ParallelFor(static_cast<int>(jobs.size()), workers, [&](int i) {
     const planning::GraspCandidate& c = jobs[i].grasp->candidate;
     const physics::MjcfScene mjcf =
-        physics::BuildMjcf(scene, hand, c.X_WH_start, hand.Preshape(c.preshape), options.physics);
+        physics::BuildMjcf(scene, hand, c.X_WH_start, hand.Preshape(c.preshape), options.physics,
+                           options.close_to_plan ? jobs[i].grasp->dofs : std::nullopt);
     const bool in_scene = model::FindObject(scene, *jobs[i].object) != nullptr;
     out.results[i] = physics::SimulateGrasp(
         mjcf, options.physics,

@@ -20,6 +20,9 @@ struct SimulateOptions {
   int threads = 0;            ///< 0: all cores.
   int top = 0;                ///< Only each object's first `top` listed grasps; 0: all.
   bool keep_xml = false;      ///< Keep each grasp's MJCF in GraspsSimulation::models.
+  /// The fingers close together to each grasp's planned `dofs` (when the file gives them), then
+  /// squeeze; false: they close freely at one rate from the preshape.
+  bool close_to_plan = true;
   physics::PhysicsOptions physics;
 };
 

@@ -76,6 +76,21 @@ TEST_F(SimulatePlanned, BadInputIsNamedAndWritesNothing) {
   r = Primgrasp("simulate missing.json --model '" + kModels + "mug.yaml'");
   EXPECT_NE(r.exit_code, 0);
   EXPECT_NE(r.err.find("missing.json: cannot open file"), std::string::npos) << r.err;
+  // A planned grasp's DOF values must be the hand's: four for the Barrett hand.
+  nlohmann::json short_dofs = plan_;
+  short_dofs["objects"][0]["grasps"][1]["dofs"] = {0.1, 0.2};
+  Write("short_dofs.json", short_dofs.dump());
+  r = Primgrasp("simulate short_dofs.json --model '" + kModels + "mug.yaml' --write-xml xml");
+  EXPECT_NE(r.exit_code, 0);
+  EXPECT_NE(r.err.find("short_dofs.json: objects 'mug' rank 2: dofs: 2 values, but"),
+            std::string::npos)
+      << r.err;
+  EXPECT_FALSE(std::filesystem::exists(dir_ / "xml"));
+  short_dofs["objects"][0]["grasps"][1]["dofs"] = {0.1, "a", 0, 0};
+  Write("short_dofs.json", short_dofs.dump());
+  r = Primgrasp("simulate short_dofs.json --model '" + kModels + "mug.yaml'");
+  EXPECT_NE(r.exit_code, 0);
+  EXPECT_NE(r.err.find("objects[0].grasps[1].dofs[1]"), std::string::npos) << r.err;
   r = Primgrasp("simulate plan/grasps.json --model '" + kModels + "mug.yaml' --density -3");
   EXPECT_NE(r.exit_code, 0);
   EXPECT_NE(r.err.find("--density"), std::string::npos) << r.err;

@@ -80,12 +80,69 @@ TEST(GraspSimulationTest, HandStopped2cmShortDoesNotHold) {
     for (size_t k = 0; k < tips.size(); ++k) all = all && (now[k] - tips[k]).norm() >= 0.02;
     if (all) break;
   }
-  for (size_t u = 1; u < driven.size(); ++u)
+  for (size_t u = 1; u < driven.size(); ++u) {
     scene.actuator_closed[u] = opened.q[hand.JointIndex(driven[u])];
+    scene.actuator_contact[u] = scene.actuator_closed[u];
+  }
   const SimulationResult r = SimulateGrasp(scene, options, std::string("box"));
   Print("stopped short", r);
   EXPECT_FALSE(r.held);
   EXPECT_GT(r.slip, options.held_distance);
+}
+
+// From above, two fingertips close on one face of the box near its top and the thumb's on the
+// other, each finger with the same motor torque. The worm gears hold each finger where it
+// stopped, so the thumb stays opposite the two and the box is lifted level. Back-driven, the two
+// fingers push the thumb open, and the box turns out of the hand in the lift.
+TEST(GraspSimulationTest, TheGearsHoldTheThumbAgainstTwoFingers) {
+  const hand::HandModel hand = hand::HandModel::Load(hand::BundledHandDir());
+  Eigen::Isometry3d X_WH = Eigen::Isometry3d::Identity();  // 10 cm above the box, thumb along +y
+  X_WH.linear().col(0) = Eigen::Vector3d::UnitY();
+  X_WH.linear().col(1) = Eigen::Vector3d::UnitX();
+  X_WH.linear().col(2) = -Eigen::Vector3d::UnitZ();
+  X_WH.translation() = Eigen::Vector3d(0, 0, 0.2);
+  PhysicsOptions options;
+  const MjcfScene scene =
+      BuildMjcf(BoxScene("plastic"), hand, X_WH, hand.Preshape("cylindrical"), options);
+  const SimulationResult geared = SimulateGrasp(scene, options, std::string("box"));
+  options.gear_hold_torque = 0;
+  const SimulationResult driven = SimulateGrasp(scene, options, std::string("box"));
+  Print("gears hold", geared);
+  Print("back-driven", driven);
+  // closed_joints: spread, f1 proximal, f1 distal, f2 proximal, f2 distal, f3 proximal, f3 distal.
+  ASSERT_EQ(geared.closed_joints.size(), 7u);
+  ASSERT_EQ(driven.closed_joints.size(), 7u);
+  EXPECT_NEAR(geared.closed_joints[5], geared.closed_joints[1], 0.05);
+  EXPECT_TRUE(geared.held);
+  EXPECT_LT(driven.closed_joints[5], driven.closed_joints[1] - 0.1);
+  EXPECT_FALSE(driven.held);
+}
+
+// With a plan, each closing actuator's contact target is the plan's joint value (a distal joint
+// its coupling's), kept between the preshape and the closed target; without, the closed target.
+TEST(GraspSimulationTest, ThePlanSetsWhereTheFingersCloseTogether) {
+  const hand::HandModel hand = hand::HandModel::Load(hand::BundledHandDir());
+  const PhysicsOptions options;
+  const Eigen::VectorXd preshape = hand.Preshape("cylindrical");
+  Eigen::VectorXd planned = preshape;
+  planned[1] = 1.2;  // f1 flexion
+  planned[2] = 0.7;  // f2
+  planned[3] = 9.0;  // f3, past its limit
+  const MjcfScene free = BuildMjcf(BoxScene("plastic"), hand, FromTheSide(), preshape, options);
+  const MjcfScene plan =
+      BuildMjcf(BoxScene("plastic"), hand, FromTheSide(), preshape, options, planned);
+  EXPECT_EQ(free.actuator_contact, free.actuator_closed);
+  ASSERT_EQ(plan.actuator_contact.size(), 7u);
+  EXPECT_EQ(plan.actuator_closed, free.actuator_closed);
+  const hand::Joint& f1_distal = hand.joints()[hand.JointIndex("f1_distal")];
+  EXPECT_DOUBLE_EQ(plan.actuator_contact[0], plan.actuator_start[0]);  // the spread holds
+  EXPECT_DOUBLE_EQ(plan.actuator_contact[1], 1.2);
+  EXPECT_DOUBLE_EQ(plan.actuator_contact[2], f1_distal.multiplier * 1.2 + f1_distal.offset);
+  EXPECT_DOUBLE_EQ(plan.actuator_contact[3], 0.7);
+  EXPECT_DOUBLE_EQ(plan.actuator_contact[5], plan.actuator_closed[5]);  // clamped to the limit
+  EXPECT_THROW(BuildMjcf(BoxScene("plastic"), hand, FromTheSide(), preshape, options,
+                         Eigen::VectorXd::Zero(2)),
+               std::invalid_argument);
 }
 
 TEST(GraspSimulationTest, FrictionlessBoxSlips) {
