@@ -98,6 +98,14 @@ void AddSimulateCommand(CLI::App& app, Runner* runner) {
                   "N*m a closing finger joint's gear resists being opened (default 10: the "
                   "Barrett hand's worm gears do not back-drive); 0: back-drivable")
       ->check(CLI::NonNegativeNumber);
+  sub->add_option("--jaw-force", args->options.physics.jaw_force,
+                  "N each finger of a parallel jaw pushes with (default: its joint's URDF effort "
+                  "limit: 20 for franka, 235 for robotiq_2f85)")
+      ->check(CLI::NonNegativeNumber);
+  sub->add_option("--hand-box-split", args->options.physics.hand_box_split,
+                  "Cut each hand box into N x N boxes across its two longest sides for the "
+                  "contacts with curved objects (default 3; 1: the URDF's boxes)")
+      ->check(CLI::Range(1, 8));
   sub->add_flag(
       "--close-freely", [args](std::int64_t) { args->options.close_to_plan = false; },
       "Close every finger at one rate from the preshape until blocked, instead of together to "

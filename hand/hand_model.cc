@@ -584,6 +584,11 @@ void HandModel::ReadUrdf(const std::string& urdf_path) {
         throw std::runtime_error(where + ": " + kind + " joint without <limit>");
       j.lower = u.limits->lower;
       j.upper = u.limits->upper;
+      j.effort = u.limits->effort;
+      if (!std::isfinite(j.effort) || j.effort < 0) {
+        throw std::runtime_error(where + ": <limit> effort must be finite and >= 0; got " +
+                                 Num(j.effort));
+      }
       if (!std::isfinite(j.lower) || !std::isfinite(j.upper)) {
         throw std::runtime_error(where +
                                  ": <limit> lower and upper must be finite");

@@ -68,6 +68,9 @@ struct Joint {
   Eigen::Vector3d axis_J = Eigen::Vector3d::Zero();
   /// Limits (rad, or m for prismatic joints); both 0 for fixed joints.
   double lower = 0, upper = 0;
+  /// The URDF `<limit effort>`: the most torque (N·m) or force (N) its drive
+  /// applies; 0 when the file gives none.
+  double effort = 0;
   Type type = Type::kFixed;
   /// Whether the joint moves (revolute or prismatic).
   bool moves() const { return type != Type::kFixed; }
@@ -204,6 +207,13 @@ Eigen::Isometry3d JointTransform(const Joint& joint, double q);
 /// clamped state.
 std::vector<Eigen::Vector3d> FingertipPoints(const HandModel& hand,
                                              const HandState& state);
+
+/// For a parallel jaw, the DOF values at which the fingertips are `opening`
+/// apart along x_H: the distance is linear in the prismatic DOFs, so they are
+/// interpolated between their lower and upper limits, then clamped. Any other
+/// hand, or opening <= 0: `preshape` unchanged.
+Eigen::VectorXd JawOpeningDofs(const HandModel& hand, const Eigen::VectorXd& preshape,
+                               double opening);
 
 /// Every link's collision mesh posed in H, one colour per link (fingers in
 /// distinct hues, shades lighter toward the tips, the root grey).

@@ -122,6 +122,26 @@ std::vector<Eigen::Vector3d> FingertipPoints(const HandModel& hand,
   return p_HT;
 }
 
+Eigen::VectorXd JawOpeningDofs(const HandModel& hand, const Eigen::VectorXd& preshape,
+                               double opening) {
+  if (!(opening > 0) || !hand.parallel_jaw()) return preshape;
+  Eigen::VectorXd lower(preshape.size()), upper(preshape.size());
+  for (int d = 0; d < preshape.size(); ++d) {
+    lower[d] = hand.dofs()[d].lower;
+    upper[d] = hand.dofs()[d].upper;
+  }
+  auto width = [&](const Eigen::VectorXd& v) {
+    const auto tips = FingertipPoints(hand, StateFromDofs(hand, v));
+    double lo = tips[0].x(), hi = tips[0].x();
+    for (const auto& t : tips) lo = std::min(lo, t.x()), hi = std::max(hi, t.x());
+    return hi - lo;
+  };
+  const double w0 = width(lower), w1 = width(upper);
+  if (!(w1 > w0)) return preshape;
+  const double t = std::clamp((opening - w0) / (w1 - w0), 0.0, 1.0);
+  return lower + t * (upper - lower);
+}
+
 model::TriangleMesh PosedHandMesh(const HandModel& hand,
                                   const HandState& state) {
   const auto X_HL = LinkPoses(hand, state);

@@ -137,8 +137,10 @@ SimulationResult SimulateGrasp(const MjcfScene& scene, const PhysicsOptions& opt
   std::vector<int> gear_qpos, gear_dof;
   std::vector<double> hold_q;
   for (size_t u = 0; u < scene.actuator_start.size(); ++u) {
-    if (scene.actuator_closed[u] <= scene.actuator_start[u]) continue;  // the spread
     const int joint = m->actuator_trnid[2 * (3 + static_cast<int>(u))];
+    // The spread holds its preshape; a jaw's slide is force-driven both ways.
+    if (scene.actuator_closed[u] <= scene.actuator_start[u] || m->jnt_type[joint] != mjJNT_HINGE)
+      continue;
     gear_qpos.push_back(m->jnt_qposadr[joint]);
     gear_dof.push_back(m->jnt_dofadr[joint]);
     hold_q.push_back(-mjMAXVAL);

@@ -101,6 +101,10 @@ Eigen::Matrix3d GravityFrame(const model::Scene& scene) {
 
 struct PairGeom {
   std::string name, material;
+  bool box = false;  ///< An object's box primitive.
+  /// A hand geom: which object geoms it pairs with (a cut box's whole box touches boxes and the
+  /// obstacles, its pieces everything else).
+  enum class Touches { kAll, kBoxesAndStatics, kCurved } touches = Touches::kAll;
 };
 
 }  // namespace internal
@@ -124,13 +128,6 @@ MjcfScene BuildMjcf(const model::Scene& scene, const hand::HandModel& hand,
     throw std::invalid_argument("dofs: " + std::to_string(planned->size()) +
                                 " values for a hand of " + std::to_string(hand.dofs().size()) +
                                 " DOFs");
-  }
-  for (const hand::Joint& j : hand.joints()) {
-    if (j.type == hand::Joint::Type::kPrismatic) {
-      throw std::invalid_argument("hand '" + hand.name() + "': joint '" + j.name +
-                                  "' is prismatic; the physics check drives revolute fingers "
-                                  "only (docs/physics.md)");
-    }
   }
   auto check_material = [](const std::string& where, const std::string& m) {
     if (!planning::IsKnownMaterial(m)) {
@@ -206,7 +203,7 @@ MjcfScene BuildMjcf(const model::Scene& scene, const hand::HandModel& hand,
                    name, p.shape, X_BP,
                    no_default + " density=\"" + Num(options.density) + "\" rgba=\"0.2 0.5 0.9 1\"")
             << "\n";
-      objects.back().push_back({name, o.material});
+      objects.back().push_back({name, o.material, std::holds_alternative<model::Box>(p.shape)});
     }
     world << "    </body>\n";
     key_qpos << Vec(p_WB) << " 1 0 0 0 ";
@@ -268,27 +265,41 @@ MjcfScene BuildMjcf(const model::Scene& scene, const hand::HandModel& hand,
       close_until(j.parent_link);
       const std::string in(6 + 2 * open.size(), ' ');
       hand_xml << in << "<body name=\"hand/" << link.name << "\" " << PoseAttrs(j.X_PJ) << ">\n";
-      if (j.type == hand::Joint::Type::kRevolute) {
+      if (j.moves()) {
         const int ji = link.parent_joint;
-        hand_xml << in << "  <joint name=\"hand/" << j.name << "\" type=\"hinge\" axis=\""
-                 << Vec(j.axis_J) << "\" limited=\"true\" range=\"" << Num(j.lower) << " "
-                 << Num(j.upper) << "\" armature=\"" << Num(options.finger_armature) << "\"/>\n";
+        const bool slide = j.type == hand::Joint::Type::kPrismatic;
+        hand_xml << in << "  <joint name=\"hand/" << j.name << "\" type=\""
+                 << (slide ? "slide" : "hinge") << "\" axis=\"" << Vec(j.axis_J)
+                 << "\" limited=\"true\" range=\"" << Num(j.lower) << " " << Num(j.upper)
+                 << "\" armature=\"" << Num(slide ? options.jaw_armature : options.finger_armature)
+                 << "\"/>\n";
         key_qpos << Num(start.q[ji]) << " ";
         const bool own_drive = dof_of_joint[ji] >= 0 || (hand.breakaway() && distal_of[ji] >= 0);
         if (own_drive) {
           const bool spread = dof_of_joint[ji] >= 0 && !closes[dof_of_joint[ji]];
           const bool distal = dof_of_joint[ji] < 0;
-          const double torque = spread   ? options.spread_torque
-                                : distal ? options.distal_torque
-                                         : options.proximal_torque;
+          double torque = spread   ? options.spread_torque
+                          : distal ? options.distal_torque
+                                   : options.proximal_torque;
+          if (slide) {
+            // A jaw's finger: its drive's force, --jaw-force or the URDF's effort limit.
+            torque = options.jaw_force > 0 ? options.jaw_force : j.effort;
+            if (!(torque > 0)) {
+              throw std::invalid_argument("hand '" + hand.name() + "': joint '" + j.name +
+                                          "' gives no <limit effort> (N): set the jaw force");
+            }
+          }
+          const double kp = slide ? options.jaw_kp : options.finger_kp;
+          const double kv = slide ? options.jaw_kv : options.finger_kv;
           actuators << "    <general name=\"hand/" << j.name << "\" joint=\"hand/" << j.name
-                    << "\" gaintype=\"fixed\" biastype=\"affine\" gainprm=\""
-                    << Num(options.finger_kp) << "\" biasprm=\"0 " << Num(-options.finger_kp) << " "
-                    << Num(-options.finger_kv) << "\" forcelimited=\"true\" forcerange=\""
-                    << Num(-torque) << " " << Num(torque) << "\"/>\n";
+                    << "\" gaintype=\"fixed\" biastype=\"affine\" gainprm=\"" << Num(kp)
+                    << "\" biasprm=\"0 " << Num(-kp) << " " << Num(-kv)
+                    << "\" forcelimited=\"true\" forcerange=\"" << Num(-torque) << " "
+                    << Num(torque) << "\"/>\n";
           key_ctrl << Num(start.q[ji]) << " ";
           out.actuator_start.push_back(start.q[ji]);
-          double closed = spread ? start.q[ji] : j.upper;
+          // A finger closes toward its upper limit; a jaw toward its lower one (the pads meet).
+          double closed = spread ? start.q[ji] : slide ? j.lower : j.upper;
           if (distal) {
             const hand::Joint& proximal = joints[distal_of[ji]];
             const bool proximal_closes =
@@ -314,11 +325,46 @@ MjcfScene BuildMjcf(const model::Scene& scene, const hand::HandModel& hand,
     open.push_back(static_cast<int>(l));
     for (size_t g = 0; g < link.pieces_L.size(); ++g) {
       const std::string name = "hand/" + link.name + "/" + std::to_string(g);
+      // MuJoCo 2.2 collides a box with a cylinder, a cone's mesh or a sphere at one point, so a
+      // link's face would touch a curved object at one point where a real finger touches along
+      // a line or a patch. So a hand box is also cut into split x split massless boxes across its
+      // two longest sides, each touching a curved object on its own; the whole box touches the
+      // object's boxes (box-box contacts have several points already) and the obstacles.
+      using Touches = internal::PairGeom::Touches;
+      const auto* box = std::get_if<model::Box>(&link.pieces_L[g].shape);
+      const bool cut = box && options.hand_box_split > 1;
+      if (cut) {
+        const Eigen::Vector3d size = box->size();
+        int order[3] = {0, 1, 2};
+        std::stable_sort(order, order + 3, [&](int a, int b) { return size[a] > size[b]; });
+        Eigen::Vector3i n(1, 1, 1);
+        n[order[0]] = n[order[1]] = options.hand_box_split;
+        const Eigen::Vector3d sub = size.cwiseQuotient(n.cast<double>());
+        int k = 0;
+        for (int a = 0; a < n[0]; ++a) {
+          for (int b = 0; b < n[1]; ++b) {
+            for (int c = 0; c < n[2]; ++c) {
+              Eigen::Isometry3d X_LS = link.pieces_L[g].X_LG;
+              X_LS.translation() +=
+                  X_LS.linear() *
+                  ((Eigen::Vector3d(a, b, c).array() + 0.5).cwiseProduct(sub.array()).matrix() -
+                   size / 2);
+              const std::string piece = name + "." + std::to_string(k++);
+              hand_xml << std::string(6 + 2 * open.size(), ' ')
+                       << writer.Geom(piece, model::Box(sub.x(), sub.y(), sub.z()), X_LS,
+                                      no_default + " density=\"0\" rgba=\"0.3 0.3 0.3 0.3\"")
+                       << "\n";
+              hand_geoms.push_back({piece, link.material, false, Touches::kCurved});
+            }
+          }
+        }
+      }
       hand_xml << std::string(6 + 2 * open.size(), ' ')
                << writer.Geom(name, link.pieces_L[g].shape, link.pieces_L[g].X_LG,
                               no_default + " density=\"1000\" rgba=\"0.3 0.3 0.3 1\"")
                << "\n";
-      hand_geoms.push_back({name, link.material});
+      hand_geoms.push_back(
+          {name, link.material, false, cut ? Touches::kBoxesAndStatics : Touches::kAll});
     }
   }
   close_until(-1);
@@ -334,7 +380,10 @@ MjcfScene BuildMjcf(const model::Scene& scene, const hand::HandModel& hand,
   };
   for (size_t i = 0; i < objects.size(); ++i) {
     for (const auto& og : objects[i]) {
-      for (const auto& h : hand_geoms) pair(h, og);
+      for (const auto& h : hand_geoms) {
+        using Touches = internal::PairGeom::Touches;
+        if (h.touches == Touches::kAll || (h.touches == Touches::kCurved) != og.box) pair(h, og);
+      }
       for (const auto& s : statics) pair(og, s);
       for (size_t k = i + 1; k < objects.size(); ++k) {
         for (const auto& og2 : objects[k]) pair(og, og2);
@@ -342,6 +391,7 @@ MjcfScene BuildMjcf(const model::Scene& scene, const hand::HandModel& hand,
     }
   }
   for (const auto& h : hand_geoms) {
+    if (h.touches == internal::PairGeom::Touches::kCurved) continue;
     for (const auto& s : statics) pair(h, s);
   }
 

@@ -21,6 +21,8 @@ bool PhysicsOptions::IsValid(std::string* error) const {
                                                      {"proximal_torque", proximal_torque},
                                                      {"distal_torque", distal_torque},
                                                      {"spread_torque", spread_torque},
+                                                     {"jaw_kp", jaw_kp},
+                                                     {"jaw_armature", jaw_armature},
                                                      {"approach_speed", approach_speed},
                                                      {"max_travel", max_travel},
                                                      {"close_time", close_time},
@@ -41,13 +43,17 @@ bool PhysicsOptions::IsValid(std::string* error) const {
                                                          {"shake_amplitude", shake_amplitude},
                                                          {"gear_hold_torque", gear_hold_torque},
                                                          {"gear_hold_kp", gear_hold_kp},
-                                                         {"gear_hold_kv", gear_hold_kv}};
+                                                         {"gear_hold_kv", gear_hold_kv},
+                                                         {"jaw_force", jaw_force},
+                                                         {"jaw_kv", jaw_kv}};
   for (const auto& [field, v] : non_negative) {
     if (!std::isfinite(v) || v < 0) return bad(field, v, "finite and >= 0");
   }
   if (iterations < 1) return bad("iterations", iterations, ">= 1");
   if (noslip_iterations < 0) return bad("noslip_iterations", noslip_iterations, ">= 0");
   if (shake_cycles < 0) return bad("shake_cycles", shake_cycles, ">= 0");
+  if (hand_box_split < 1 || hand_box_split > 8)
+    return bad("hand_box_split", hand_box_split, "in [1, 8]");
   return true;
 }
 

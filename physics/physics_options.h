@@ -16,6 +16,10 @@ struct PhysicsOptions {
   /// MuJoCo's noslip post-solver iterations: they remove the creep of soft frictional contacts.
   int noslip_iterations = 10;
   double torsion = 0.005;  ///< m: torsional friction = torsion * mu (condim 4), a 5 mm patch.
+  /// Each hand box is cut into this many boxes along each of its two longest sides, so that a
+  /// face touches a curved object at up to hand_box_split^2 points (MuJoCo 2.2 collides a box
+  /// with a cylinder, a mesh or a sphere at one point); 1: the URDF's boxes as they are.
+  int hand_box_split = 3;
   // The object.
   double density = 500;  ///< kg/m^3 of the object's primitives (household objects are hollow).
   // The hand.
@@ -33,6 +37,11 @@ struct PhysicsOptions {
   double gear_hold_torque = 10.0;
   double gear_hold_kp = 200;  ///< N·m/rad: the stiffness of that hold.
   double gear_hold_kv = 2;    ///< N·m·s/rad: its damping.
+  /// N: the most a parallel jaw's finger pushes (each finger); 0: its joint's URDF effort limit.
+  double jaw_force = 0;
+  double jaw_kp = 1e4;        ///< N/m: each jaw finger's position servo.
+  double jaw_kv = 100;        ///< N·s/m: its damping.
+  double jaw_armature = 0.5;  ///< kg: the jaw drive's reflected inertia at each finger.
   // The motion.
   double settle_time = 0.1;       ///< s the object rests on the table before the hand moves.
   double approach_speed = 0.1;    ///< m/s along the approach (+z_H) until the hand touches.

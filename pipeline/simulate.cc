@@ -3,6 +3,7 @@
 #include <stdexcept>
 #include <thread>
 
+#include "hand/hand_model.h"
 #include "model/parallel_for.h"
 #include "model/scene.h"
 #include "pipeline/evaluate.h"
@@ -31,6 +32,16 @@ GraspsSimulation SimulateGraspsFile(const std::string& grasps_path, const std::s
       o.grasps.resize(options.top);
     for (const auto& g : o.grasps) jobs.push_back({&g, &o.name});
   }
+  // A jaw's finger needs a force: --jaw-force, or its joint's URDF effort limit.
+  for (const hand::Dof& dof : hand.dofs()) {
+    const hand::Joint& j = hand.joints()[dof.joint];
+    if (j.type == hand::Joint::Type::kPrismatic && options.physics.jaw_force <= 0 &&
+        j.effort <= 0) {
+      throw std::runtime_error(hand::ResolveHandDir(options.hand_dir) + "/hand.urdf: joint '" +
+                               j.name +
+                               "': <limit effort> is 0, so the jaw has no force (use --jaw-force)");
+    }
+  }
   // The scene's gravity direction is checked once, before any work.
   try {
     physics::BuildMjcf(scene, hand, Eigen::Isometry3d::Identity(),
@@ -44,9 +55,9 @@ GraspsSimulation SimulateGraspsFile(const std::string& grasps_path, const std::s
       options.threads > 0 ? options.threads : static_cast<int>(std::thread::hardware_concurrency());
   model::ParallelFor(static_cast<int>(jobs.size()), workers, [&](int i) {
     const planning::GraspCandidate& c = jobs[i].grasp->candidate;
-    const physics::MjcfScene mjcf =
-        physics::BuildMjcf(scene, hand, c.X_WH_start, hand.Preshape(c.preshape), options.physics,
-                           options.close_to_plan ? jobs[i].grasp->dofs : std::nullopt);
+    const physics::MjcfScene mjcf = physics::BuildMjcf(
+        scene, hand, c.X_WH_start, hand::JawOpeningDofs(hand, hand.Preshape(c.preshape), c.opening),
+        options.physics, options.close_to_plan ? jobs[i].grasp->dofs : std::nullopt);
     const bool in_scene = model::FindObject(scene, *jobs[i].object) != nullptr;
     out.results[i] = physics::SimulateGrasp(
         mjcf, options.physics,

@@ -647,28 +647,8 @@ GraspTester::GraspTester(const hand::HandModel& hand, GraspScene scene, TesterOp
 GraspTester::~GraspTester() = default;
 
 hand::HandState GraspTester::OpenState(const GraspCandidate& candidate) const {
-  Eigen::VectorXd dofs = hand_.Preshape(candidate.preshape);
-  if (candidate.opening > 0 && hand_.parallel_jaw()) {
-    // The pads' distance along x_H is linear in the DOFs (prismatic joints): interpolate between
-    // the DOFs' lower and upper limits, then clamp.
-    Eigen::VectorXd lower(dofs.size()), upper(dofs.size());
-    for (int d = 0; d < dofs.size(); ++d) {
-      lower[d] = hand_.dofs()[d].lower;
-      upper[d] = hand_.dofs()[d].upper;
-    }
-    auto width = [&](const Eigen::VectorXd& v) {
-      const auto tips = hand::FingertipPoints(hand_, hand::StateFromDofs(hand_, v));
-      double lo = tips[0].x(), hi = tips[0].x();
-      for (const auto& t : tips) lo = std::min(lo, t.x()), hi = std::max(hi, t.x());
-      return hi - lo;
-    };
-    const double w0 = width(lower), w1 = width(upper);
-    if (w1 > w0) {
-      const double t = std::clamp((candidate.opening - w0) / (w1 - w0), 0.0, 1.0);
-      dofs = lower + t * (upper - lower);
-    }
-  }
-  return hand::StateFromDofs(hand_, dofs);
+  return hand::StateFromDofs(
+      hand_, hand::JawOpeningDofs(hand_, hand_.Preshape(candidate.preshape), candidate.opening));
 }
 
 double GraspTester::PreshapeReach(const std::string& preshape) const {

@@ -9,27 +9,31 @@
 # Usage: scripts/sim_physics.sh [FIRST [LAST [OUT [TOP]]]]   (default 1 10 out/sim_physics 1)
 # Environment: PRIMGRASP_BIN (default build/primgrasp), TALLY_ONLY=1 (only count OUT again),
 # SIMULATE_ARGS (more options of `simulate`, e.g. "--gear-hold 0 --close-freely"), RESIMULATE=1
-# (keep OUT's scenes and plans; run `simulate` again).
+# (keep OUT's scenes and plans; run `simulate` again), HAND (a bundled hand, e.g. franka, or a hand
+# folder: --hand for every plan, evaluate and simulate).
 set -euo pipefail
 first=${1:-1}
 last=${2:-10}
 out=${3:-out/sim_physics}
 top=${4:-1}
 bin=${PRIMGRASP_BIN:-build/primgrasp}
+hand=()
+[ -n "${HAND:-}" ] && hand=(--hand "$HAND")
 mkdir -p "$out"
 for seed in $(seq "$first" "$last"); do
   [ -n "${TALLY_ONLY:-}" ] && break
   d="$out/$seed"
   if [ -z "${RESIMULATE:-}" ]; then
     "$bin" generate --seed "$seed" --objects 1-3 --out "$d/scene" > /dev/null
-    "$bin" plan "$d/scene/cloud.pcd" --out "$d/plan" --seed "$seed" --no-pictures --reproducible \
-      > "$d/plan.txt" 2>&1 || { echo "seed $seed: plan failed: $(tail -1 "$d/plan.txt")"; continue; }
-    "$bin" evaluate "$d/plan/grasps.json" --model "$d/scene/truth.yaml" --json > "$d/evaluate.json"
+    "$bin" plan "$d/scene/cloud.pcd" "${hand[@]}" --out "$d/plan" --seed "$seed" --no-pictures \
+      --reproducible > "$d/plan.txt" 2>&1 || { echo "seed $seed: plan failed: $(tail -1 "$d/plan.txt")"; continue; }
+    "$bin" evaluate "$d/plan/grasps.json" --model "$d/scene/truth.yaml" "${hand[@]}" --json \
+      > "$d/evaluate.json"
   fi
   [ -f "$d/plan/grasps.json" ] || continue
   # shellcheck disable=SC2086 # SIMULATE_ARGS is a list of options
-  "$bin" simulate "$d/plan/grasps.json" --model "$d/scene/truth.yaml" --top "$top" --json \
-    ${SIMULATE_ARGS:-} > "$d/simulate.json"
+  "$bin" simulate "$d/plan/grasps.json" --model "$d/scene/truth.yaml" "${hand[@]}" --top "$top" \
+    --json ${SIMULATE_ARGS:-} > "$d/simulate.json"
 done
 python3 - "$out" "$first" "$last" <<'PY'
 import json, os, sys

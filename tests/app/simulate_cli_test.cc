@@ -96,16 +96,34 @@ TEST_F(SimulatePlanned, BadInputIsNamedAndWritesNothing) {
   EXPECT_NE(r.err.find("--density"), std::string::npos) << r.err;
 }
 
-TEST_F(SimulateCliTest, AParallelJawIsRefusedNamingItsPrismaticJoint) {
+TEST_F(SimulateCliTest, AParallelJawIsSimulatedWithItsFingersForce) {
   auto r =
       Primgrasp("plan '" + kModels + "mug.yaml' --hand franka --out jaw --no-pictures --no-volume");
   ASSERT_EQ(r.exit_code, 0) << r.err;
   r = Primgrasp("simulate jaw/grasps.json --model '" + kModels +
-                "mug.yaml' --hand franka --top 1 --write-xml xml");
+                "mug.yaml' --hand franka --top 2 --json --write-xml xml");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const auto j = nlohmann::json::parse(r.out);
+  ASSERT_EQ(j["objects"][0]["grasps"].size(), 2u);
+  // Each finger a slide joint whose servo pushes with at most the URDF's 20 N.
+  const std::string xml = ReadText(dir_ / "xml/mug_rank1.xml");
+  EXPECT_NE(xml.find("name=\"hand/panda_finger_joint1\" type=\"slide\""), std::string::npos);
+  EXPECT_NE(xml.find("forcerange=\"-20 20\""), std::string::npos);
+  // A jaw whose URDF gives its finger no force is refused by name, before any file is written.
+  std::filesystem::create_directories(dir_ / "weak");
+  std::string urdf = ReadText(std::filesystem::path(PRIMGRASP_DATA_DIR) / "hands/franka/hand.urdf");
+  for (size_t at; (at = urdf.find("effort=\"20\"")) != std::string::npos;)
+    urdf.replace(at, 11, "effort=\"0\"");
+  Write("weak/hand.urdf", urdf);
+  Write("weak/grasp.yaml",
+        ReadText(std::filesystem::path(PRIMGRASP_DATA_DIR) / "hands/franka/grasp.yaml"));
+  r = Primgrasp("simulate jaw/grasps.json --model '" + kModels +
+                "mug.yaml' --hand weak --top 1 --write-xml xml2");
   EXPECT_NE(r.exit_code, 0);
-  EXPECT_NE(r.err.find("hand 'franka_hand': joint"), std::string::npos) << r.err;
-  EXPECT_NE(r.err.find("is prismatic"), std::string::npos) << r.err;
-  EXPECT_FALSE(std::filesystem::exists(dir_ / "xml"));
+  EXPECT_NE(r.err.find("weak/hand.urdf: joint 'panda_finger_joint1': <limit effort> is 0"),
+            std::string::npos)
+      << r.err;
+  EXPECT_FALSE(std::filesystem::exists(dir_ / "xml2"));
 }
 
 }  // namespace

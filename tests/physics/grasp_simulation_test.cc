@@ -33,6 +33,16 @@ Eigen::Isometry3d FromTheSide() {
   return X_WH;
 }
 
+// The palm 20 cm above the table (10 cm above the box), approaching along -z_W, x_H along x_W.
+Eigen::Isometry3d FromAbove(const Eigen::Vector3d& x_W) {
+  Eigen::Isometry3d X_WH = Eigen::Isometry3d::Identity();
+  X_WH.linear().col(0) = x_W;
+  X_WH.linear().col(2) = -Eigen::Vector3d::UnitZ();
+  X_WH.linear().col(1) = X_WH.linear().col(2).cross(x_W);
+  X_WH.translation() = Eigen::Vector3d(0, 0, 0.2);
+  return X_WH;
+}
+
 void Print(const char* what, const SimulationResult& r) {
   std::cout << what << ": held " << r.held << " object " << r.object.value_or("-") << " contacts "
             << r.contacts << " slip " << r.slip << " m " << r.slip_deg << " deg lost_at "
@@ -96,11 +106,7 @@ TEST(GraspSimulationTest, HandStopped2cmShortDoesNotHold) {
 // fingers push the thumb open, and the box turns out of the hand in the lift.
 TEST(GraspSimulationTest, TheGearsHoldTheThumbAgainstTwoFingers) {
   const hand::HandModel hand = hand::HandModel::Load(hand::BundledHandDir());
-  Eigen::Isometry3d X_WH = Eigen::Isometry3d::Identity();  // 10 cm above the box, thumb along +y
-  X_WH.linear().col(0) = Eigen::Vector3d::UnitY();
-  X_WH.linear().col(1) = Eigen::Vector3d::UnitX();
-  X_WH.linear().col(2) = -Eigen::Vector3d::UnitZ();
-  X_WH.translation() = Eigen::Vector3d(0, 0, 0.2);
+  const Eigen::Isometry3d X_WH = FromAbove(Eigen::Vector3d::UnitY());  // the thumb along +y_W
   PhysicsOptions options;
   const MjcfScene scene =
       BuildMjcf(BoxScene("plastic"), hand, X_WH, hand.Preshape("cylindrical"), options);
@@ -143,6 +149,59 @@ TEST(GraspSimulationTest, ThePlanSetsWhereTheFingersCloseTogether) {
   EXPECT_THROW(BuildMjcf(BoxScene("plastic"), hand, FromTheSide(), preshape, options,
                          Eigen::VectorXd::Zero(2)),
                std::invalid_argument);
+}
+
+// The Franka Hand from above, open to 80 mm, pinches the box across its 6 cm faces with its
+// rated finger force and lifts it; with 0.5 N a finger, friction cannot carry the box's 0.24 kg.
+TEST(GraspSimulationTest, AJawPinchHoldsWithItsForceAndNotWithout) {
+  const hand::HandModel hand = hand::HandModel::Load(hand::BundledHandDir("franka"));
+  const Eigen::Isometry3d X_WH = FromAbove(Eigen::Vector3d::UnitX());  // pinch along x_W
+  PhysicsOptions options;
+  const MjcfScene scene =
+      BuildMjcf(BoxScene("plastic"), hand, X_WH, hand.Preshape("open"), options);
+  const SimulationResult r = SimulateGrasp(scene, options, std::string("box"));
+  Print("jaw, rated force", r);
+  EXPECT_TRUE(r.held);
+  EXPECT_GE(r.contacts, 2);
+  ASSERT_EQ(r.closed_joints.size(), 1u);         // the first finger's travel; the second mimics it
+  EXPECT_NEAR(r.closed_joints[0], 0.03, 0.003);  // each pad 30 mm from the middle: on the faces
+  options.jaw_force = 0.5;
+  const MjcfScene weak = BuildMjcf(BoxScene("plastic"), hand, X_WH, hand.Preshape("open"), options);
+  const SimulationResult w = SimulateGrasp(weak, options, std::string("box"));
+  Print("jaw, 0.5 N", w);
+  EXPECT_FALSE(w.held);
+  EXPECT_GT(w.slip, options.held_distance);
+}
+
+// A 6 cm cylinder standing on the table, pinched from the side by the Franka Hand, each pad's
+// long side along the cylinder's axis. The pads touch it along a line: with the boxes cut, at
+// several points a pad, and the cylinder is lifted; uncut, MuJoCo gives one point a pad.
+TEST(GraspSimulationTest, APadTouchesACylinderAlongALine) {
+  const hand::HandModel hand = hand::HandModel::Load(hand::BundledHandDir("franka"));
+  model::Scene scene;
+  model::SceneObject can;
+  can.name = "can";
+  can.material = "plastic";
+  model::Primitive p{"body", model::Cylinder(0.03, 0.1), Eigen::Isometry3d::Identity(), {}, {}};
+  p.X_WP.translation() = Eigen::Vector3d(0, 0, 0.05);
+  can.primitives.push_back(p);
+  scene.objects.push_back(can);
+  Eigen::Isometry3d X_WH = Eigen::Isometry3d::Identity();  // approach along +x_W, pinch along y_W
+  X_WH.linear().col(0) = Eigen::Vector3d::UnitY();
+  X_WH.linear().col(1) = Eigen::Vector3d::UnitZ();
+  X_WH.linear().col(2) = Eigen::Vector3d::UnitX();
+  X_WH.translation() = Eigen::Vector3d(-0.15, 0, 0.05);
+  PhysicsOptions options;
+  const SimulationResult cut = SimulateGrasp(
+      BuildMjcf(scene, hand, X_WH, hand.Preshape("open"), options), options, std::string("can"));
+  options.hand_box_split = 1;
+  const SimulationResult whole = SimulateGrasp(
+      BuildMjcf(scene, hand, X_WH, hand.Preshape("open"), options), options, std::string("can"));
+  Print("cut pads", cut);
+  Print("whole pads", whole);
+  EXPECT_GE(cut.contacts, 4);
+  EXPECT_TRUE(cut.held);
+  EXPECT_LE(whole.contacts, 2);
 }
 
 TEST(GraspSimulationTest, FrictionlessBoxSlips) {
