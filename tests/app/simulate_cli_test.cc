@@ -58,6 +58,31 @@ TEST_F(SimulatePlanned, ResultsInFileOrderWhateverTheThreads) {
   }
 }
 
+// The paper's four models, each planned and its first grasp tried: every one is simulated to the
+// end on the table plane simulate adds, and the verdict agrees with the slip it reports.
+TEST_F(SimulateCliTest, EveryBundledModelSimulates) {
+  for (const std::string m : {"mug", "phone", "flask", "airplane"}) {
+    SCOPED_TRACE(m);
+    auto r = Primgrasp("plan '" + kModels + m + ".yaml' --out " + m + " --no-pictures --no-volume");
+    ASSERT_EQ(r.exit_code, 0) << r.err;
+    r = Primgrasp("simulate " + m + "/grasps.json --model '" + kModels + m +
+                  ".yaml' --top 1 --json");
+    ASSERT_EQ(r.exit_code, 0) << r.err;
+    const auto j = nlohmann::json::parse(r.out);
+    ASSERT_EQ(j["objects"].size(), 1u);
+    ASSERT_EQ(j["objects"][0]["grasps"].size(), 1u);
+    const auto& g = j["objects"][0]["grasps"][0];
+    EXPECT_EQ(g["rank"], 1);
+    EXPECT_EQ(g["object"], m);
+    EXPECT_FALSE(g["unstable"].get<bool>());
+    EXPECT_TRUE(g["stopped_by"].is_string());
+    EXPECT_EQ(g["held"].get<bool>(), g["lost_at"].is_null());
+    EXPECT_EQ(g["held"].get<bool>(), g["contacts"].get<int>() > 0 &&
+                                         g["slip"].get<double>() <= 0.02 &&
+                                         g["slip_deg"].get<double>() <= 10);
+  }
+}
+
 TEST_F(SimulatePlanned, BadInputIsNamedAndWritesNothing) {
   // A frame other than "world" needs a table to say where gravity points.
   Write("sensor.yaml",
