@@ -5,19 +5,23 @@
 # `primgrasp plan` of it, then `primgrasp simulate --top TOP`. Prints each simulated grasp's rank,
 # rule, epsilon and verdict, then per model the top-1 verdict and the fraction of the TOP held.
 # Usage: scripts/sim_physics_models.sh [OUT [TOP]]   (default out/sim_physics_models 10)
-# Environment: PRIMGRASP_BIN (default build/primgrasp).
+# Environment: PRIMGRASP_BIN (default build/primgrasp), HAND (a bundled hand, e.g. franka, or a hand
+# folder: --hand for every plan and simulate).
 set -euo pipefail
 out=${1:-out/sim_physics_models}
 top=${2:-10}
 bin=${PRIMGRASP_BIN:-build/primgrasp}
+hand=()
+[ -n "${HAND:-}" ] && hand=(--hand "$HAND")
 models="$(cd "$(dirname "$0")/../data/models" && pwd)"
 mkdir -p "$out"
 for m in mug phone flask airplane; do
   # The model's mesh path is relative to its folder: written absolute in the copy.
   sed -e "s|^obstacles: \[\]$|obstacles:\n  - name: table\n    material: wood\n    primitives:\n      - {name: top, type: box, position: [0, 0, -0.02], orientation: [0, 0, 0, 1], size: [1, 1, 0.04]}|" \
       -e "s|^\(    mesh: \)\(.*\)$|\1$models/\2|" "$models/$m.yaml" > "$out/$m.yaml"
-  "$bin" plan "$out/$m.yaml" --out "$out/$m" --no-pictures --reproducible > "$out/$m.txt"
-  "$bin" simulate "$out/$m/grasps.json" --model "$out/$m.yaml" --top "$top" --json \
+  "$bin" plan "$out/$m.yaml" "${hand[@]}" --out "$out/$m" --no-pictures --reproducible \
+    > "$out/$m.txt"
+  "$bin" simulate "$out/$m/grasps.json" --model "$out/$m.yaml" "${hand[@]}" --top "$top" --json \
     > "$out/$m/simulate.json"
 done
 python3 - "$out" <<'PY'
