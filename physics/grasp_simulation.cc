@@ -193,8 +193,11 @@ SimulationResult SimulateGrasp(const MjcfScene& scene, const PhysicsOptions& opt
       // Geom names are "object/<name>/<primitive>", "obstacle/<name>/<primitive>" or "table".
       for (int i = 0; i < d->ncon && !result.stopped_by; ++i) {
         const mjContact& c = d->contact[i];
-        const int g = hand_body[m->geom_bodyid[c.geom1]] ? c.geom2 : c.geom1;
-        if (c.dist > 0 || hand_body[m->geom_bodyid[g]]) continue;
+        // A contact of the hand with something else (not an object resting on the table).
+        const bool hand1 = hand_body[m->geom_bodyid[c.geom1]];
+        const bool hand2 = hand_body[m->geom_bodyid[c.geom2]];
+        if (c.dist > 0 || hand1 == hand2) continue;
+        const int g = hand1 ? c.geom2 : c.geom1;
         const std::string name = mj_id2name(m, mjOBJ_GEOM, g);
         const size_t a = name.find('/'), b = name.find('/', a + 1);
         result.stopped_by = a == std::string::npos ? name : name.substr(a + 1, b - a - 1);

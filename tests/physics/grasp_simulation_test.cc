@@ -58,6 +58,8 @@ TEST(GraspSimulationTest, PinchedBoxIsHeld) {
   const SimulationResult r = SimulateGrasp(scene, options, std::string("box"));
   Print("pinched", r);
   EXPECT_TRUE(r.held);
+  // The palm's approach stops on the box, not on the table the box stands on.
+  EXPECT_EQ(r.stopped_by.value_or("none"), "box");
 }
 
 // The same grasp with every finger stopped short: its closed targets where the fingers had
