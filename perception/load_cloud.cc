@@ -415,19 +415,50 @@ void ReadPcd(const std::string& path, LoadResult* r) {
   ExtractXyz(path, cloud, r);
 }
 
-// PCL packs a vertex's colour into the field it makes at "red": a green, blue or alpha without a
-// red before it writes where no field is (an assertion in PCL, a crash without one).
-void CheckPlyColour(const std::string& path, const std::vector<std::string>& names) {
-  for (const char* prefix : {"", "diffuse_"}) {
-    bool red = false;
-    for (const std::string& name : names) {
-      const std::string bare = name.rfind(prefix, 0) == 0 ? name.substr(std::strlen(prefix)) : "";
-      if (bare == "red") red = true;
-      if ((bare == "green" || bare == "blue" || bare == "alpha") && !red) {
-        Fail(path, "vertex property '" + name + "' comes without a '" + prefix +
-                       "red' before it (colour is red, green, blue[, alpha])");
+// A vertex property as the header declares it.
+struct PlyProperty {
+  std::string type, name;
+  bool list = false;
+};
+
+// PCL lays a vertex out in two passes that must agree: the header's properties make its fields,
+// and each vertex is written property by property. A uchar red makes a 4-byte rgb field and
+// writes nothing, a uchar blue writes rgb where the red was, alpha rewrites it, and a vertex list
+// takes the first vertex's length for all of them. Any layout where the passes disagree makes PCL
+// write past its buffer (an assertion in PCL, a crash without one) or into another field, so it
+// is refused here, naming the property: the rules below keep every field where it is written.
+void CheckPlyVertexLayout(const std::string& path, const std::vector<PlyProperty>& properties) {
+  const PlyProperty* open_red = nullptr;  // a uchar red whose blue has not come yet
+  int rgb_fields = 0;                     // rgb fields an alpha can still turn into rgba
+  for (const PlyProperty& p : properties) {
+    const auto fail = [&](const std::string& what) {
+      Fail(path, "vertex property '" + p.name + "' " + what);
+    };
+    if (p.list) fail("is a list: a cloud's vertices hold single values");
+    const bool byte = p.type == "uchar" || p.type == "uint8";  // PCL's colour type
+    const std::string& n = p.name;
+    if (byte && (n == "red" || n == "diffuse_red")) {
+      if (open_red) fail("comes before '" + open_red->name + "' has its blue");
+      open_red = &p;
+      ++rgb_fields;
+    } else if (byte && (n == "green" || n == "diffuse_green")) {
+      if (!open_red) fail("comes without a uchar 'red' before it (colour is red, green, blue)");
+    } else if (byte && (n == "blue" || n == "diffuse_blue")) {
+      if (!open_red) fail("comes without a uchar 'red' before it (colour is red, green, blue)");
+      open_red = nullptr;
+    } else if (byte && n == "alpha") {
+      if (rgb_fields == 0) fail("comes without a uchar red, green, blue before it");
+      --rgb_fields;
+    } else {
+      if (open_red) {
+        fail("comes between '" + open_red->name +
+             "' and its blue (colour is uchar red, green, blue[, alpha] together)");
       }
     }
+  }
+  if (open_red) {
+    Fail(path, "vertex property '" + open_red->name + "' has no blue after it (colour is red, " +
+                   "green, blue)");
   }
 }
 
@@ -451,7 +482,7 @@ long PlyHeaderVertexCount(const std::string& path) {
   // The cloud's shape as PCL sets it while it reads the header: obj_info num_cols and num_rows
   // (atoi, each line replacing the last), and at 'element vertex', when either is 0, COUNT x 1.
   std::uint32_t cols = 0, rows = 0;
-  std::vector<std::string> names;
+  std::vector<PlyProperty> properties;
   for (int number = 2; !ended && std::getline(in, line); ++number) {
     if (!line.empty() && line.back() == '\r') line.pop_back();
     std::vector<std::string> w;
@@ -500,7 +531,7 @@ long PlyHeaderVertexCount(const std::string& path) {
       if (!list && !(w.size() == 3 && IsPlyType(w[1]))) {
         bad("expected 'property TYPE NAME' or 'property list TYPE TYPE NAME'");
       }
-      if (in_vertex) names.push_back(w.back());
+      if (in_vertex) properties.push_back({list ? w[3] : w[1], w.back(), list});
     } else {
       bad("not a PLY header line");
     }
@@ -513,7 +544,7 @@ long PlyHeaderVertexCount(const std::string& path) {
     Fail(path, "obj_info num_cols x num_rows = " + std::to_string(std::uint64_t{cols} * rows) +
                    ", but the header declares " + std::to_string(vertices) + " vertices");
   }
-  CheckPlyColour(path, names);
+  CheckPlyVertexLayout(path, properties);
   return vertices;
 }
 

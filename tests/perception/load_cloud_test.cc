@@ -506,7 +506,34 @@ TEST(LoadCloudTest, HeadersPclWouldMisreadAreRefusedByName) {
       {"no_red.ply",
        "ply\nformat ascii 1.0\nelement vertex 1\nproperty float x\nproperty float y\n"
        "property float z\nproperty uchar blue\nend_header\n0 0 1 7\n",
-       "vertex property 'blue' comes without a 'red' before it"},
+       "vertex property 'blue' comes without a uchar 'red' before it"},
+      // A float red is a field of its own: the uchar blue would overwrite x.
+      {"float_red.ply",
+       "ply\nformat ascii 1.0\nelement vertex 1\nproperty float x\nproperty float y\n"
+       "property float z\nproperty float red\nproperty uchar green\nproperty uchar blue\n"
+       "end_header\n0 0 1 7 8 9\n",
+       "vertex property 'green' comes without a uchar 'red' before it"},
+      {"between.ply",
+       "ply\nformat ascii 1.0\nelement vertex 1\nproperty float x\nproperty float y\n"
+       "property float z\nproperty uchar red\nproperty float w\nproperty uchar blue\n"
+       "end_header\n0 0 1 7 8 9\n",
+       "vertex property 'w' comes between 'red' and its blue"},
+      {"red_only.ply",
+       "ply\nformat ascii 1.0\nelement vertex 1\nproperty float x\nproperty float y\n"
+       "property float z\nproperty uchar red\nend_header\n0 0 1 7\n",
+       "vertex property 'red' has no blue after it"},
+      {"two_alphas.ply",
+       "ply\nformat ascii 1.0\nelement vertex 1\nproperty float x\nproperty float y\n"
+       "property float z\nproperty uchar red\nproperty uchar green\nproperty uchar blue\n"
+       "property uchar alpha\nproperty uchar diffuse_red\nproperty uchar diffuse_blue\n"
+       "property uchar alpha\nproperty uchar alpha\nend_header\n0 0 1 1 2 3 4 5 6 7 8\n",
+       "vertex property 'alpha' comes without a uchar red, green, blue before it"},
+      // PCL sizes a vertex list by the first vertex and writes the second's longer list past
+      // the end (an assertion in PCL).
+      {"vertex_list.ply",
+       "ply\nformat ascii 1.0\nelement vertex 2\nproperty float x\nproperty float y\n"
+       "property float z\nproperty list uchar int q\nend_header\n0 0 1 0\n0 0 2 3 1 2 3\n",
+       "vertex property 'q' is a list"},
       {"blank_obj_info.ply",
        "ply\nformat ascii 1.0\n obj_info is_mesh 0\nelement vertex 1\nproperty float x\n"
        "property float y\nproperty float z\nend_header\n0 0 1\n",
@@ -542,8 +569,13 @@ TEST(LoadCloudTest, HeadersPclWouldMisreadAreRefusedByName) {
   WriteText(good_ply,
             "ply\nformat ascii 1.0\nobj_info num_cols 2\nobj_info num_rows 1\nelement vertex 2\n"
             "property float x\nproperty float y\nproperty float z\nproperty uchar red\n"
-            "property uchar green\nproperty uchar blue\nend_header\n0 0 1 1 2 3\n0 0 2 4 5 6\n");
-  EXPECT_EQ(LoadCloud(good_ply).cloud.size(), 2u);
+            "property uchar green\nproperty uchar blue\nproperty uchar alpha\n"
+            "property float red_gain\nend_header\n0 0 1 1 2 3 4 0.5\n0 0 2 4 5 6 7 0.5\n");
+  const LoadResult good_loaded = LoadCloud(good_ply);
+  ASSERT_EQ(good_loaded.cloud.size(), 2u);
+  EXPECT_FLOAT_EQ(good_loaded.cloud.points[1].z(), 2.0f);
+  ASSERT_EQ(good_loaded.colors.size(), 2u);
+  EXPECT_EQ(good_loaded.colors[1], (std::array<std::uint8_t, 3>{4, 5, 6}));
 }
 
 }  // namespace
