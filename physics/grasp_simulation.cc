@@ -92,7 +92,8 @@ SimulationResult SimulateGrasp(const MjcfScene& scene, const PhysicsOptions& opt
 
   if (m->nu != 3 + static_cast<int>(scene.actuator_start.size()) ||
       scene.actuator_contact.size() != scene.actuator_start.size() ||
-      scene.actuator_closed.size() != scene.actuator_start.size()) {
+      scene.actuator_closed.size() != scene.actuator_start.size() ||
+      scene.actuator_gear.size() != scene.actuator_start.size()) {
     throw std::runtime_error("MuJoCo model: the actuators are not the scene's");
   }
 
@@ -137,10 +138,8 @@ SimulationResult SimulateGrasp(const MjcfScene& scene, const PhysicsOptions& opt
   std::vector<int> gear_qpos, gear_dof;
   std::vector<double> hold_q;
   for (size_t u = 0; u < scene.actuator_start.size(); ++u) {
+    if (!scene.actuator_gear[u]) continue;  // the spread holds its preshape; a jaw is force-driven
     const int joint = m->actuator_trnid[2 * (3 + static_cast<int>(u))];
-    // The spread holds its preshape; a jaw's slide is force-driven both ways.
-    if (scene.actuator_closed[u] <= scene.actuator_start[u] || m->jnt_type[joint] != mjJNT_HINGE)
-      continue;
     gear_qpos.push_back(m->jnt_qposadr[joint]);
     gear_dof.push_back(m->jnt_dofadr[joint]);
     hold_q.push_back(-mjMAXVAL);

@@ -298,17 +298,17 @@ MjcfScene BuildMjcf(const model::Scene& scene, const hand::HandModel& hand,
                     << Num(torque) << "\"/>\n";
           key_ctrl << Num(start.q[ji]) << " ";
           out.actuator_start.push_back(start.q[ji]);
-          // A finger closes toward its upper limit; a jaw toward its lower one (the pads meet).
-          double closed = spread ? start.q[ji] : slide ? j.lower : j.upper;
-          if (distal) {
+          // A finger closes toward its upper limit; a jaw toward its lower one (the pads meet). A
+          // distal joint with its own drive closes with its proximal one.
+          const bool closing = !spread && (!distal || (dof_of_joint[distal_of[ji]] >= 0 &&
+                                                       closes[dof_of_joint[distal_of[ji]]]));
+          double closed = !closing ? start.q[ji] : slide ? j.lower : j.upper;
+          if (distal && closing) {
             const hand::Joint& proximal = joints[distal_of[ji]];
-            const bool proximal_closes =
-                dof_of_joint[distal_of[ji]] >= 0 && closes[dof_of_joint[distal_of[ji]]];
-            closed = proximal_closes
-                         ? std::clamp(j.multiplier * proximal.upper + j.offset, j.lower, j.upper)
-                         : start.q[ji];
+            closed = std::clamp(j.multiplier * proximal.upper + j.offset, j.lower, j.upper);
           }
           out.actuator_closed.push_back(closed);
+          out.actuator_gear.push_back(closing && !slide);
           // The planned value lies between the preshape's and the closed one's (a closing joint
           // only closes); without a plan the fingers close freely to the closed targets.
           out.actuator_contact.push_back(planned

@@ -37,6 +37,9 @@ struct MjcfScene {
   /// Per actuator, its target at the planned grasp (BuildMjcf's `planned` DOFs, between the start
   /// and the closed target); the closed target when no plan is given.
   std::vector<double> actuator_contact;
+  /// Per actuator, whether it drives a closing finger hinge through a gear that does not
+  /// back-drive (held against opening by PhysicsOptions::gear_hold_*); not the spread, not a jaw.
+  std::vector<bool> actuator_gear;
 };
 
 /// The model of `scene` with `hand` at palm pose X_WH_start and DOF values `preshape` (the hand's

@@ -112,6 +112,8 @@ TEST(GraspSimulationTest, TheGearsHoldTheThumbAgainstTwoFingers) {
   PhysicsOptions options;
   const MjcfScene scene =
       BuildMjcf(BoxScene("plastic"), hand, X_WH, hand.Preshape("cylindrical"), options);
+  // Every finger joint is geared; the spread (the first actuator) is not.
+  EXPECT_EQ(scene.actuator_gear, std::vector<bool>({false, true, true, true, true, true, true}));
   const SimulationResult geared = SimulateGrasp(scene, options, std::string("box"));
   options.gear_hold_torque = 0;
   const SimulationResult driven = SimulateGrasp(scene, options, std::string("box"));
@@ -161,6 +163,7 @@ TEST(GraspSimulationTest, AJawPinchHoldsWithItsForceAndNotWithout) {
   PhysicsOptions options;
   const MjcfScene scene =
       BuildMjcf(BoxScene("plastic"), hand, X_WH, hand.Preshape("open"), options);
+  EXPECT_EQ(scene.actuator_gear, std::vector<bool>({false}));  // a jaw is force-driven both ways
   const SimulationResult r = SimulateGrasp(scene, options, std::string("box"));
   Print("jaw, rated force", r);
   EXPECT_TRUE(r.held);
