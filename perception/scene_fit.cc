@@ -8,11 +8,13 @@
 #include <memory>
 #include <sstream>
 #include <stdexcept>
+#include <string>
 
 #include "model/parallel_for.h"
 #include "model/shapes.h"
 #include "model/signed_distance.h"
 #include "model/stopwatch.h"
+#include "perception/object_split.h"
 
 namespace perception {
 namespace internal {
@@ -448,6 +450,8 @@ SceneFitResult FitAtOrigin(const PointCloud& input, const SceneFitOptions& optio
   const int clusters = static_cast<int>(r.clusters.objects.size());
   std::vector<FittedObject> fitted(clusters);
   std::vector<double> flat_height(clusters, -1);  // >= 0: too flat to grasp, this high
+  std::vector<int> cluster_of(clusters);          // the cluster each entry of `fitted` is of
+  for (int i = 0; i < clusters; ++i) cluster_of[i] = i;
   for (int i = 0; i < clusters; ++i) {
     fitted[i].cloud = std::move(r.clusters.objects[i]);
     if (!plane) continue;
@@ -470,10 +474,61 @@ SceneFitResult FitAtOrigin(const PointCloud& input, const SceneFitOptions& optio
   model::ParallelFor(clusters, options.threads, [&](int i) {
     if (flat_height[i] < 0) fitted[i].fit = FitPrimitives(fitted[i].cloud, plane, fit);
   });
+  // Objects that touch: one object for each primitive of a cluster that stands on the support,
+  // each fitted again on its points.
+  if (options.split_touching && plane) {
+    SplitOptions split;
+    split.stand_distance = fit.distance_threshold;
+    split.min_points = options.cluster.min_size;
+    split.min_height = options.min_object_height;
+    std::vector<FittedObject> objects;
+    std::vector<std::vector<int>> indices;
+    std::vector<double> heights;
+    std::vector<int> of;
+    std::vector<std::string> notes;  // why an object was split off its cluster
+    for (int i = 0; i < clusters; ++i) {
+      std::vector<SplitObject> parts;
+      if (flat_height[i] < 0 && !fitted[i].fit.primitives.empty())
+        parts = SplitTouching(fitted[i].cloud, fitted[i].fit, plane, split);
+      if (parts.size() <= 1) {
+        objects.push_back(std::move(fitted[i]));
+        indices.push_back(std::move(r.clusters.object_indices[i]));
+        heights.push_back(flat_height[i]);
+        of.push_back(i);
+        notes.emplace_back();
+        continue;
+      }
+      for (SplitObject& part : parts) {
+        FittedObject o;
+        std::vector<int> above;
+        for (int k : part.indices) {
+          o.cloud.points.push_back(fitted[i].cloud.points[k]);
+          o.cloud.normals.push_back(fitted[i].cloud.normals[k]);
+          above.push_back(r.clusters.object_indices[i][k]);
+        }
+        objects.push_back(std::move(o));
+        indices.push_back(std::move(above));
+        heights.push_back(-1);
+        of.push_back(i);
+        notes.push_back(std::move(part.message));
+      }
+    }
+    const int count = static_cast<int>(objects.size());
+    model::ParallelFor(count, options.threads, [&](int k) {
+      if (notes[k].empty()) return;
+      objects[k].fit = FitPrimitives(objects[k].cloud, plane, fit);
+      objects[k].fit.message = notes[k] + ": " + objects[k].fit.message;
+    });
+    fitted = std::move(objects);
+    r.clusters.object_indices = std::move(indices);
+    flat_height = std::move(heights);
+    cluster_of = std::move(of);
+  }
+  const int fitted_count = static_cast<int>(fitted.size());
   r.seconds_fit = internal::Since(t0);
   if (options.build_meshes) {
     t0 = std::chrono::steady_clock::now();
-    model::ParallelFor(clusters, options.threads, [&](int i) {
+    model::ParallelFor(fitted_count, options.threads, [&](int i) {
       FittedObject& o = fitted[i];
       if (!o.fit.primitives.empty())
         o.mesh = BuildObjectMesh(o.cloud, o.fit.primitives, plane, options.mesh);
@@ -486,13 +541,14 @@ SceneFitResult FitAtOrigin(const PointCloud& input, const SceneFitOptions& optio
       ++flat;
       for (int idx : r.clusters.object_indices[i])
         r.labels[r.support.above_indices[idx]] = kObstacle;
-      msg << "cluster " << i + 1 << " (" << o.cloud.size() << " points): too flat to grasp ("
-          << flat_height[i] * 1e3 << " mm high)\n";
+      msg << "cluster " << cluster_of[i] + 1 << " (" << o.cloud.size()
+          << " points): too flat to grasp (" << flat_height[i] * 1e3 << " mm high)\n";
       continue;
     }
     if (o.fit.primitives.empty()) {
       ++unfitted;
-      msg << "cluster " << i + 1 << " (" << o.cloud.size() << " points): " << o.fit.message << "\n";
+      msg << "cluster " << cluster_of[i] + 1 << " (" << o.cloud.size()
+          << " points): " << o.fit.message << "\n";
       continue;  // its points stay unassigned: they go to the obstacle map
     }
     const int index = static_cast<int>(r.objects.size());

@@ -49,6 +49,10 @@ struct SceneFitOptions {
   /// Threads for the per-point statistics off the support plane and for the objects' primitives
   /// and meshes (>= 1); the result does not depend on it.
   int threads = 1;
+  /// Objects that touch: a cluster whose fit has primitives standing on the support side by side
+  /// becomes one object each (SplitTouching, with fit.distance_threshold, cluster.min_size and
+  /// min_object_height); false keeps every cluster one object.
+  bool split_touching = true;
   /// Skip the meshes (stage 6), e.g. for `primgrasp fit`, which does not need them.
   bool build_meshes = true;
   /// Where the sensor was, in the cloud's frame (m). Not set: FitSceneFile takes the file's PCD

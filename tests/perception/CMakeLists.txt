@@ -16,6 +16,8 @@ target_include_directories(obstacle_map_test SYSTEM PRIVATE ${OCTOMAP_INCLUDE_DI
 # recorded clouds.
 primgrasp_test(fit_primitives_test SOURCES fit_primitives_test.cc
                LIBS primgrasp_perception primgrasp_sim)
+# Touching objects split by the primitives that stand on the support.
+primgrasp_test(object_split_test SOURCES object_split_test.cc LIBS primgrasp_perception)
 primgrasp_test(fit_recorded_test SOURCES fit_recorded_test.cc LIBS primgrasp_perception)
 # The whole fit on every kind of shared cloud (world frames, mm, no table) against its truth.
 primgrasp_test(recorded_scenes_test SOURCES recorded_scenes_test.cc LIBS primgrasp_perception)

@@ -70,6 +70,53 @@ TEST(PerceptionOnSimTest, SupportPlaneIsTheTrueTableTop) {
   }
 }
 
+// A ball touching a mug on the table (the touching scene of seed 3) is one cluster; its fit
+// finds the ball, the mug's cylinder and its handle, and the ball and the cylinder both stand on
+// the table: two objects, each fitted again on the points nearest its standing primitive. (The
+// handle touches the ball, and most of its points lie nearer the ball's surface than the
+// cylinder's: it is fitted as a part of the ball, docs/perception.md.) Kept one cluster, the
+// ball and the mug are one object.
+TEST(PerceptionOnSimTest, ABallTouchingAMugAreTwoObjects) {
+  GeneratorOptions go;
+  go.scene = "touching";
+  const GeneratedScene g = GenerateScene(go, 3);
+  const model::SceneObject* ball = nullptr;
+  const model::SceneObject* mug = nullptr;
+  for (const auto& o : g.truth_C.objects) {
+    if (o.name.rfind("sphere", 0) == 0) ball = &o;
+    if (o.name.rfind("mug", 0) == 0) mug = &o;
+  }
+  ASSERT_TRUE(ball && mug) << g.message;
+  perception::PointCloud cloud;
+  for (const auto& p : g.cloud.points)
+    if (p.allFinite()) cloud.points.push_back(p);
+  perception::SceneFitOptions o;
+  o.build_meshes = false;
+  // The object whose body's centre is within 5 mm of the true primitive's, if any.
+  const auto find = [](const model::Scene& scene, const model::Primitive& truth) {
+    for (const auto& object : scene.objects) {
+      if ((object.primitives[0].X_WP.translation() - truth.X_WP.translation()).norm() < 0.005)
+        return &object;
+    }
+    return static_cast<const model::SceneObject*>(nullptr);
+  };
+  const perception::SceneFitResult split = perception::FitCloud(cloud, o);
+  const model::SceneObject* fitted_ball = find(split.scene, ball->primitives[0]);
+  const model::SceneObject* fitted_mug = find(split.scene, mug->primitives[0]);
+  ASSERT_TRUE(fitted_ball && fitted_mug) << split.message;
+  EXPECT_NE(fitted_ball, fitted_mug);
+  ASSERT_TRUE(std::holds_alternative<model::Sphere>(fitted_ball->primitives[0].shape));
+  EXPECT_NEAR(std::get<model::Sphere>(fitted_ball->primitives[0].shape).radius(),
+              std::get<model::Sphere>(ball->primitives[0].shape).radius(), 0.002);
+  ASSERT_TRUE(std::holds_alternative<model::Cylinder>(fitted_mug->primitives[0].shape));
+  EXPECT_NEAR(std::get<model::Cylinder>(fitted_mug->primitives[0].shape).radius(),
+              std::get<model::Cylinder>(mug->primitives[0].shape).radius(), 0.002);
+  o.split_touching = false;
+  const perception::SceneFitResult merged = perception::FitCloud(cloud, o);
+  EXPECT_EQ(merged.scene.objects.size() + 1, split.scene.objects.size());
+  EXPECT_EQ(find(merged.scene, mug->primitives[0]), nullptr);
+}
+
 // FitCloud finds the plane on a sample and does the per-point statistics off it only: its plane
 // is the truth's, its objects' normals are the ones CleanCloud gives the same points, and its
 // result is the same on two threads.
