@@ -477,6 +477,9 @@ long PlyHeaderVertexCount(const std::string& path) {
   std::string line;
   if (!std::getline(in, line) || line.rfind("ply", 0) != 0)
     Fail(path, "not a PLY file (no 'ply' magic)");
+  std::error_code ec;
+  const std::uintmax_t file_bytes = std::filesystem::file_size(path, ec);
+  if (ec) Fail(path, "cannot read its size: " + ec.message());
   long vertices = -1;
   bool in_vertex = false, ended = false, any_element = false;
   // The cloud's shape as PCL sets it while it reads the header: obj_info num_cols and num_rows
@@ -513,6 +516,12 @@ long PlyHeaderVertexCount(const std::string& path) {
       long count = -1;
       if (w.size() != 3 || !(std::istringstream(w[2]) >> count) || count < 0) {
         bad("expected 'element NAME COUNT'");
+      }
+      // PCL walks every instance of every element, with or without properties: each takes a
+      // byte at least, so a count past the file's size is a false header (and an endless walk).
+      if (static_cast<std::uintmax_t>(count) > file_bytes) {
+        bad("COUNT " + std::to_string(count) + " is more than the file's " +
+            std::to_string(file_bytes) + " bytes can hold");
       }
       any_element = true;
       in_vertex = w[1] == "vertex";

@@ -384,11 +384,15 @@ TEST(LoadCloudTest, HeadersThatAskForMoreThanTheFileHoldsAreRefused) {
   const std::string big = TempPath("big_binary.pcd");
   WriteText(big, header + "WIDTH 1000000\nPOINTS 1000000\nDATA binary\n" + std::string(120, 'a'));
   EXPECT_THROW_MESSAGE(LoadCloud(big), "big_binary.pcd: .*more than its [0-9]+ bytes can hold");
+  // A count past the file's bytes is refused in the header; one within them whose vertices
+  // cannot fit (at least 6 bytes each) by the size check.
   const std::string ply = TempPath("huge.ply");
-  WriteText(ply,
-            "ply\nformat binary_little_endian 1.0\nelement vertex 2000000000\nproperty float x\n"
-            "property float y\nproperty float z\nend_header\n" +
-                std::string(36, '\0'));
+  const std::string ply_tail =
+      "\nproperty float x\nproperty float y\nproperty float z\nend_header\n" +
+      std::string(36, '\0');
+  WriteText(ply, "ply\nformat binary_little_endian 1.0\nelement vertex 2000000000" + ply_tail);
+  EXPECT_THROW_MESSAGE(LoadCloud(ply), "huge.ply: .*COUNT 2000000000 is more than the file's");
+  WriteText(ply, "ply\nformat binary_little_endian 1.0\nelement vertex 100" + ply_tail);
   EXPECT_THROW_MESSAGE(LoadCloud(ply), "huge.ply: .*declares");
 }
 
@@ -547,6 +551,12 @@ TEST(LoadCloudTest, HeadersPclWouldMisreadAreRefusedByName) {
        "ply\nformat ascii 1.0\nelement vertex 2\nproperty float x\nproperty float y\n"
        "property float z\nobj_info num_rows 0\nend_header\n0 0 1\n0 0 2\n",
        "num_cols x num_rows = 0, but the header declares 2 vertices"},
+      // PCL walks each of the 88,888,888,888 faces (no properties: nothing to read) for hours.
+      {"endless_element.ply",
+       "ply\nformat ascii 1.0\nelement vertex 1\nproperty float x\nproperty float y\n"
+       "property float z\nelement face 88888888888\nend_header\n0 0 1\n",
+       "header line 7 'element face 88888888888': COUNT 88888888888 is more than the file's 131 "
+       "bytes can hold"},
       {"two_vertex_elements.ply",
        "ply\nformat ascii 1.0\nelement vertex 1\nproperty float x\nelement vertex 2\n"
        "property float x\nproperty float y\nproperty float z\nend_header\n0\n0 0 1\n0 0 2\n",
