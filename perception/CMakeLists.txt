@@ -10,6 +10,7 @@ add_library(primgrasp_perception
   object_mesh.cc
   obstacle_map.cc
   fit_primitives.cc
+  planar_hull.cc
   object_split.cc
   scene_fit.cc
 )

@@ -7,13 +7,10 @@
 #include <variant>
 
 #include "model/signed_distance.h"
+#include "perception/planar_hull.h"
 
 namespace perception {
 namespace {
-
-double Height(const Eigen::Vector4d& plane, const Eigen::Vector3f& p) {
-  return plane.head<3>().dot(p.cast<double>()) + plane[3];
-}
 
 // The primitive's smallest extent: a box's thinnest side, a cylinder's or cone's diameter or
 // length, a sphere's diameter.

@@ -13,6 +13,8 @@
 #include <stdexcept>
 #include <string>
 
+#include "perception/planar_hull.h"
+
 namespace perception {
 namespace internal {
 namespace {
@@ -30,34 +32,6 @@ struct Candidate {
   bool qualifies = false;
 };
 
-double Height(const Eigen::Vector4d& plane, const Eigen::Vector3f& p) {
-  return plane.head<3>().dot(p.cast<double>()) + plane[3];
-}
-
-double Cross(const Eigen::Vector2d& o, const Eigen::Vector2d& a, const Eigen::Vector2d& b) {
-  return (a - o).x() * (b - o).y() - (a - o).y() * (b - o).x();
-}
-
-// The convex hull of `p`, counter-clockwise, without collinear points (Andrew's monotone chain).
-std::vector<Eigen::Vector2d> ConvexHull(std::vector<Eigen::Vector2d> p) {
-  std::sort(p.begin(), p.end(), [](const Eigen::Vector2d& a, const Eigen::Vector2d& b) {
-    return a.x() < b.x() || (a.x() == b.x() && a.y() < b.y());
-  });
-  if (p.size() < 3) return p;
-  std::vector<Eigen::Vector2d> h(2 * p.size());
-  size_t k = 0;
-  for (size_t i = 0; i < p.size(); ++i) {
-    while (k >= 2 && Cross(h[k - 2], h[k - 1], p[i]) <= 0) --k;
-    h[k++] = p[i];
-  }
-  for (size_t i = p.size() - 1, t = k + 1; i > 0; --i) {
-    while (k >= t && Cross(h[k - 2], h[k - 1], p[i - 1]) <= 0) --k;
-    h[k++] = p[i - 1];
-  }
-  h.resize(k - 1);
-  return h;
-}
-
 // The points standing on `plane` on each side (first: its positive side): points of `cloud` that
 // are no plane's inlier, at height in (min_height, foot_height], whose projection is inside the
 // plane's inliers' convex hull by at least foot_margin.
@@ -72,23 +46,15 @@ std::pair<size_t, size_t> CountFeet(const PointCloud& cloud, const Candidate& c,
   std::vector<Eigen::Vector2d> projected;
   projected.reserve(c.inliers.size());
   for (int i : c.inliers) projected.push_back(in_plane(cloud.points[i]));
-  const std::vector<Eigen::Vector2d> hull = ConvexHull(std::move(projected));
+  const std::vector<Eigen::Vector2d> hull = ConvexHull2(std::move(projected));
   if (hull.size() < 3) return {0, 0};
-  auto inside = [&](const Eigen::Vector2d& q) {
-    for (size_t k = 0; k < hull.size(); ++k) {
-      const Eigen::Vector2d& a = hull[k];
-      const Eigen::Vector2d& b = hull[(k + 1) % hull.size()];
-      if (Cross(a, b, q) < o.foot_margin * (b - a).norm()) return false;
-    }
-    return true;
-  };
   std::pair<size_t, size_t> feet{0, 0};
   for (size_t i = 0; i < cloud.size(); ++i) {
     if (on_a_plane[i]) continue;
     const double h = Height(c.plane, cloud.points[i]);
     const double a = std::abs(h);
     if (!(a > o.min_height && a <= o.foot_height)) continue;
-    if (!inside(in_plane(cloud.points[i]))) continue;
+    if (!InsideHull(hull, in_plane(cloud.points[i]), o.foot_margin)) continue;
     ++(h > 0 ? feet.first : feet.second);
   }
   return feet;
@@ -215,7 +181,7 @@ SupportResult FindSupport(const PointCloud& cloud, const SupportOptions& options
     c.qualifies = level && carries;
     if (c.qualifies && !by_objects) {
       for (const auto& p : cloud.points) {
-        const double h = internal::Height(c.plane, p);
+        const double h = Height(c.plane, p);
         if (h > options.min_height && h <= options.max_height) ++c.above;
       }
     }
@@ -277,7 +243,7 @@ SupportResult FindSupport(const PointCloud& cloud, const SupportOptions& options
   r.above.points.reserve(best->above);
   r.above.normals.reserve(best->above);
   for (size_t i = 0; i < n; ++i) {
-    const double h = internal::Height(r.plane, cloud.points[i]);
+    const double h = Height(r.plane, cloud.points[i]);
     if (h > options.min_height && h <= options.max_height) {
       r.above.points.push_back(cloud.points[i]);
       r.above.normals.push_back(cloud.normals[i]);
@@ -308,7 +274,7 @@ SupportResult SplitBySupport(const PointCloud& cloud, const Eigen::Vector4d& pla
   // Up: the sensor origin on the positive side, or as given (toward the objects).
   if (options.up_side == SupportOptions::UpSide::kSensor && r.plane[3] < 0) r.plane = -r.plane;
   for (size_t i = 0; i < cloud.size(); ++i) {
-    const double h = internal::Height(r.plane, cloud.points[i]);
+    const double h = Height(r.plane, cloud.points[i]);
     if (std::abs(h) <= options.distance_threshold) r.inliers.push_back(static_cast<int>(i));
     if (h > options.min_height && h <= options.max_height) {
       r.above.points.push_back(cloud.points[i]);
