@@ -80,6 +80,18 @@ int RunEvalPerScene(const EvalArgs& args, const sim::GeneratorOptions& generator
     std::string error;
     if (!options.generator.IsValid(&error)) throw std::invalid_argument("eval: --scenes: " + error);
     options.threads = args.threads;
+    const std::string kind_dir =
+        args.out_dir.empty() ? "" : (std::filesystem::path(args.out_dir) / kind).string();
+    if (!kind_dir.empty()) {
+      options.on_scene = [kind_dir](int index, const sim::GeneratedScene& scene,
+                                    const perception::SceneFitResult& fit) {
+        const std::string dir = SceneDir(kind_dir, index);
+        std::filesystem::create_directories(dir);
+        sim::WritePcd(scene.cloud, dir + "/cloud.pcd");
+        model::WriteScene(scene.truth_C, dir + "/truth.yaml");
+        model::WriteScene(fit.scene, dir + "/fitted.yaml");
+      };
+    }
     auto progress = std::make_shared<Progress>("eval " + kind);
     options.progress = [progress](const std::string& label, int done, int total) {
       progress->Draw(label, done, total);
@@ -91,6 +103,11 @@ int RunEvalPerScene(const EvalArgs& args, const sim::GeneratorOptions& generator
               << pipeline::FormatSummary(eval.summary) << "by object kind (main primitive):\n"
               << pipeline::FormatKinds(eval.kinds) << "\n";
     rows.emplace_back(kind, Totals(eval.summary));
+    if (!kind_dir.empty()) {
+      const std::string path = (std::filesystem::path(kind_dir) / "summary.json").string();
+      const std::string text = pipeline::SummaryJson(options, args.kinds, eval).dump(2) + "\n";
+      model::WriteFileAtomically(path, [&](std::ostream& out) { out << text; });
+    }
   }
   std::cout << "per scene kind (targets: recall, precision and type accuracy >= 0.95):\n"
             << std::left << std::setw(12) << "scene" << std::setw(20) << "object recall"
@@ -183,7 +200,8 @@ void AddEvalCommand(CLI::App& app, Runner* runner) {
           "UINT64"))
       ->capture_default_str();
   sub->add_option("--out", args->out_dir,
-                  "Folder for each scene's cloud.pcd, truth.yaml, fitted.yaml and summary.json");
+                  "Folder for each scene's cloud.pcd, truth.yaml, fitted.yaml and summary.json "
+                  "(with --scenes, one subfolder per scene kind)");
   sub->add_option("--scenes", args->scenes,
                   "Scene kinds to evaluate one after another on the same seeds, each with its own "
                   "table, then one line per kind (all, or any of: tabletop near_far world_frame "
