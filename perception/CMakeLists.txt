@@ -12,6 +12,7 @@ add_library(primgrasp_perception
   fit_primitives.cc
   planar_hull.cc
   object_split.cc
+  stack_split.cc
   scene_fit.cc
 )
 target_include_directories(primgrasp_perception PUBLIC ${PRIMGRASP_SOURCE_ROOT})

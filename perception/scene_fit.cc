@@ -15,6 +15,7 @@
 #include "model/signed_distance.h"
 #include "model/stopwatch.h"
 #include "perception/object_split.h"
+#include "perception/stack_split.h"
 
 namespace perception {
 namespace internal {
@@ -167,6 +168,83 @@ static_assert(kSupport == kSupportOwner && kUnassigned < 0 && kObstacle < 0);
 
 namespace internal {
 namespace {
+
+// One object to be: a cluster, or a part of one that a split made.
+struct Entry {
+  FittedObject object;                   // its points; once fitted, its fit and mesh
+  std::vector<int> indices;              // of its points in SupportResult::above_indices
+  double flat_height = -1;               // >= 0: too flat to grasp, this high
+  int cluster = 0;                       // the cluster it is of, for messages
+  std::optional<Eigen::Vector4d> plane;  // the plane it stands on
+  std::vector<int> face;                 // the top face it stands on (as `indices`), if any
+  std::string stacked;                   // why it was split off at a face, or empty
+  std::string touching;                  // why it was split off beside others, or empty
+};
+
+// The entry of `parent`'s points `part` (indices into its cloud), on its plane.
+Entry PartOf(const Entry& parent, const std::vector<int>& part) {
+  Entry e;
+  for (int k : part) {
+    e.object.cloud.points.push_back(parent.object.cloud.points[k]);
+    e.object.cloud.normals.push_back(parent.object.cloud.normals[k]);
+    e.indices.push_back(parent.indices[k]);
+  }
+  e.cluster = parent.cluster;
+  e.plane = parent.plane;
+  e.face = parent.face;
+  e.stacked = parent.stacked;
+  return e;
+}
+
+// Adds the fitted entry `e` to r as the next object: labels its points, and the support or
+// unclustered points at its foot, and says what it rests on.
+void AddObject(const SceneFitOptions& options, Entry* e, SceneFitResult* r,
+               std::ostringstream* msg) {
+  FittedObject& o = e->object;
+  const int index = static_cast<int>(r->objects.size());
+  o.support_plane = e->plane;
+  if (!e->face.empty()) {
+    // The object below: the one that took most of the face's points.
+    std::vector<int> votes(index, 0);
+    for (int k : e->face) {
+      const int label = r->labels[r->support.above_indices[k]];
+      if (label >= 0 && label < index) ++votes[label];
+    }
+    const auto most = std::max_element(votes.begin(), votes.end());
+    if (most != votes.end() && *most > 0) o.resting_on = static_cast<int>(most - votes.begin());
+    o.fit.message = e->stacked + " (" +
+                    (o.resting_on >= 0 ? "object_" + std::to_string(o.resting_on + 1) + "'s"
+                                       : "points no object took") +
+                    "): " + o.fit.message;
+  }
+  for (int k : e->indices) r->labels[r->support.above_indices[k]] = index;
+  // The object's foot: points within relabel_distance of its primitives that the support's
+  // RANSAC took as table inliers (those within its distance threshold of the plane) or that no
+  // cluster took. As obstacles they would wall the object's base in.
+  Eigen::AlignedBox3d box;
+  for (const auto& p : o.cloud.points) box.extend(p.cast<double>());
+  box.min().array() -= 2 * options.relabel_distance;
+  box.max().array() += 2 * options.relabel_distance;
+  for (size_t k = 0; k < r->cloud.size(); ++k) {
+    if (r->labels[k] != kSupport && r->labels[k] != kUnassigned) continue;
+    const Eigen::Vector3d p = r->cloud.points[k].cast<double>();
+    if (!box.contains(p)) continue;
+    for (const auto& prim : o.fit.primitives) {
+      if (model::SignedDistance(prim, p) < options.relabel_distance) {
+        r->labels[k] = index;
+        ++o.relabelled;
+        break;
+      }
+    }
+  }
+  model::SceneObject so;
+  so.name = "object_" + std::to_string(index + 1);
+  so.primitives = o.fit.primitives;
+  *msg << so.name << ": " << o.fit.message << "\n";
+  if (options.build_meshes) *msg << so.name << " mesh: " << o.mesh.message << "\n";
+  r->scene.objects.push_back(std::move(so));
+  r->objects.push_back(std::move(o));
+}
 
 // FitCloud with the sensor at the origin of `input`'s frame (`sensor_known`: given, not assumed).
 SceneFitResult FitAtOrigin(const PointCloud& input, const SceneFitOptions& options,
@@ -448,139 +526,119 @@ SceneFitResult FitAtOrigin(const PointCloud& input, const SceneFitOptions& optio
   r.scene.frame = options.frame;
   int unfitted = 0, flat = 0;
   const int clusters = static_cast<int>(r.clusters.objects.size());
-  std::vector<FittedObject> fitted(clusters);
-  std::vector<double> flat_height(clusters, -1);  // >= 0: too flat to grasp, this high
-  std::vector<int> cluster_of(clusters);          // the cluster each entry of `fitted` is of
-  for (int i = 0; i < clusters; ++i) cluster_of[i] = i;
+  std::vector<Entry> entries(clusters);
   for (int i = 0; i < clusters; ++i) {
-    fitted[i].cloud = std::move(r.clusters.objects[i]);
+    Entry& e = entries[i];
+    e.object.cloud = std::move(r.clusters.objects[i]);
+    e.indices = std::move(r.clusters.object_indices[i]);
+    e.cluster = i;
+    e.plane = plane;
     if (!plane) continue;
     // Too flat to grasp (a sheet on the table, the table's noisy edge): an obstacle.
     std::vector<double> heights;
-    for (const auto& p : fitted[i].cloud.points)
+    for (const auto& p : e.object.cloud.points)
       heights.push_back(plane->head<3>().dot(p.cast<double>()) + (*plane)[3]);
     const size_t k = heights.size() * 95 / 100;
     std::nth_element(heights.begin(), heights.begin() + k, heights.end());
-    if (heights[k] < options.min_object_height) flat_height[i] = heights[k];
+    if (heights[k] < options.min_object_height) e.flat_height = heights[k];
   }
-  // Each cluster's primitives, then its mesh, on `threads` threads (each call depends only on its
-  // cluster, so the results do not depend on the thread count).
+  t0 = std::chrono::steady_clock::now();
+  // Objects that stand on others: the object below and those on its top face, each fitted on
+  // the plane it stands on.
+  if (options.split_stacked && plane) {
+    StackOptions stack;
+    stack.face_distance = options.fit.distance_threshold;
+    stack.min_points = options.cluster.min_size;
+    if (options.min_object_height > 0) stack.min_height = options.min_object_height;
+    std::vector<std::vector<StackPart>> split(clusters);
+    model::ParallelFor(clusters, options.threads, [&](int i) {
+      if (entries[i].flat_height < 0)
+        split[i] = SplitStacked(entries[i].object.cloud, *plane, stack);
+    });
+    std::vector<Entry> next;
+    for (int i = 0; i < clusters; ++i) {
+      if (split[i].size() <= 1) {
+        next.push_back(std::move(entries[i]));
+        continue;
+      }
+      for (StackPart& part : split[i]) {
+        Entry p = PartOf(entries[i], part.indices);
+        p.plane = part.support;
+        for (int k : part.face) p.face.push_back(entries[i].indices[k]);
+        p.stacked = std::move(part.message);
+        next.push_back(std::move(p));
+      }
+    }
+    entries = std::move(next);
+  }
+  // Each entry's primitives, then its mesh, on `threads` threads (each call depends only on its
+  // points, so the results do not depend on the thread count).
   // The fit compares normals with its models' over the neighbourhood they were estimated on.
   FitOptions fit = options.fit;
   fit.normal_radius = options.clean.normal_radius;
   fit.normal_k = options.clean.normal_k;
   fit.threads = options.threads;  // each cluster's hypotheses too: three clusters on two threads
-  t0 = std::chrono::steady_clock::now();
-  model::ParallelFor(clusters, options.threads, [&](int i) {
-    if (flat_height[i] < 0) fitted[i].fit = FitPrimitives(fitted[i].cloud, plane, fit);
+  model::ParallelFor(static_cast<int>(entries.size()), options.threads, [&](int i) {
+    Entry& e = entries[i];
+    if (e.flat_height < 0) e.object.fit = FitPrimitives(e.object.cloud, e.plane, fit);
   });
-  // Objects that touch: one object for each primitive of a cluster that stands on the support,
+  // Objects that touch: one object for each primitive of an entry that stands on its plane,
   // each fitted again on its points.
   if (options.split_touching && plane) {
     SplitOptions split;
     split.stand_distance = fit.distance_threshold;
     split.min_points = options.cluster.min_size;
     split.min_height = options.min_object_height;
-    std::vector<FittedObject> objects;
-    std::vector<std::vector<int>> indices;
-    std::vector<double> heights;
-    std::vector<int> of;
-    std::vector<std::string> notes;  // why an object was split off its cluster
-    for (int i = 0; i < clusters; ++i) {
+    std::vector<Entry> next;
+    for (Entry& e : entries) {
       std::vector<SplitObject> parts;
-      if (flat_height[i] < 0 && !fitted[i].fit.primitives.empty())
-        parts = SplitTouching(fitted[i].cloud, fitted[i].fit, plane, split);
+      if (e.flat_height < 0 && !e.object.fit.primitives.empty())
+        parts = SplitTouching(e.object.cloud, e.object.fit, e.plane, split);
       if (parts.size() <= 1) {
-        objects.push_back(std::move(fitted[i]));
-        indices.push_back(std::move(r.clusters.object_indices[i]));
-        heights.push_back(flat_height[i]);
-        of.push_back(i);
-        notes.emplace_back();
+        next.push_back(std::move(e));
         continue;
       }
       for (SplitObject& part : parts) {
-        FittedObject o;
-        std::vector<int> above;
-        for (int k : part.indices) {
-          o.cloud.points.push_back(fitted[i].cloud.points[k]);
-          o.cloud.normals.push_back(fitted[i].cloud.normals[k]);
-          above.push_back(r.clusters.object_indices[i][k]);
-        }
-        objects.push_back(std::move(o));
-        indices.push_back(std::move(above));
-        heights.push_back(-1);
-        of.push_back(i);
-        notes.push_back(std::move(part.message));
+        Entry p = PartOf(e, part.indices);
+        p.touching = std::move(part.message);
+        next.push_back(std::move(p));
       }
     }
-    const int count = static_cast<int>(objects.size());
-    model::ParallelFor(count, options.threads, [&](int k) {
-      if (notes[k].empty()) return;
-      objects[k].fit = FitPrimitives(objects[k].cloud, plane, fit);
-      objects[k].fit.message = notes[k] + ": " + objects[k].fit.message;
+    model::ParallelFor(static_cast<int>(next.size()), options.threads, [&](int k) {
+      Entry& e = next[k];
+      if (e.touching.empty()) return;
+      e.object.fit = FitPrimitives(e.object.cloud, e.plane, fit);
+      e.object.fit.message = e.touching + ": " + e.object.fit.message;
     });
-    fitted = std::move(objects);
-    r.clusters.object_indices = std::move(indices);
-    flat_height = std::move(heights);
-    cluster_of = std::move(of);
+    entries = std::move(next);
   }
-  const int fitted_count = static_cast<int>(fitted.size());
   r.seconds_fit = internal::Since(t0);
   if (options.build_meshes) {
     t0 = std::chrono::steady_clock::now();
-    model::ParallelFor(fitted_count, options.threads, [&](int i) {
-      FittedObject& o = fitted[i];
+    model::ParallelFor(static_cast<int>(entries.size()), options.threads, [&](int i) {
+      FittedObject& o = entries[i].object;
       if (!o.fit.primitives.empty())
-        o.mesh = BuildObjectMesh(o.cloud, o.fit.primitives, plane, options.mesh);
+        o.mesh = BuildObjectMesh(o.cloud, o.fit.primitives, entries[i].plane, options.mesh);
     });
     r.seconds_mesh = internal::Since(t0);
   }
-  for (size_t i = 0; i < fitted.size(); ++i) {
-    FittedObject& o = fitted[i];
-    if (flat_height[i] >= 0) {
+  r.clusters.object_indices.clear();
+  for (Entry& e : entries) {
+    FittedObject& o = e.object;
+    if (e.flat_height >= 0) {
       ++flat;
-      for (int idx : r.clusters.object_indices[i])
-        r.labels[r.support.above_indices[idx]] = kObstacle;
-      msg << "cluster " << cluster_of[i] + 1 << " (" << o.cloud.size()
-          << " points): too flat to grasp (" << flat_height[i] * 1e3 << " mm high)\n";
-      continue;
-    }
-    if (o.fit.primitives.empty()) {
+      for (int idx : e.indices) r.labels[r.support.above_indices[idx]] = kObstacle;
+      msg << "cluster " << e.cluster + 1 << " (" << o.cloud.size()
+          << " points): too flat to grasp (" << e.flat_height * 1e3 << " mm high)\n";
+    } else if (o.fit.primitives.empty()) {
       ++unfitted;
-      msg << "cluster " << cluster_of[i] + 1 << " (" << o.cloud.size()
-          << " points): " << o.fit.message << "\n";
-      continue;  // its points stay unassigned: they go to the obstacle map
+      msg << "cluster " << e.cluster + 1 << " (" << o.cloud.size() << " points): " << o.fit.message
+          << "\n";
+      // its points stay unassigned: they go to the obstacle map
+    } else {
+      AddObject(options, &e, &r, &msg);
     }
-    const int index = static_cast<int>(r.objects.size());
-    for (int k : r.clusters.object_indices[i]) r.labels[r.support.above_indices[k]] = index;
-    // The object's foot: points within relabel_distance of its primitives that the support's
-    // RANSAC took as table inliers (those within its distance threshold of the plane) or that no
-    // cluster took. As obstacles they would wall the object's base in.
-    {
-      Eigen::AlignedBox3d box;
-      for (const auto& p : o.cloud.points) box.extend(p.cast<double>());
-      box.min().array() -= 2 * options.relabel_distance;
-      box.max().array() += 2 * options.relabel_distance;
-      for (size_t k = 0; k < r.cloud.size(); ++k) {
-        if (r.labels[k] != kSupport && r.labels[k] != kUnassigned) continue;
-        const Eigen::Vector3d p = r.cloud.points[k].cast<double>();
-        if (!box.contains(p)) continue;
-        for (const auto& prim : o.fit.primitives) {
-          if (model::SignedDistance(prim, p) < options.relabel_distance) {
-            r.labels[k] = index;
-            ++o.relabelled;
-            break;
-          }
-        }
-      }
-    }
-    model::SceneObject so;
-    so.name = "object_" + std::to_string(index + 1);
-    so.primitives = o.fit.primitives;
-    msg << so.name << ": " << o.fit.message << "\n";
-    if (options.build_meshes) msg << so.name << " mesh: " << o.mesh.message << "\n";
-    r.scene.objects.push_back(std::move(so));
-    r.objects.push_back(std::move(o));
+    r.clusters.object_indices.push_back(std::move(e.indices));
   }
   r.clusters.objects.clear();
   r.clusters.obstacles.clear();

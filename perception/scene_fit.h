@@ -53,6 +53,11 @@ struct SceneFitOptions {
   /// becomes one object each (SplitTouching, with fit.distance_threshold, cluster.min_size and
   /// min_object_height); false keeps every cluster one object.
   bool split_touching = true;
+  /// Objects that stand on others: a cluster with a level top face that something stands on
+  /// becomes the object below and the objects on the face, each fitted on the face's plane
+  /// (SplitStacked, with fit.distance_threshold, cluster.min_size and min_object_height, before
+  /// the fit and the touching split); false keeps every cluster whole.
+  bool split_stacked = true;
   /// Skip the meshes (stage 6), e.g. for `primgrasp fit`, which does not need them.
   bool build_meshes = true;
   /// Where the sensor was, in the cloud's frame (m). Not set: FitSceneFile takes the file's PCD
@@ -95,6 +100,13 @@ struct FittedObject {
   ObjectMeshResult mesh;
   /// Support or unclustered points relabelled as this object (SceneFitOptions::relabel_distance).
   int relabelled = 0;
+  /// The plane it was fitted standing on, (nhat_C, d) as SupportResult::plane: the support, or
+  /// the top face of the object it stands on (the support's normal at the face's height). Not
+  /// set without a support.
+  std::optional<Eigen::Vector4d> support_plane;
+  /// The object whose top face it stands on (an index into SceneFitResult::objects); -1 for the
+  /// support, or for a face of points no object took.
+  int resting_on = -1;
 };
 
 struct SceneFitResult {

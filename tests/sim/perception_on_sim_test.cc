@@ -12,6 +12,7 @@
 #include <string>
 #include <vector>
 
+#include "model/scene.h"
 #include "perception/clean_cloud.h"
 #include "perception/clusters.h"
 #include "perception/scene_fit.h"
@@ -115,6 +116,60 @@ TEST(PerceptionOnSimTest, ABallTouchingAMugAreTwoObjects) {
   const perception::SceneFitResult merged = perception::FitCloud(cloud, o);
   EXPECT_EQ(merged.scene.objects.size() + 1, split.scene.objects.size());
   EXPECT_EQ(find(merged.scene, mug->primitives[0]), nullptr);
+}
+
+// A can standing on a box (stacked seed 7): two objects, the can an upright cylinder of its
+// radius whose bottom is on the box's top face, not through the box on the table, resting on the
+// box. Without the split, the can is no object of its own.
+TEST(PerceptionOnSimTest, ACanOnABoxIsAnObjectStandingOnTheBox) {
+  GeneratorOptions go;
+  go.scene = "stacked";
+  const GeneratedScene g = GenerateScene(go, 7);
+  const model::SceneObject* box = model::FindObject(g.truth_C, "box_0");
+  const model::SceneObject* can = model::FindObject(g.truth_C, "cylinder_1");
+  ASSERT_TRUE(box && can) << g.message;
+  perception::PointCloud cloud;
+  for (const auto& p : g.cloud.points)
+    if (p.allFinite()) cloud.points.push_back(p);
+  perception::SceneFitOptions o;
+  o.build_meshes = false;
+  const auto find = [](const model::Scene& scene, const model::Primitive& truth) {
+    for (size_t i = 0; i < scene.objects.size(); ++i) {
+      const Eigen::Vector3d d =
+          scene.objects[i].primitives[0].X_WP.translation() - truth.X_WP.translation();
+      if (d.norm() < 0.005) return static_cast<int>(i);
+    }
+    return -1;
+  };
+  const perception::SceneFitResult split = perception::FitCloud(cloud, o);
+  const int fitted_box = find(split.scene, box->primitives[0]);
+  const int fitted_can = find(split.scene, can->primitives[0]);
+  ASSERT_GE(fitted_box, 0) << split.message;
+  ASSERT_GE(fitted_can, 0) << split.message;
+  const model::Primitive& c = split.scene.objects[fitted_can].primitives[0];
+  ASSERT_TRUE(std::holds_alternative<model::Cylinder>(c.shape)) << split.message;
+  const auto& cylinder = std::get<model::Cylinder>(c.shape);
+  EXPECT_NEAR(cylinder.radius(), std::get<model::Cylinder>(can->primitives[0].shape).radius(),
+              0.002);
+  // The box's top face: its centre plus half its height along the support's normal.
+  const Eigen::Vector4d plane = split.support.plane;
+  const Eigen::Vector3d bottom =
+      c.X_WP.translation() - c.X_WP.linear().col(2) * cylinder.height() / 2;
+  const Eigen::Vector3d top = c.X_WP.translation() + c.X_WP.linear().col(2) * cylinder.height() / 2;
+  const double low = std::min(plane.head<3>().dot(bottom), plane.head<3>().dot(top)) + plane[3];
+  const double box_top = std::get<model::Box>(box->primitives[0].shape).size().z();
+  EXPECT_NEAR(low, box_top, 0.003) << "the can stands on the box";
+  const perception::FittedObject& fitted = split.objects[fitted_can];
+  EXPECT_EQ(fitted.resting_on, fitted_box);
+  ASSERT_TRUE(fitted.support_plane.has_value());
+  EXPECT_NEAR(plane[3] - (*fitted.support_plane)[3], box_top, 0.003);
+  EXPECT_NE(fitted.fit.message.find("(object_" + std::to_string(fitted_box + 1) + "'s)"),
+            std::string::npos)
+      << fitted.fit.message;
+  EXPECT_EQ(split.objects[fitted_box].resting_on, -1);
+  o.split_stacked = false;
+  const perception::SceneFitResult merged = perception::FitCloud(cloud, o);
+  EXPECT_EQ(find(merged.scene, can->primitives[0]), -1) << merged.message;
 }
 
 // FitCloud finds the plane on a sample and does the per-point statistics off it only: its plane

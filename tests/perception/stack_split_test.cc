@@ -1,0 +1,212 @@
+// SplitStacked: what stands on a level top face of a cluster becomes an object of its own, on the
+// face's plane; a neighbour beside the object below, a lone box and a cloud without normals stay
+// whole.
+
+#include "perception/stack_split.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <random>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+namespace perception {
+namespace {
+
+const Eigen::Vector4d kTable(0, 0, 1, 0);  // z up, the table top at z = 0
+constexpr double kStep = 0.003;            // the fit's voxel
+constexpr double kHeightTol = 0.001;       // a face's plane within a millimetre
+
+// Surfaces seen from above as a cleaned cloud has them: points 3 mm apart with their outward
+// normals and 0.7 mm of noise along them (a fixed seed).
+class Builder {
+ public:
+  // The part of cloud() added by the last call: [begin, end).
+  struct Range {
+    int begin, end;
+  };
+
+  // An axis-aligned box on z = z0: its top (but where `hidden` says something stands on it) and
+  // its four sides.
+  Range Box(double cx, double cy, double z0, double sx, double sy, double sz,
+            const std::vector<Eigen::Vector4d>& hidden = {}) {
+    const int begin = static_cast<int>(cloud_.size());
+    for (double x = -sx / 2; x <= sx / 2; x += kStep)
+      for (double y = -sy / 2; y <= sy / 2; y += kStep) {
+        bool covered = false;
+        for (const auto& h : hidden)  // (x, y, radius, -): a disc that stands there
+          covered |= std::hypot(cx + x - h[0], cy + y - h[1]) < h[2];
+        if (!covered) Add({cx + x, cy + y, z0 + sz}, {0, 0, 1});
+      }
+    for (double z = kStep / 2; z < sz; z += kStep) {
+      for (double x = -sx / 2; x <= sx / 2; x += kStep) {
+        Add({cx + x, cy - sy / 2, z0 + z}, {0, -1, 0});
+        Add({cx + x, cy + sy / 2, z0 + z}, {0, 1, 0});
+      }
+      for (double y = -sy / 2; y <= sy / 2; y += kStep) {
+        Add({cx - sx / 2, cy + y, z0 + z}, {-1, 0, 0});
+        Add({cx + sx / 2, cy + y, z0 + z}, {1, 0, 0});
+      }
+    }
+    return {begin, static_cast<int>(cloud_.size())};
+  }
+
+  // An upright cylinder on z = z0: its side and its top.
+  Range Cylinder(double cx, double cy, double z0, double r, double h) {
+    const int begin = static_cast<int>(cloud_.size());
+    const int around = static_cast<int>(std::ceil(2 * M_PI * r / kStep));
+    for (double z = kStep / 2; z < h; z += kStep)
+      for (int k = 0; k < around; ++k) {
+        const double a = 2 * M_PI * k / around;
+        Add({cx + r * std::cos(a), cy + r * std::sin(a), z0 + z}, {std::cos(a), std::sin(a), 0});
+      }
+    for (double x = -r; x <= r; x += kStep)
+      for (double y = -r; y <= r; y += kStep)
+        if (std::hypot(x, y) < r) Add({cx + x, cy + y, z0 + h}, {0, 0, 1});
+    return {begin, static_cast<int>(cloud_.size())};
+  }
+
+  const PointCloud& cloud() const { return cloud_; }
+
+ private:
+  void Add(const Eigen::Vector3d& p, const Eigen::Vector3d& n) {
+    cloud_.points.push_back((p + noise_(rng_) * n).cast<float>());
+    cloud_.normals.push_back(n.cast<float>());
+  }
+
+  PointCloud cloud_;
+  std::mt19937 rng_{7};
+  std::normal_distribution<double> noise_{0, 0.0007};
+};
+
+std::vector<int> Indices(Builder::Range r) {
+  std::vector<int> out;
+  for (int i = r.begin; i < r.end; ++i) out.push_back(i);
+  return out;
+}
+
+// A can on a box, one cluster: the box stands on the table, the can on the box's top face.
+TEST(SplitStackedTest, ACanOnABoxStandsOnTheBoxTopFace) {
+  Builder b;
+  const auto box = b.Box(0, 0, 0, 0.16, 0.12, 0.05, {{0.02, 0.01, 0.03, 0}});
+  const auto can = b.Cylinder(0.02, 0.01, 0.05, 0.03, 0.10);
+  const std::vector<StackPart> parts = SplitStacked(b.cloud(), kTable);
+  ASSERT_EQ(parts.size(), 2u);
+  EXPECT_EQ(parts[0].indices, Indices(box));
+  EXPECT_EQ(parts[0].resting_on, -1);
+  EXPECT_EQ(parts[0].support, kTable);
+  EXPECT_TRUE(parts[0].message.empty());
+  EXPECT_EQ(parts[1].indices, Indices(can));
+  EXPECT_EQ(parts[1].resting_on, 0);
+  EXPECT_EQ(parts[1].support.head<3>(), kTable.head<3>());
+  EXPECT_NEAR(parts[1].support[3], -0.05, kHeightTol) << "the face's plane: z = 0.05";
+  EXPECT_FALSE(parts[1].face.empty());
+  for (int i : parts[1].face) {
+    EXPECT_NEAR(b.cloud().points[i].z(), 0.05, 0.005);
+    EXPECT_LT(i, box.end) << "the face is the box's";
+  }
+  EXPECT_NE(parts[1].message.find("50 mm above the support"), std::string::npos)
+      << parts[1].message;
+}
+
+// A can on a box on a box: three objects, each resting on the one below.
+TEST(SplitStackedTest, ACanOnABoxOnABoxIsThreeObjects) {
+  Builder b;
+  const auto bottom = b.Box(0, 0, 0, 0.2, 0.16, 0.04, {{0.01, 0, 0.062, 0}});
+  const auto middle = b.Box(0.01, 0, 0.04, 0.09, 0.09, 0.05, {{0.01, 0, 0.025, 0}});
+  const auto can = b.Cylinder(0.01, 0, 0.09, 0.025, 0.08);
+  const std::vector<StackPart> parts = SplitStacked(b.cloud(), kTable);
+  ASSERT_EQ(parts.size(), 3u);
+  EXPECT_EQ(parts[0].indices, Indices(bottom));
+  EXPECT_EQ(parts[1].indices, Indices(middle));
+  EXPECT_EQ(parts[2].indices, Indices(can));
+  EXPECT_EQ(parts[0].resting_on, -1);
+  EXPECT_EQ(parts[1].resting_on, 0);
+  EXPECT_EQ(parts[2].resting_on, 1);
+  EXPECT_NEAR(parts[1].support[3], -0.04, kHeightTol);
+  EXPECT_NEAR(parts[2].support[3], -0.09, kHeightTol);
+  EXPECT_NE(parts[2].message.find("90 mm above the support"), std::string::npos)
+      << parts[2].message;
+  StackOptions one;
+  one.max_levels = 1;
+  EXPECT_EQ(SplitStacked(b.cloud(), kTable, one).size(), 2u) << "one face taken apart";
+}
+
+// Two cans 3 cm apart on one box: each its own object on the box.
+TEST(SplitStackedTest, TwoCansOnOneBoxAreTwoObjectsOnIt) {
+  Builder b;
+  const auto box = b.Box(0, 0, 0, 0.2, 0.12, 0.05, {{-0.05, 0, 0.025, 0}, {0.03, 0, 0.025, 0}});
+  const auto left = b.Cylinder(-0.05, 0, 0.05, 0.025, 0.09);
+  const auto right = b.Cylinder(0.03, 0, 0.05, 0.025, 0.06);
+  const std::vector<StackPart> parts = SplitStacked(b.cloud(), kTable);
+  ASSERT_EQ(parts.size(), 3u);
+  EXPECT_EQ(parts[0].indices, Indices(box));
+  EXPECT_EQ(parts[1].indices, Indices(left));
+  EXPECT_EQ(parts[2].indices, Indices(right));
+  EXPECT_EQ(parts[1].resting_on, 0);
+  EXPECT_EQ(parts[2].resting_on, 0);
+}
+
+// A tall can touching a box's side stands on the table, not on the box: its points beside the
+// box are not over the box's top face.
+TEST(SplitStackedTest, ACanBesideABoxStaysWithItsCluster) {
+  Builder b;
+  b.Box(0, 0, 0, 0.16, 0.12, 0.05);
+  b.Cylinder(0.08 + 0.032, 0, 0, 0.03, 0.15);  // 2 mm from the box's +x side
+  const std::vector<StackPart> parts = SplitStacked(b.cloud(), kTable);
+  ASSERT_EQ(parts.size(), 1u);
+  EXPECT_EQ(parts[0].indices.size(), b.cloud().size());
+  EXPECT_EQ(parts[0].resting_on, -1);
+}
+
+// A lone box's top face has nothing on it; a cloud without normals has no faces.
+TEST(SplitStackedTest, NothingOnAFaceOrNoNormalsIsOnePart) {
+  Builder b;
+  b.Box(0, 0, 0, 0.16, 0.12, 0.05);
+  EXPECT_EQ(SplitStacked(b.cloud(), kTable).size(), 1u);
+  Builder stack;
+  stack.Box(0, 0, 0, 0.16, 0.12, 0.05, {{0, 0, 0.03, 0}});
+  stack.Cylinder(0, 0, 0.05, 0.03, 0.1);
+  PointCloud bare = stack.cloud();
+  bare.normals.clear();
+  const std::vector<StackPart> parts = SplitStacked(bare, kTable);
+  ASSERT_EQ(parts.size(), 1u);
+  EXPECT_EQ(parts[0].indices.size(), bare.size());
+  EXPECT_EQ(SplitStacked(PointCloud{}, kTable).size(), 1u);
+}
+
+// Something too small to be an object (a cap under min_points) stays with what it stands on.
+TEST(SplitStackedTest, APieceUnderMinPointsStaysWithTheObjectBelow) {
+  Builder b;
+  b.Box(0, 0, 0, 0.16, 0.12, 0.05, {{0, 0, 0.005, 0}});
+  const auto cap = b.Cylinder(0, 0, 0.05, 0.005, 0.025);
+  ASSERT_LT(cap.end - cap.begin, StackOptions().min_points);
+  EXPECT_EQ(SplitStacked(b.cloud(), kTable).size(), 1u);
+  StackOptions fewer;
+  fewer.min_points = 50;
+  EXPECT_EQ(SplitStacked(b.cloud(), kTable, fewer).size(), 2u) << "an object of 50 points";
+}
+
+TEST(SplitStackedTest, BadOptionsAndPlanesAreRefusedByName) {
+  StackOptions o;
+  std::string error;
+  EXPECT_TRUE(o.IsValid(&error)) << error;
+  o.face_angle = M_PI / 2;
+  EXPECT_FALSE(o.IsValid(&error));
+  EXPECT_NE(error.find("face_angle"), std::string::npos) << error;
+  o = StackOptions();
+  o.min_feet_inside = 0;
+  EXPECT_FALSE(o.IsValid(&error));
+  EXPECT_NE(error.find("min_feet_inside"), std::string::npos) << error;
+  o = StackOptions();
+  o.margin = std::nan("");
+  EXPECT_FALSE(o.IsValid(&error));
+  EXPECT_NE(error.find("margin"), std::string::npos) << error;
+  EXPECT_THROW(SplitStacked(PointCloud{}, kTable, o), std::invalid_argument);
+  EXPECT_THROW(SplitStacked(PointCloud{}, Eigen::Vector4d(0, 0, 2, 0)), std::invalid_argument);
+}
+
+}  // namespace
+}  // namespace perception
