@@ -48,19 +48,6 @@ double Extent(const PointCloud& cloud, const std::vector<int>& indices) {
   return (hi - lo).maxCoeff();
 }
 
-bool OnBorder(const PointCloud& cloud, const std::vector<int>& indices, const Eigen::Vector4d& b,
-              double margin) {
-  for (int i : indices) {
-    const Eigen::Vector3f& p = cloud.points[i];
-    if (!(p.z() > 0)) continue;
-    const double u = p.x() / p.z(), v = p.y() / p.z();
-    if (u < b[0] + margin || v < b[1] + margin || u > b[2] - margin || v > b[3] - margin) {
-      return true;
-    }
-  }
-  return false;
-}
-
 // A cell of EuclideanClusters' grid.
 struct CellKey {
   int64_t x, y, z;
@@ -108,6 +95,19 @@ PointCloud Subset(const PointCloud& cloud, const std::vector<int>& indices) {
 
 }  // namespace
 }  // namespace internal
+
+bool TouchesViewBorder(const PointCloud& cloud, const std::vector<int>& indices,
+                       const Eigen::Vector4d& b, double margin) {
+  for (int i : indices) {
+    const Eigen::Vector3f& p = cloud.points[i];
+    if (!(p.z() > 0)) continue;
+    const double u = p.x() / p.z(), v = p.y() / p.z();
+    if (u < b[0] + margin || v < b[1] + margin || u > b[2] - margin || v > b[3] - margin) {
+      return true;
+    }
+  }
+  return false;
+}
 
 std::vector<std::vector<int>> EuclideanClusters(const std::vector<Eigen::Vector3f>& points,
                                                 double tolerance) {
@@ -241,8 +241,8 @@ ClusterResult ClusterObjects(const PointCloud& above, const ClusterOptions& opti
     c.extent = internal::Extent(above, c.indices);
     const bool too_many = c.indices.size() > static_cast<size_t>(options.max_size);
     const bool too_large = c.extent > options.max_object_extent;
-    c.on_border = options.view_bounds && internal::OnBorder(above, c.indices, *options.view_bounds,
-                                                             options.border_margin);
+    c.on_border = options.view_bounds &&
+                  TouchesViewBorder(above, c.indices, *options.view_bounds, options.border_margin);
     (too_many || too_large || c.on_border ? obstacles : objects).push_back(std::move(c));
   }
   auto order = [](const internal::Cluster& a, const internal::Cluster& b) {
@@ -271,7 +271,9 @@ ClusterResult ClusterObjects(const PointCloud& above, const ClusterOptions& opti
     std::string reason = why.empty() ? "" : "too large to grasp: " + why;
     if (c.on_border) reason += std::string(reason.empty() ? "" : "; ") + "cut by the image border";
     r.obstacle_reasons.push_back(reason);
+    r.obstacle_cut_only.push_back(why.empty() && c.on_border);
   }
+  r.view_bounds = options.view_bounds;
   r.message = std::to_string(above.size()) + " points -> " + std::to_string(r.objects.size()) +
               " objects, " + std::to_string(r.obstacles.size()) + " obstacles, " +
               std::to_string(noise_points) + " points in " + std::to_string(noise_clusters) +

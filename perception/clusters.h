@@ -41,6 +41,12 @@ struct ClusterOptions {
 /// (z > 0): the image's extent in the cloud's frame C. nullopt for no such point.
 std::optional<Eigen::Vector4d> ViewBounds(const PointCloud& cloud);
 
+/// Whether a point of `cloud` at `indices` (in front of the sensor, z > 0) is within `margin`
+/// (in units of x/z and y/z) of the edge of `bounds` (ViewBounds' order): the border rule of
+/// ClusterObjects.
+bool TouchesViewBorder(const PointCloud& cloud, const std::vector<int>& indices,
+                       const Eigen::Vector4d& bounds, double margin);
+
 /// The connected components of `points` under "closer than `tolerance`" (m), the clusters
 /// pcl::EuclideanClusterExtraction finds: two points are neighbours when their squared distance,
 /// summed in single precision as its kd-tree sums it, is below the tolerance's square. Each
@@ -64,6 +70,11 @@ struct ClusterResult {
   /// is above.points[object_indices[i][k]].
   std::vector<std::vector<int>> object_indices;
   std::vector<std::vector<int>> obstacle_indices;
+  /// Per obstacle: true when the image border is all that makes it one (it is small enough to
+  /// grasp, but may be larger than it looks).
+  std::vector<bool> obstacle_cut_only;
+  /// The view bounds the border rule used (ClusterOptions::view_bounds), if any.
+  std::optional<Eigen::Vector4d> view_bounds;
   /// One line for people: counts of objects, obstacles and dropped noise points.
   std::string message;
 };

@@ -174,10 +174,11 @@ struct Entry {
   FittedObject object;                   // its points; once fitted, its fit and mesh
   std::vector<int> indices;              // of its points in SupportResult::above_indices
   double flat_height = -1;               // >= 0: too flat to grasp, this high
-  int cluster = 0;                       // the cluster it is of, for messages
+  std::string source;                    // "cluster 3", "obstacle 1": where it is from, for people
   std::optional<Eigen::Vector4d> plane;  // the plane it stands on
   std::vector<int> face;                 // the top face it stands on (as `indices`), if any
   std::string stacked;                   // why it was split off at a face, or empty
+  std::string below;                     // what the face is of when no object is, or empty
   std::string touching;                  // why it was split off beside others, or empty
 };
 
@@ -189,10 +190,11 @@ Entry PartOf(const Entry& parent, const std::vector<int>& part) {
     e.object.cloud.normals.push_back(parent.object.cloud.normals[k]);
     e.indices.push_back(parent.indices[k]);
   }
-  e.cluster = parent.cluster;
+  e.source = parent.source;
   e.plane = parent.plane;
   e.face = parent.face;
   e.stacked = parent.stacked;
+  e.below = parent.below;
   return e;
 }
 
@@ -213,8 +215,9 @@ void AddObject(const SceneFitOptions& options, Entry* e, SceneFitResult* r,
     const auto most = std::max_element(votes.begin(), votes.end());
     if (most != votes.end() && *most > 0) o.resting_on = static_cast<int>(most - votes.begin());
     o.fit.message = e->stacked + " (" +
-                    (o.resting_on >= 0 ? "object_" + std::to_string(o.resting_on + 1) + "'s"
-                                       : "points no object took") +
+                    (o.resting_on >= 0  ? "object_" + std::to_string(o.resting_on + 1) + "'s"
+                     : e->below.empty() ? "points no object took"
+                                        : e->below) +
                     "): " + o.fit.message;
   }
   for (int k : e->indices) r->labels[r->support.above_indices[k]] = index;
@@ -531,7 +534,7 @@ SceneFitResult FitAtOrigin(const PointCloud& input, const SceneFitOptions& optio
     Entry& e = entries[i];
     e.object.cloud = std::move(r.clusters.objects[i]);
     e.indices = std::move(r.clusters.object_indices[i]);
-    e.cluster = i;
+    e.source = "cluster " + std::to_string(i + 1);
     e.plane = plane;
     if (!plane) continue;
     // Too flat to grasp (a sheet on the table, the table's noisy edge): an obstacle.
@@ -570,6 +573,35 @@ SceneFitResult FitAtOrigin(const PointCloud& input, const SceneFitOptions& optio
       }
     }
     entries = std::move(next);
+    // An object standing on an obstacle that the image border cuts (a can on a box at the edge
+    // of the view): the box stays an obstacle, the can, whole in view, is an object.
+    for (size_t i = 0; i < r.clusters.obstacles.size() && r.clusters.view_bounds; ++i) {
+      if (!r.clusters.obstacle_cut_only[i]) continue;
+      const PointCloud& cloud = r.clusters.obstacles[i];
+      std::vector<int>& obstacle = r.clusters.obstacle_indices[i];
+      std::vector<bool> taken(cloud.size(), false);
+      for (const StackPart& part : SplitStacked(cloud, *plane, stack)) {
+        if (part.resting_on < 0 || TouchesViewBorder(cloud, part.indices, *r.clusters.view_bounds,
+                                                     options.cluster.border_margin)) {
+          continue;
+        }
+        Entry whole;
+        whole.object.cloud = cloud;
+        whole.indices = obstacle;
+        whole.source = "obstacle " + std::to_string(i + 1);
+        Entry e = PartOf(whole, part.indices);
+        e.plane = part.support;
+        for (int k : part.face) e.face.push_back(obstacle[k]);
+        e.stacked = part.message;
+        e.below = "obstacle " + std::to_string(i + 1) + "'s, cut by the image border";
+        for (int k : part.indices) taken[k] = true;
+        entries.push_back(std::move(e));
+      }
+      std::vector<int> rest;
+      for (size_t k = 0; k < obstacle.size(); ++k)
+        if (!taken[k]) rest.push_back(obstacle[k]);
+      obstacle = std::move(rest);
+    }
   }
   // Each entry's primitives, then its mesh, on `threads` threads (each call depends only on its
   // points, so the results do not depend on the thread count).
@@ -628,12 +660,11 @@ SceneFitResult FitAtOrigin(const PointCloud& input, const SceneFitOptions& optio
     if (e.flat_height >= 0) {
       ++flat;
       for (int idx : e.indices) r.labels[r.support.above_indices[idx]] = kObstacle;
-      msg << "cluster " << e.cluster + 1 << " (" << o.cloud.size()
-          << " points): too flat to grasp (" << e.flat_height * 1e3 << " mm high)\n";
+      msg << e.source << " (" << o.cloud.size() << " points): too flat to grasp ("
+          << e.flat_height * 1e3 << " mm high)\n";
     } else if (o.fit.primitives.empty()) {
       ++unfitted;
-      msg << "cluster " << e.cluster + 1 << " (" << o.cloud.size() << " points): " << o.fit.message
-          << "\n";
+      msg << e.source << " (" << o.cloud.size() << " points): " << o.fit.message << "\n";
       // its points stay unassigned: they go to the obstacle map
     } else {
       AddObject(options, &e, &r, &msg);

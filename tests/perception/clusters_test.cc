@@ -152,6 +152,10 @@ TEST(ClusterObjectsTest, ClusterCutByTheImageBorderIsAnObstacle) {
   EXPECT_EQ(r.objects[0].size(), 125u);
   ASSERT_EQ(r.obstacles.size(), 1u);
   EXPECT_EQ(r.obstacle_reasons[0], "cut by the image border");
+  EXPECT_EQ(r.obstacle_cut_only, std::vector<bool>{true});
+  EXPECT_EQ(r.view_bounds, bounds);
+  EXPECT_TRUE(TouchesViewBorder(c, r.obstacle_indices[0], bounds, o.border_margin));
+  EXPECT_FALSE(TouchesViewBorder(c, r.object_indices[0], bounds, o.border_margin));
   // Without the view, both are objects.
   EXPECT_EQ(ClusterObjects(c).objects.size(), 2u);
 }
@@ -169,6 +173,7 @@ TEST(ClusterObjectsTest, ClusterTooLargeToGraspIsAnObstacleWithItsReason) {
   ASSERT_EQ(r.obstacle_reasons.size(), 1u);
   EXPECT_NE(r.obstacle_reasons[0].find("max_object_extent"), std::string::npos)
       << r.obstacle_reasons[0];
+  EXPECT_EQ(r.obstacle_cut_only, std::vector<bool>{false}) << "too large, not only cut";
 
   ClusterOptions few;
   few.max_size = 200;  // the cube stays an object; the bar is now too many points as well

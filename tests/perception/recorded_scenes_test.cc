@@ -130,6 +130,39 @@ TEST(RecordedScenesTest, StackedSceneFindsTheTableAndTheMasterChefCan) {
             5.0 * kDeg);
 }
 
+// The same image: the sugar box lying flat is cut by the image border, an obstacle; the SPAM can
+// standing on it is an object on the box's top face (exact ground-truth poses): a box centred
+// within 12 mm, its sizes within 20%, its longest within 10%, the face at the sugar box's top
+// within 6 mm.
+TEST(RecordedScenesTest, StackedSceneFindsTheSpamCanOnTheSugarBox) {
+  const std::string name = "ycbv_000002_stacked_gt.pcd";
+  SKIP_IF_SHARED_ABSENT(testing_util::SharedCloudPath(name));
+  const SceneFitResult r = Fit(name);
+  ASSERT_TRUE(r.support.found) << r.message;
+  const Eigen::Vector3d centre(0.0257, 0.0616, 0.7512);
+  const auto [spam, d] = Nearest(r, centre);
+  ASSERT_GE(spam, 0) << r.message;
+  EXPECT_LT(d, 0.03) << r.message;  // its points' centroid: the side the camera sees
+  const FittedObject& o = r.objects[spam];
+  const model::Primitive& body = o.fit.primitives.at(0);
+  EXPECT_LT((body.X_WP.translation() - centre).norm(), 0.012) << o.fit.message;
+  const auto* box = std::get_if<model::Box>(&body.shape);
+  ASSERT_NE(box, nullptr) << o.fit.message;
+  Eigen::Vector3d size = box->size();
+  std::sort(size.data(), size.data() + 3);
+  const Eigen::Vector3d truth(0.0592, 0.0833, 0.1015);  // PROVENANCE's AABB, sorted
+  EXPECT_NEAR(size[2], truth[2], 0.10 * truth[2]) << o.fit.message;
+  for (int k = 0; k < 3; ++k) EXPECT_NEAR(size[k], truth[k], 0.20 * truth[k]) << o.fit.message;
+  EXPECT_EQ(o.resting_on, -1) << "the box below is an obstacle";
+  EXPECT_NE(o.fit.message.find("cut by the image border"), std::string::npos) << o.fit.message;
+  ASSERT_TRUE(o.support_plane.has_value());
+  // The sugar box's top: its centre plus half its 49.3 mm thickness, over the fitted table.
+  const Eigen::Vector4d& table = r.support.plane;
+  const double top =
+      table.head<3>().dot(Eigen::Vector3d(0.0323, 0.1196, 0.7814)) + table[3] + 0.0493 / 2;
+  EXPECT_NEAR(table[3] - (*o.support_plane)[3], top, 0.006);
+}
+
 // A D435 tabletop: the table, and the three square cups lying on their sides where PROVENANCE
 // measured them, at least two of them as boxes (the third comes out a lying cylinder).
 TEST(RecordedScenesTest, ClearGraspFindsTheTableAndTheThreeLyingCups) {
