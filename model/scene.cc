@@ -29,8 +29,8 @@ namespace fs = std::filesystem;
 const std::vector<std::string> kTopFields = {"units", "frame", "objects", "obstacles", "arm"};
 const std::vector<std::string> kArmFields = {"model", "base", "tool"};
 const std::vector<std::string> kPoseFields = {"position", "orientation"};
-const std::vector<std::string> kObjectFields = {"name", "material", "mesh", "center_of_mass",
-                                                "primitives"};
+const std::vector<std::string> kObjectFields = {"name",           "material",   "mesh",
+                                                "center_of_mass", "primitives", "rests_on"};
 const std::vector<std::string> kObstacleFields = {"name", "material", "mesh", "primitives"};
 const std::vector<std::string> kPrimitiveFields = {
     "name", "type", "position", "orientation", "radius", "height", "size", "inliers", "rms"};
@@ -319,6 +319,7 @@ SceneObject ReadEntry(const Reader& r, const Value& v, bool obstacle) {
   if (const auto x = f.Optional("material")) object.material = r.Text(*x);
   if (const auto x = f.Optional("mesh")) object.mesh_path = r.MeshPath(*x);
   if (const auto x = f.Optional("center_of_mass")) object.center_of_mass_W = r.Position(*x);
+  if (const auto x = f.Optional("rests_on")) object.rests_on = r.Text(*x);
   const auto prims = f.Optional("primitives");
   if (!obstacle && !prims) f.Required("primitives");
   if (obstacle && !prims && object.mesh_path.empty()) {
@@ -370,6 +371,16 @@ Scene ReadScene(Reader& r, const YAML::Node& root, const std::string& path) {
   };
   read_list(f.Required("objects"), false, &scene.objects);
   if (const auto x = f.Optional("obstacles")) read_list(*x, true, &scene.obstacles);
+  // What an object rests on is another entry of the file.
+  const auto objects = r.List(f.Required("objects"));
+  for (size_t i = 0; i < objects.size(); ++i) {
+    const std::string& under = scene.objects[i].rests_on;
+    if (under.empty()) continue;
+    const Fields of(r, objects[i], kObjectFields);
+    const auto x = of.Optional("rests_on");
+    if (under == scene.objects[i].name) r.Fail(*x, "an object cannot rest on itself");
+    if (!owner.count(under)) r.Fail(*x, "no object or obstacle is named '" + under + "'");
+  }
   if (const auto x = f.Optional("arm")) {
     const Fields a(r, *x, kArmFields);
     auto pose = [&](const Value& v) {
@@ -414,6 +425,7 @@ void CheckEntry(const SceneObject& o, const std::string& where, bool obstacle) {
   const std::string at = where + " '" + o.name + "'";
   if (o.material.empty()) Invalid(at, "material is empty");
   if (obstacle && o.center_of_mass_W) Invalid(at, "an obstacle has no center_of_mass");
+  if (obstacle && !o.rests_on.empty()) Invalid(at, "an obstacle has no rests_on");
   if (o.center_of_mass_W && !o.center_of_mass_W->allFinite()) {
     Invalid(at, "center_of_mass is not finite: " + ToString(*o.center_of_mass_W));
   }
@@ -454,6 +466,7 @@ void EmitEntry(YAML::Emitter& e, const SceneObject& o, const fs::path& base) {
     e << YAML::Key << "center_of_mass" << YAML::Value;
     EmitVector(e, {c.x(), c.y(), c.z()});
   }
+  if (!o.rests_on.empty()) e << YAML::Key << "rests_on" << YAML::Value << o.rests_on;
   if (!o.primitives.empty()) {
     e << YAML::Key << "primitives" << YAML::Value << YAML::BeginSeq;
     for (const Primitive& p : o.primitives) {
@@ -528,6 +541,15 @@ std::string SceneToYaml(const Scene& scene, const std::string& mesh_base_dir) {
         internal::Invalid(where, "name '" + list[i].name + "' is used twice");
       }
       names.push_back(list[i].name);
+    }
+  }
+  for (size_t i = 0; i < scene.objects.size(); ++i) {
+    const SceneObject& o = scene.objects[i];
+    const std::string where = "objects[" + std::to_string(i) + "] '" + o.name + "'";
+    if (o.rests_on.empty()) continue;
+    if (o.rests_on == o.name) internal::Invalid(where, "rests_on itself");
+    if (!internal::Contains(names, o.rests_on)) {
+      internal::Invalid(where, "rests_on '" + o.rests_on + "', which is no object or obstacle");
     }
   }
   const fs::path base =
@@ -612,6 +634,7 @@ std::string ToString(const SceneObject& object) {
   os << object.name << " (" << object.material;
   if (!object.mesh_path.empty()) os << ", mesh " << object.mesh_path;
   if (object.center_of_mass_W) os << ", center_of_mass " << ToString(*object.center_of_mass_W);
+  if (!object.rests_on.empty()) os << ", rests_on " << object.rests_on;
   os << ")";
   for (const Primitive& p : object.primitives) os << "\n  " << ToString(p);
   return os.str();

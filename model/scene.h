@@ -35,6 +35,10 @@ struct SceneObject {
   /// The simplified model the grasp planner works on. Objects have at least
   /// one; an obstacle has primitives, a mesh, or both.
   std::vector<Primitive> primitives;
+  /// Objects only: the name of the other object or obstacle it stands on (a can
+  /// on a box), or empty for the support (the table) or not known. The
+  /// planner's support rules then take that one's top as the support.
+  std::string rests_on;
 };
 
 /// A robot arm that carries the hand (worlds for reachability, docs/model_format.md).

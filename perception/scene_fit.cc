@@ -243,6 +243,7 @@ void AddObject(const SceneFitOptions& options, Entry* e, SceneFitResult* r,
   model::SceneObject so;
   so.name = "object_" + std::to_string(index + 1);
   so.primitives = o.fit.primitives;
+  if (o.resting_on >= 0) so.rests_on = r->scene.objects[o.resting_on].name;
   *msg << so.name << ": " << o.fit.message << "\n";
   if (options.build_meshes) *msg << so.name << " mesh: " << o.mesh.message << "\n";
   r->scene.objects.push_back(std::move(so));

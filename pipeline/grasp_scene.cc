@@ -1,6 +1,7 @@
 #include "pipeline/grasp_scene.h"
 
 #include <algorithm>
+#include <limits>
 #include <memory>
 #include <stdexcept>
 
@@ -80,6 +81,22 @@ std::optional<planning::SupportPlane> SupportOf(const model::Scene& scene) {
     return s;
   }
   return std::nullopt;
+}
+
+std::optional<planning::SupportPlane> SupportOf(const model::Scene& scene,
+                                                const model::SceneObject& object) {
+  std::optional<planning::SupportPlane> s = SupportOf(scene);
+  if (!s || object.rests_on.empty()) return s;
+  const model::SceneObject* under = model::FindObject(scene, object.rests_on);
+  for (const auto& o : scene.obstacles)
+    if (!under && o.name == object.rests_on) under = &o;
+  if (!under || under->primitives.empty()) return s;
+  double top = -std::numeric_limits<double>::infinity();
+  for (const Eigen::Vector3d& v : model::PrimitivesMesh(*under).vertices)
+    top = std::max(top, s->nhat_W.dot(v - s->p_W));
+  const Eigen::Vector3d c = model::CenterOfMass(object);
+  s->p_W = c - (s->nhat_W.dot(c - s->p_W) - top) * s->nhat_W;
+  return s;
 }
 
 }  // namespace pipeline

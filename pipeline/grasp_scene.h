@@ -32,4 +32,11 @@ planning::GraspScene MakeGraspScene(const model::Scene& scene, const model::Scen
 /// otherwise.
 std::optional<planning::SupportPlane> SupportOf(const model::Scene& scene);
 
+/// The plane `object` (one of scene's objects) stands on: SupportOf(scene), raised along its
+/// normal to the highest point of the object or obstacle `object.rests_on` names (a can on a box:
+/// the box's top face), through the point under the object's centre of mass. SupportOf(scene)
+/// when rests_on is empty or names nothing of the scene; none without a table.
+std::optional<planning::SupportPlane> SupportOf(const model::Scene& scene,
+                                                const model::SceneObject& object);
+
 }  // namespace pipeline

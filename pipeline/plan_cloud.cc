@@ -118,7 +118,9 @@ CloudPlan PlanFit(perception::SceneFitResult fit, const std::string& source,
     const int t = targets[i];
     say(fit.scene.objects[t].name + " obstacles: " + maps[i].message);
     if (targets.size() == 1) out.obstacle_map.emplace(std::move(maps[i].map));
-    out.plans.push_back(PlanFittedObject(fit.scene, tested, t, grasp_scenes[i], hand, options, cs,
+    planning::PlannerOptions own = options;  // on the plane it stands on
+    if (s.support) own.generation.support = SupportOf(fit.scene, fit.scene.objects[t]);
+    out.plans.push_back(PlanFittedObject(fit.scene, tested, t, grasp_scenes[i], hand, own, cs,
                                          &out.meshes, s.progress));
   }
   if (targets.size() > 1) {

@@ -39,8 +39,9 @@ ScenePlan PlanScene(const model::Scene& scene, const std::string& source,
   out.targets = SelectTargets(scene, source, s.object);
   for (int t : out.targets) {
     out.grasp_scenes.push_back(MakeGraspScene(scene, scene.objects[t]));
-    out.plans.push_back(
-        PlanOne(scene.objects[t], out.grasp_scenes.back(), hand, options, s.progress));
+    planning::PlannerOptions own = options;  // on the plane it stands on
+    if (s.support) own.generation.support = SupportOf(scene, scene.objects[t]);
+    out.plans.push_back(PlanOne(scene.objects[t], out.grasp_scenes.back(), hand, own, s.progress));
   }
   return out;
 }

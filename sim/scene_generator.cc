@@ -780,6 +780,9 @@ bool TryScene(const GeneratorOptions& options, const Setup& s, Random& random, G
   for (const auto& note : d.notes) m << "; " << note;
   m << "; " << sensor.str();
 
+  for (size_t i = 0; i < truth_C.objects.size() && i < d.resting_on.size(); ++i) {
+    if (d.resting_on[i] != "table") truth_C.objects[i].rests_on = d.resting_on[i];
+  }
   out->truth_C = std::move(truth_C);
   out->cloud = std::move(cloud);
   out->X_TC = X_TS;

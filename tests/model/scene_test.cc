@@ -217,6 +217,15 @@ TEST(SceneLoadTest, MalformedFilesNameFileLineAndField) {
        {{5, "    materials: glass"}},
        R"(mug\.yaml:5: objects\[0\]\.materials: unknown field)"},
       {"unknown top-level field", {{2, "frames: world"}}, R"(mug\.yaml:2: frames: unknown field)"},
+      {"rests on nothing",
+       {{7, "    rests_on: stool"}},
+       R"(mug\.yaml:7: objects\[0\]\.rests_on: no object or obstacle is named 'stool')"},
+      {"rests on itself",
+       {{7, "    rests_on: mug"}},
+       R"(mug\.yaml:7: objects\[0\]\.rests_on: an object cannot rest on itself)"},
+      {"an obstacle resting",
+       {{27, "    rests_on: table"}},
+       R"(mug\.yaml:27: obstacles\[1\]\.rests_on: unknown field)"},
       {"field of another type",
        {{21, "        radius: 0.02"}},
        R"(mug\.yaml:21: )" + p1 + "radius: not a field of a box; expected size"},
@@ -414,6 +423,7 @@ Scene RichScene(const std::string& mesh_path) {
   SceneObject b;
   b.name = "123";  // looks like a number
   b.primitives.push_back({"yes", Box(0.01, 0.02, 0.03), pose(), std::nullopt, std::nullopt});
+  b.rests_on = "thing #1";  // stands on the first
   s.objects = {a, b};
   SceneObject table;
   table.name = "table";
@@ -440,6 +450,7 @@ void ExpectSameScene(const Scene& a, const Scene& b) {
       EXPECT_EQ(x.name, y.name);
       EXPECT_EQ(x.material, y.material);
       EXPECT_EQ(x.mesh_path, y.mesh_path);
+      EXPECT_EQ(x.rests_on, y.rests_on);
       ASSERT_EQ(x.center_of_mass_W.has_value(), y.center_of_mass_W.has_value());
       if (x.center_of_mass_W) {
         EXPECT_EQ(*x.center_of_mass_W, *y.center_of_mass_W);
@@ -524,6 +535,12 @@ TEST(SceneWriteTest, SceneThatWouldNotLoadBackThrowsAndWritesNothing) {
        [](Scene* s) { s->obstacles[0].center_of_mass_W = Eigen::Vector3d::Zero(); },
        "an obstacle has no center_of_mass"},
       {"empty frame", [](Scene* s) { s->frame = ""; }, "frame: is empty"},
+      {"resting on nothing", [](Scene* s) { s->objects[1].rests_on = "floor"; },
+       "objects\\[1\\] '123': rests_on 'floor', which is no object or obstacle"},
+      {"resting on itself", [](Scene* s) { s->objects[1].rests_on = "123"; },
+       "objects\\[1\\] '123': rests_on itself"},
+      {"obstacle resting", [](Scene* s) { s->obstacles[0].rests_on = "123"; },
+       "obstacles\\[0\\] 'table': an obstacle has no rests_on"},
   };
   for (const Case& c : cases) {
     SCOPED_TRACE(c.what);

@@ -99,6 +99,40 @@ struct SceneWithCloud {
   }
 };
 
+// A can resting on a box: its support is the box's top face under the can; the box's, and an
+// object whose rests_on names nothing, the table's top.
+TEST(SupportOfTest, AnObjectRestingOnABoxStandsOnTheBoxTop) {
+  const auto at = [](double x, double y, double z, double yaw) {
+    Eigen::Isometry3d X = Eigen::Isometry3d::Identity();
+    X.linear() = Eigen::AngleAxisd(yaw, Eigen::Vector3d::UnitZ()).toRotationMatrix();
+    X.translation() = Eigen::Vector3d(x, y, z);
+    return X;
+  };
+  model::Scene scene;
+  model::SceneObject table{"table", "wood", "", std::nullopt, {}, ""};
+  table.primitives.push_back({"top", model::Box(1, 1, 0.02), at(0, 0, -0.01, 0), {}, {}});
+  scene.obstacles.push_back(table);
+  model::SceneObject box{"box", "wood", "", std::nullopt, {}, ""};
+  box.primitives.push_back({"body", model::Box(0.2, 0.1, 0.05), at(0, 0, 0.025, 0.4), {}, {}});
+  model::SceneObject can{"can", "metal", "", std::nullopt, {}, "box"};
+  can.primitives.push_back({"body", model::Cylinder(0.03, 0.1), at(0.02, 0.01, 0.1, 0), {}, {}});
+  scene.objects = {box, can};
+  const auto under_can = pipeline::SupportOf(scene, scene.objects[1]);
+  ASSERT_TRUE(under_can.has_value());
+  EXPECT_TRUE(under_can->nhat_W.isApprox(Eigen::Vector3d::UnitZ(), 1e-12));
+  EXPECT_NEAR(under_can->p_W.z(), 0.05, 1e-9) << "the box's top";
+  EXPECT_NEAR(under_can->p_W.x(), 0.02, 1e-9) << "under the can";
+  EXPECT_NEAR(under_can->p_W.y(), 0.01, 1e-9);
+  const auto under_box = pipeline::SupportOf(scene, scene.objects[0]);
+  ASSERT_TRUE(under_box.has_value());
+  EXPECT_NEAR(under_box->p_W.z(), 0, 1e-9) << "the table's top";
+  scene.objects[1].rests_on = "stool";
+  EXPECT_NEAR(pipeline::SupportOf(scene, scene.objects[1])->p_W.z(), 0, 1e-9);
+  scene.obstacles.clear();
+  scene.objects[1].rests_on = "box";
+  EXPECT_FALSE(pipeline::SupportOf(scene, scene.objects[1]).has_value()) << "no table";
+}
+
 TEST(BuildSceneObstaclesTest, GivesWhatTheStepsGiveOnAnyThreadCount) {
   const SceneWithCloud f;
   const std::vector<int> targets = {0, 1};

@@ -167,6 +167,9 @@ TEST(PerceptionOnSimTest, ACanOnABoxIsAnObjectStandingOnTheBox) {
             std::string::npos)
       << fitted.fit.message;
   EXPECT_EQ(split.objects[fitted_box].resting_on, -1);
+  EXPECT_EQ(split.scene.objects[fitted_can].rests_on, split.scene.objects[fitted_box].name);
+  EXPECT_EQ(split.scene.objects[fitted_box].rests_on, "");
+  EXPECT_EQ(can->rests_on, "box_0") << "the truth says so too";
   o.split_stacked = false;
   const perception::SceneFitResult merged = perception::FitCloud(cloud, o);
   EXPECT_EQ(find(merged.scene, can->primitives[0]), -1) << merged.message;
