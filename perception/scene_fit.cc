@@ -48,6 +48,7 @@ void Translate(const Eigen::Vector3d& t, SceneFitResult* r) {
     points(&o.cloud.points);
     primitives(&o.fit.primitives);
     for (auto& v : o.mesh.mesh_C.vertices) v += t;
+    if (o.support_plane) (*o.support_plane)[3] -= o.support_plane->head<3>().dot(t);
   }
   points(&r->cloud.points);
   if (r->support.found) r->support.plane[3] -= r->support.plane.head<3>().dot(t);

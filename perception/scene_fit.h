@@ -111,7 +111,8 @@ struct FittedObject {
 
 struct SceneFitResult {
   /// The fitted scene, in the cloud's frame (named SceneFitOptions::frame), metres: objects
-  /// "object_1", "object_2", ... (in ClusterObjects' order: largest first) with their primitives
+  /// "object_1", "object_2", ... (in ClusterObjects' order, largest first, each cluster's parts
+  /// together; then the objects standing on obstacles the image border cuts) with their primitives
   /// and fit statistics; obstacles: "table" (the support plane as a box, when found). Objects whose
   /// fit found no primitive are left out (counted in `message`).
   model::Scene scene;

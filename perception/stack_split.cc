@@ -2,7 +2,10 @@
 
 #include <Eigen/Geometry>
 #include <algorithm>
+#include <array>
 #include <cmath>
+#include <cstdint>
+#include <map>
 #include <stdexcept>
 #include <string>
 
@@ -53,7 +56,7 @@ class Splitter {
     const float cos_face = static_cast<float>(std::cos(options_.face_angle));
     std::vector<double> heights;
     for (int i : subset) {
-      if (cluster_.normals[i].dot(up) < cos_face) continue;
+      if (!(cluster_.normals[i].dot(up) >= cos_face)) continue;  // a NaN normal faces nowhere
       const double h = Height(plane, cluster_.points[i]);
       if (h >= options_.min_height) heights.push_back(h);
     }
@@ -89,6 +92,57 @@ class Splitter {
     return levels;
   }
 
+  // Whether a point of `from` is connected to one of `to`, through points of `via`, by points
+  // closer than options_.tolerance to one another (EuclideanClusters over the three together).
+  bool ReachesDown(const std::vector<int>& from, const std::vector<int>& via,
+                   const std::vector<int>& to) const {
+    if (from.empty() || to.empty()) return false;
+    std::vector<Eigen::Vector3f> points;
+    for (const auto* list : {&from, &via, &to})
+      for (int i : *list) points.push_back(cluster_.points[i]);
+    const size_t n = from.size(), m = from.size() + via.size();
+    for (const std::vector<int>& c : EuclideanClusters(points, options_.tolerance)) {
+      // Indices ascend: a component of a point of `from` and one of `to` starts and ends so.
+      if (static_cast<size_t>(c.front()) < n && static_cast<size_t>(c.back()) >= m) return true;
+    }
+    return false;
+  }
+
+  // For each of `queries`, the group (of `groups`) of the point nearest it within `radius`, or
+  // -1; ties to the lower group. The groups' points are bucketed in cells `radius` wide.
+  std::vector<int> NearestGroup(const std::vector<std::vector<int>>& groups,
+                                const std::vector<int>& queries, double radius) const {
+    using Cell = std::array<int64_t, 3>;
+    const auto cell = [&](const Eigen::Vector3f& p) {
+      return Cell{static_cast<int64_t>(std::floor(p.x() / radius)),
+                  static_cast<int64_t>(std::floor(p.y() / radius)),
+                  static_cast<int64_t>(std::floor(p.z() / radius))};
+    };
+    std::map<Cell, std::vector<std::pair<int, int>>> grid;  // cell -> (group, point)
+    for (size_t g = 0; g < groups.size(); ++g)
+      for (int i : groups[g]) grid[cell(cluster_.points[i])].emplace_back(static_cast<int>(g), i);
+    std::vector<int> out(queries.size(), -1);
+    for (size_t k = 0; k < queries.size(); ++k) {
+      const Eigen::Vector3f& q = cluster_.points[queries[k]];
+      const Cell c = cell(q);
+      double best = radius;
+      for (int64_t dx = -1; dx <= 1; ++dx)
+        for (int64_t dy = -1; dy <= 1; ++dy)
+          for (int64_t dz = -1; dz <= 1; ++dz) {
+            const auto it = grid.find(Cell{c[0] + dx, c[1] + dy, c[2] + dz});
+            if (it == grid.end()) continue;
+            for (const auto& [g, i] : it->second) {
+              const double d = (cluster_.points[i] - q).norm();
+              if (d < best || (d == best && out[k] >= 0 && g < out[k])) {
+                best = d;
+                out[k] = g;
+              }
+            }
+          }
+    }
+    return out;
+  }
+
   bool SplitAtAFace(const std::vector<int>& subset, const Eigen::Vector4d& plane, int level,
                     std::vector<StackPart>* out) const {
     const Eigen::Vector3d n = plane.head<3>();
@@ -115,6 +169,15 @@ class Splitter {
       if (static_cast<int>(above.size()) < options_.min_points) continue;
       const std::vector<Eigen::Vector2d> hull = ConvexHull2(std::move(projected));
       if (hull.size() < 3) continue;
+      // Beyond the face, up to the feet: the points of a neighbour beside the object below (its
+      // part above the face must not pass for an object on it), with those at the face's height
+      // between, by which its upper part reaches down.
+      std::vector<int> band, beside;
+      for (int i : subset) {
+        const double h = Height(plane, cluster_.points[i]);
+        if (h > top + 2 * fd || InsideHull(hull, in_plane(i), -options_.margin)) continue;
+        (h < top - fd ? beside : band).push_back(i);
+      }
       std::vector<Eigen::Vector3f> points;
       points.reserve(above.size());
       for (int i : above) points.push_back(cluster_.points[i]);
@@ -126,17 +189,19 @@ class Splitter {
           continue;
         }
         double highest = -1;
-        int feet = 0, inside = 0;
+        int feet = 0;
+        std::vector<int> outside;  // feet beyond the face
         for (int k : component) {
           const int i = above[k];
           const double h = Height(plane, cluster_.points[i]);
           highest = std::max(highest, h);
           if (h > top + 4 * fd) continue;
           ++feet;
-          if (InsideHull(hull, in_plane(i), -options_.margin)) ++inside;
+          if (!InsideHull(hull, in_plane(i), -options_.margin)) outside.push_back(i);
         }
+        const int inside = feet - static_cast<int>(outside.size());
         if (highest - top < options_.min_height || feet == 0 ||
-            inside < options_.min_feet_inside * feet) {
+            inside < options_.min_feet_inside * feet || ReachesDown(outside, band, beside)) {
           continue;
         }
         std::vector<int> indices;
@@ -147,19 +212,7 @@ class Splitter {
       // A stray point above the face (a mixed pixel at an object's edge) goes with the object on
       // the face nearest it, when that is within kStrayDistance: left below, it would raise the
       // lower object's top to its height.
-      std::vector<int> joins(strays.size(), -1);
-      for (size_t k = 0; k < strays.size(); ++k) {
-        double best = kStrayDistance;
-        for (size_t s = 0; s < standing.size(); ++s) {
-          for (int i : standing[s]) {
-            const double d = (cluster_.points[i] - cluster_.points[strays[k]]).norm();
-            if (d < best) {
-              best = d;
-              joins[k] = static_cast<int>(s);
-            }
-          }
-        }
-      }
+      const std::vector<int> joins = NearestGroup(standing, strays, kStrayDistance);
       for (size_t k = 0; k < strays.size(); ++k)
         if (joins[k] >= 0) standing[joins[k]].push_back(strays[k]);
       std::vector<bool> taken(cluster_.size(), false);
@@ -185,7 +238,7 @@ class Splitter {
         if (!taken[i]) below.push_back(i);
       if (static_cast<int>(below.size()) < options_.min_points) continue;
 
-      *out = Split(std::move(below), plane, level + 1);
+      *out = Split(std::move(below), plane, level);  // faces beside this one: the same level
       // The part below that holds most of the face.
       int base = 0;
       size_t most = 0;
@@ -261,6 +314,11 @@ std::vector<StackPart> SplitStacked(const PointCloud& cluster, const Eigen::Vect
     throw std::invalid_argument(
         "SplitStacked: the support plane must be finite with a unit normal; got normal length " +
         std::to_string(support.head<3>().norm()));
+  }
+  if (cluster.has_normals() && cluster.normals.size() != cluster.points.size()) {
+    throw std::invalid_argument("SplitStacked: the cluster has " +
+                                std::to_string(cluster.normals.size()) + " normals for " +
+                                std::to_string(cluster.points.size()) + " points");
   }
   std::vector<int> all(cluster.size());
   for (size_t i = 0; i < cluster.size(); ++i) all[i] = static_cast<int>(i);

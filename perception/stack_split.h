@@ -27,16 +27,19 @@ struct StackOptions {
   /// one candidate (a gap of a centimetre parts two objects side by side on one box) ...
   double tolerance = 0.01;
   /// ... which stands on the face when it has at least min_points points (ClusterOptions::
-  /// min_size), its top is min_height above the face, and at least min_feet_inside of its feet
-  /// (its points within 4 face_distance of the face) lie over the face's convex hull grown by
-  /// margin. The feet of a neighbour beside the object below stand outside it; those of an
-  /// object on a box inside, or at the hull's edge where the object hides the face behind it.
-  /// Its foot (the points within 2 face_distance of the face inside its outline, but the face's)
-  /// and the stray points above the face within 3 cm of it go with it.
+  /// min_size), its top is min_height above the face, at least min_feet_inside of its feet (its
+  /// points 2-4 face_distance above the face) lie over the face's convex hull grown by margin,
+  /// and none of its feet beyond that is connected (points closer than `tolerance`) to points
+  /// lower than face_distance under the face beyond it. The feet of a neighbour beside the object
+  /// below stand outside the face and its side reaches down; those of an object on a box stand
+  /// inside, or at the hull's edge where the object hides the face behind it. Its foot (the points
+  /// within 2 face_distance of the face inside its own outline grown by 3 mm, but those facing
+  /// up) and the stray points above the face within 3 cm of it go with it.
   int min_points = 100;
   double margin = 0.01;
   double min_feet_inside = 0.3;
-  /// At most this many faces are taken apart one on another (a can on a box on a box needs two).
+  /// At most this many faces are taken apart one on another (a can on a box on a box needs two;
+  /// faces side by side count once).
   int max_levels = 3;
   /// False (with the field and the bad value in `error`, if not null) unless every length is
   /// finite and > 0, face_angle in (0, pi/2), min_feet_inside in (0, 1] and the counts >= 1.
@@ -64,8 +67,8 @@ struct StackPart {
 /// tried from the lowest up; what stands on none stays with the object below, and each part is
 /// searched again for faces of its own, to max_levels. Without such a face, or without normals,
 /// the result is one part of all the points. Deterministic: parts below first, then those on the
-/// face in the order of their first point. Throws std::invalid_argument for invalid options or a
-/// support that is not finite with a unit normal.
+/// face in the order of their pieces' first points. Throws std::invalid_argument for invalid
+/// options, a support that is not finite with a unit normal, or normals that are not one per point.
 std::vector<StackPart> SplitStacked(const PointCloud& cluster, const Eigen::Vector4d& support,
                                     const StackOptions& options = {});
 

@@ -68,6 +68,21 @@ model::TriangleMesh AsWritten(const model::TriangleMesh& mesh) {
   return m;
 }
 
+// The plane object t of `fit` stands on: the table's, raised to the top face the fit stood it on
+// (an object on another, or on an obstacle the image border cuts), under its centre of mass.
+std::optional<planning::SupportPlane> FittedSupport(const perception::SceneFitResult& fit, int t) {
+  std::optional<planning::SupportPlane> s = SupportOf(fit.scene, fit.scene.objects[t]);
+  const std::optional<Eigen::Vector4d>& plane = fit.objects[t].support_plane;
+  if (!s || !plane || !fit.support.found) return s;
+  // The face's height above the table (both planes have the table's normal).
+  const double up = fit.support.plane[3] - (*plane)[3];
+  if (!(up > 0)) return s;
+  const Eigen::Vector3d c = model::CenterOfMass(fit.scene.objects[t]);
+  const planning::SupportPlane table = *SupportOf(fit.scene);
+  s->p_W = c - (s->nhat_W.dot(c - table.p_W) - up) * s->nhat_W;
+  return s;
+}
+
 // The plan of a fitted cloud: everything after the fit.
 CloudPlan PlanFit(perception::SceneFitResult fit, const std::string& source,
                   const hand::HandModel& hand, const PlanOptions& s, const CloudPlanOptions& cs,
@@ -119,7 +134,7 @@ CloudPlan PlanFit(perception::SceneFitResult fit, const std::string& source,
     say(fit.scene.objects[t].name + " obstacles: " + maps[i].message);
     if (targets.size() == 1) out.obstacle_map.emplace(std::move(maps[i].map));
     planning::PlannerOptions own = options;  // on the plane it stands on
-    if (s.support) own.generation.support = SupportOf(fit.scene, fit.scene.objects[t]);
+    if (s.support) own.generation.support = FittedSupport(fit, t);
     out.plans.push_back(PlanFittedObject(fit.scene, tested, t, grasp_scenes[i], hand, own, cs,
                                          &out.meshes, s.progress));
   }

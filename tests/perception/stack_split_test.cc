@@ -161,6 +161,32 @@ TEST(SplitStackedTest, ACanBesideABoxStaysWithItsCluster) {
   EXPECT_EQ(parts[0].resting_on, -1);
 }
 
+// A can on a box 5 mm from a tall can that touches the box: above the face they are one piece,
+// but the tall can reaches down beside the box, so the piece is no object on the face and the tall
+// can is never cut in two.
+TEST(SplitStackedTest, ANeighbourReachingDownBesideTheBoxIsNotCut) {
+  Builder b;
+  b.Box(0, 0, 0, 0.12, 0.12, 0.05, {{0.032, 0, 0.025, 0}});
+  b.Cylinder(0.032, 0, 0.05, 0.025, 0.08);                       // its side at x = 0.057
+  const auto tall = b.Cylinder(0.06 + 0.032, 0, 0, 0.03, 0.15);  // 2 mm from the +x side
+  const std::vector<StackPart> parts = SplitStacked(b.cloud(), kTable);
+  for (const StackPart& p : parts) {
+    int of_tall = 0;
+    for (int i : p.indices) of_tall += i >= tall.begin && i < tall.end;
+    EXPECT_TRUE(of_tall == 0 || of_tall == tall.end - tall.begin)
+        << of_tall << " of the tall can's " << tall.end - tall.begin << " points";
+  }
+  // 3 cm apart, the can on the box is its own piece and an object on the face.
+  Builder apart;
+  apart.Box(0, 0, 0, 0.12, 0.12, 0.05, {{0, 0, 0.025, 0}});
+  const auto can = apart.Cylinder(0, 0, 0.05, 0.025, 0.08);
+  apart.Cylinder(0.06 + 0.032, 0, 0, 0.03, 0.15);
+  const std::vector<StackPart> split = SplitStacked(apart.cloud(), kTable);
+  ASSERT_EQ(split.size(), 2u);
+  EXPECT_EQ(split[1].indices, Indices(can));
+  EXPECT_EQ(split[1].resting_on, 0);
+}
+
 // A lone box's top face has nothing on it; a cloud without normals has no faces.
 TEST(SplitStackedTest, NothingOnAFaceOrNoNormalsIsOnePart) {
   Builder b;
@@ -206,6 +232,10 @@ TEST(SplitStackedTest, BadOptionsAndPlanesAreRefusedByName) {
   EXPECT_NE(error.find("margin"), std::string::npos) << error;
   EXPECT_THROW(SplitStacked(PointCloud{}, kTable, o), std::invalid_argument);
   EXPECT_THROW(SplitStacked(PointCloud{}, Eigen::Vector4d(0, 0, 2, 0)), std::invalid_argument);
+  PointCloud short_of_normals;
+  short_of_normals.points.assign(3, Eigen::Vector3f::Zero());
+  short_of_normals.normals.assign(2, Eigen::Vector3f::UnitZ());
+  EXPECT_THROW(SplitStacked(short_of_normals, kTable), std::invalid_argument);
 }
 
 }  // namespace

@@ -170,6 +170,18 @@ TEST(PerceptionOnSimTest, ACanOnABoxIsAnObjectStandingOnTheBox) {
   EXPECT_EQ(split.scene.objects[fitted_can].rests_on, split.scene.objects[fitted_box].name);
   EXPECT_EQ(split.scene.objects[fitted_box].rests_on, "");
   EXPECT_EQ(can->rests_on, "box_0") << "the truth says so too";
+  // The same cloud moved by t, with the sensor at t: the can's plane moves with it.
+  const Eigen::Vector3d t(0.3, -0.2, 0.5);
+  perception::PointCloud moved = cloud;
+  for (auto& p : moved.points) p += t.cast<float>();
+  perception::SceneFitOptions at_t = o;
+  at_t.sensor_C = t;
+  const perception::SceneFitResult shifted = perception::FitCloud(moved, at_t);
+  ASSERT_EQ(shifted.objects.size(), split.objects.size()) << shifted.message;
+  const auto& plane_t = shifted.objects[fitted_can].support_plane;
+  ASSERT_TRUE(plane_t.has_value());
+  EXPECT_NEAR((*plane_t)[3], (*fitted.support_plane)[3] - fitted.support_plane->head<3>().dot(t),
+              1e-4);
   o.split_stacked = false;
   const perception::SceneFitResult merged = perception::FitCloud(cloud, o);
   EXPECT_EQ(find(merged.scene, can->primitives[0]), -1) << merged.message;
