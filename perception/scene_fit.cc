@@ -199,6 +199,15 @@ Entry PartOf(const Entry& parent, const std::vector<int>& part) {
   return e;
 }
 
+// The entry of `whole`'s points that SplitStacked made `part` of, on the plane it stands on.
+Entry OfStackPart(const Entry& whole, StackPart part) {
+  Entry e = PartOf(whole, part.indices);
+  e.plane = part.support;
+  for (int k : part.face) e.face.push_back(whole.indices[k]);
+  e.stacked = std::move(part.message);
+  return e;
+}
+
 // Adds the fitted entry `e` to r as the next object: labels its points, and the support or
 // unclustered points at its foot, and says what it rests on.
 void AddObject(const SceneFitOptions& options, Entry* e, SceneFitResult* r,
@@ -566,43 +575,33 @@ SceneFitResult FitAtOrigin(const PointCloud& input, const SceneFitOptions& optio
         next.push_back(std::move(entries[i]));
         continue;
       }
-      for (StackPart& part : split[i]) {
-        Entry p = PartOf(entries[i], part.indices);
-        p.plane = part.support;
-        for (int k : part.face) p.face.push_back(entries[i].indices[k]);
-        p.stacked = std::move(part.message);
-        next.push_back(std::move(p));
-      }
+      for (StackPart& part : split[i]) next.push_back(OfStackPart(entries[i], std::move(part)));
     }
     entries = std::move(next);
     // An object standing on an obstacle that the image border cuts (a can on a box at the edge
     // of the view): the box stays an obstacle, the can, whole in view, is an object.
     for (size_t i = 0; i < r.clusters.obstacles.size() && r.clusters.view_bounds; ++i) {
       if (!r.clusters.obstacle_cut_only[i]) continue;
-      const PointCloud& cloud = r.clusters.obstacles[i];
-      std::vector<int>& obstacle = r.clusters.obstacle_indices[i];
+      Entry whole;
+      whole.object.cloud = std::move(r.clusters.obstacles[i]);
+      whole.indices = std::move(r.clusters.obstacle_indices[i]);
+      whole.source = "obstacle " + std::to_string(i + 1);
+      const PointCloud& cloud = whole.object.cloud;
       std::vector<bool> taken(cloud.size(), false);
-      for (const StackPart& part : SplitStacked(cloud, *plane, stack)) {
+      for (StackPart& part : SplitStacked(cloud, *plane, stack)) {
         if (part.resting_on < 0 || TouchesViewBorder(cloud, part.indices, *r.clusters.view_bounds,
                                                      options.cluster.border_margin)) {
           continue;
         }
-        Entry whole;
-        whole.object.cloud = cloud;
-        whole.indices = obstacle;
-        whole.source = "obstacle " + std::to_string(i + 1);
-        Entry e = PartOf(whole, part.indices);
-        e.plane = part.support;
-        for (int k : part.face) e.face.push_back(obstacle[k]);
-        e.stacked = part.message;
-        e.below = "obstacle " + std::to_string(i + 1) + "'s, cut by the image border";
         for (int k : part.indices) taken[k] = true;
+        Entry e = OfStackPart(whole, std::move(part));
+        e.below = "obstacle " + std::to_string(i + 1) + "'s, cut by the image border";
         entries.push_back(std::move(e));
       }
-      std::vector<int> rest;
-      for (size_t k = 0; k < obstacle.size(); ++k)
-        if (!taken[k]) rest.push_back(obstacle[k]);
-      obstacle = std::move(rest);
+      std::vector<int>& obstacle = r.clusters.obstacle_indices[i];
+      obstacle.clear();  // moved from: what stays an obstacle
+      for (size_t k = 0; k < whole.indices.size(); ++k)
+        if (!taken[k]) obstacle.push_back(whole.indices[k]);
     }
   }
   // Each entry's primitives, then its mesh, on `threads` threads (each call depends only on its

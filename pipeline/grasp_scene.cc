@@ -83,9 +83,16 @@ std::optional<planning::SupportPlane> SupportOf(const model::Scene& scene) {
   return std::nullopt;
 }
 
+planning::SupportPlane RaisedSupport(const planning::SupportPlane& table, double height,
+                                     const Eigen::Vector3d& p_W) {
+  planning::SupportPlane s = table;
+  s.p_W = p_W - (s.nhat_W.dot(p_W - table.p_W) - height) * s.nhat_W;
+  return s;
+}
+
 std::optional<planning::SupportPlane> SupportOf(const model::Scene& scene,
                                                 const model::SceneObject& object) {
-  std::optional<planning::SupportPlane> s = SupportOf(scene);
+  const std::optional<planning::SupportPlane> s = SupportOf(scene);
   if (!s || object.rests_on.empty()) return s;
   const model::SceneObject* under = model::FindObject(scene, object.rests_on);
   for (const auto& o : scene.obstacles)
@@ -94,9 +101,7 @@ std::optional<planning::SupportPlane> SupportOf(const model::Scene& scene,
   double top = -std::numeric_limits<double>::infinity();
   for (const Eigen::Vector3d& v : model::PrimitivesMesh(*under).vertices)
     top = std::max(top, s->nhat_W.dot(v - s->p_W));
-  const Eigen::Vector3d c = model::CenterOfMass(object);
-  s->p_W = c - (s->nhat_W.dot(c - s->p_W) - top) * s->nhat_W;
-  return s;
+  return RaisedSupport(*s, top, model::CenterOfMass(object));
 }
 
 }  // namespace pipeline

@@ -32,6 +32,10 @@ planning::GraspScene MakeGraspScene(const model::Scene& scene, const model::Scen
 /// otherwise.
 std::optional<planning::SupportPlane> SupportOf(const model::Scene& scene);
 
+/// `table` raised `height` (m) along its normal, through the point there over or under `p_W`.
+planning::SupportPlane RaisedSupport(const planning::SupportPlane& table, double height,
+                                     const Eigen::Vector3d& p_W);
+
 /// The plane `object` (one of scene's objects) stands on: SupportOf(scene), raised along its
 /// normal to the highest point of the object or obstacle `object.rests_on` names (a can on a box:
 /// the box's top face), through the point under the object's centre of mass. SupportOf(scene)

@@ -71,16 +71,16 @@ model::TriangleMesh AsWritten(const model::TriangleMesh& mesh) {
 // The plane object t of `fit` stands on: the table's, raised to the top face the fit stood it on
 // (an object on another, or on an obstacle the image border cuts), under its centre of mass.
 std::optional<planning::SupportPlane> FittedSupport(const perception::SceneFitResult& fit, int t) {
-  std::optional<planning::SupportPlane> s = SupportOf(fit.scene, fit.scene.objects[t]);
   const std::optional<Eigen::Vector4d>& plane = fit.objects[t].support_plane;
-  if (!s || !plane || !fit.support.found) return s;
-  // The face's height above the table (both planes have the table's normal).
-  const double up = fit.support.plane[3] - (*plane)[3];
-  if (!(up > 0)) return s;
-  const Eigen::Vector3d c = model::CenterOfMass(fit.scene.objects[t]);
-  const planning::SupportPlane table = *SupportOf(fit.scene);
-  s->p_W = c - (s->nhat_W.dot(c - table.p_W) - up) * s->nhat_W;
-  return s;
+  if (plane && fit.support.found) {
+    // The face's height above the table (both planes have the table's normal).
+    const double up = fit.support.plane[3] - (*plane)[3];
+    const std::optional<planning::SupportPlane> table = SupportOf(fit.scene);
+    if (table && up > 0) {
+      return RaisedSupport(*table, up, model::CenterOfMass(fit.scene.objects[t]));
+    }
+  }
+  return SupportOf(fit.scene, fit.scene.objects[t]);
 }
 
 // The plan of a fitted cloud: everything after the fit.
