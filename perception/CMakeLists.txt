@@ -13,6 +13,7 @@ add_library(primgrasp_perception
   planar_hull.cc
   object_split.cc
   stack_split.cc
+  convex_split.cc
   scene_fit.cc
 )
 target_include_directories(primgrasp_perception PUBLIC ${PRIMGRASP_SOURCE_ROOT})

@@ -56,9 +56,16 @@ std::vector<SplitObject> SplitTouching(const PointCloud& cluster, const FitResul
         high = std::max(high, h);
       }
       const model::Primitive& p = fit.primitives[k];
-      if (low <= floor + options.stand_distance && high >= options.min_height &&
-          Thinnest(p.shape) >= options.min_thickness && p.rms.value_or(0) <= options.max_rms &&
-          !AlignedBoxes(fit.primitives[0], p)) {
+      // A ball touches the support at one point, below its lowest visible ones.
+      bool reaches = low <= floor + options.stand_distance;
+      if (const auto* ball = std::get_if<model::Sphere>(&p.shape)) {
+        const Eigen::Vector3d& c = p.X_WP.translation();
+        const double bottom =
+            support_plane->head<3>().dot(c) + (*support_plane)[3] - ball->radius();
+        reaches |= std::abs(bottom) <= options.stand_distance;
+      }
+      if (reaches && high >= options.min_height && Thinnest(p.shape) >= options.min_thickness &&
+          p.rms.value_or(0) <= options.max_rms && !AlignedBoxes(fit.primitives[0], p)) {
         standing.push_back(k);
       }
     }

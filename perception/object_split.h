@@ -16,7 +16,8 @@ namespace perception {
 struct SplitOptions {
   /// A primitive after the first stands on the support on its own when its inliers reach this
   /// close to the cluster's lowest point (FitOptions::distance_threshold: the rule by which
-  /// FitPrimitives lets a part stand) ...
+  /// FitPrimitives lets a part stand), or it is a sphere whose bottom is this close to the
+  /// support (a ball's foot is hidden under it) ...
   double stand_distance = 0.005;
   /// ... it has at least this many inliers (ClusterOptions::min_size: an object's worth) ...
   int min_points = 100;

@@ -14,6 +14,7 @@
 #include "model/shapes.h"
 #include "model/signed_distance.h"
 #include "model/stopwatch.h"
+#include "perception/convex_split.h"
 #include "perception/object_split.h"
 #include "perception/stack_split.h"
 
@@ -206,6 +207,41 @@ Entry OfStackPart(const Entry& whole, StackPart part) {
   for (int k : part.face) e.face.push_back(whole.indices[k]);
   e.stacked = std::move(part.message);
   return e;
+}
+
+// How many of the entry's points its primitives' inliers are.
+size_t Explained(const FitResult& fit) {
+  size_t n = 0;
+  for (const auto& inliers : fit.primitive_inliers) n += inliers.size();
+  return n;
+}
+
+// The fitted entry `e` split into the convex pieces that stand on its plane (SplitConvex, plain,
+// then with extended convexity), each fitted, when their primitives' inliers are at least
+// kCreaseGain of its points more than its own primitives'; empty otherwise. A cluster that is
+// one object is as well explained whole as in pieces; one large primitive over several objects
+// explains 60-85% of their points, their own primitives 90% and more.
+constexpr double kCreaseGain = 0.05;
+std::vector<Entry> SplitAtCreases(const Entry& e, const FitOptions& fit,
+                                  ConvexSplitOptions convex) {
+  const size_t n = e.object.cloud.size();
+  const double wanted = static_cast<double>(Explained(e.object.fit)) + kCreaseGain * n;
+  for (bool extended : {false, true}) {
+    convex.extended_convexity = extended;
+    std::vector<ConvexPart> parts = SplitConvex(e.object.cloud, *e.plane, convex);
+    if (parts.size() < 2) continue;
+    std::vector<Entry> out;
+    size_t explained = 0;
+    for (ConvexPart& part : parts) {
+      Entry p = PartOf(e, part.indices);
+      p.object.fit = FitPrimitives(p.object.cloud, p.plane, fit);
+      p.object.fit.message = part.message + ": " + p.object.fit.message;
+      explained += Explained(p.object.fit);
+      out.push_back(std::move(p));
+    }
+    if (static_cast<double>(explained) >= wanted) return out;
+  }
+  return {};
 }
 
 // Adds the fitted entry `e` to r as the next object: labels its points, and the support or
@@ -615,6 +651,29 @@ SceneFitResult FitAtOrigin(const PointCloud& input, const SceneFitOptions& optio
     Entry& e = entries[i];
     if (e.flat_height < 0) e.object.fit = FitPrimitives(e.object.cloud, e.plane, fit);
   });
+  // Objects that touch, split at the creases between them, where the pieces' primitives explain
+  // their points better than the whole's explain the cluster.
+  if (options.split_creases && plane) {
+    ConvexSplitOptions convex;
+    convex.stand_distance = fit.distance_threshold;
+    convex.min_points = options.cluster.min_size;
+    if (options.min_object_height > 0) convex.min_height = options.min_object_height;
+    std::vector<std::vector<Entry>> pieces(entries.size());
+    model::ParallelFor(static_cast<int>(entries.size()), options.threads, [&](int i) {
+      const Entry& e = entries[i];
+      if (e.flat_height >= 0 || !e.plane) return;
+      pieces[i] = SplitAtCreases(e, fit, convex);
+    });
+    std::vector<Entry> next;
+    for (size_t i = 0; i < entries.size(); ++i) {
+      if (pieces[i].empty()) {
+        next.push_back(std::move(entries[i]));
+        continue;
+      }
+      for (Entry& p : pieces[i]) next.push_back(std::move(p));
+    }
+    entries = std::move(next);
+  }
   // Objects that touch: one object for each primitive of an entry that stands on its plane,
   // each fitted again on its points.
   if (options.split_touching && plane) {

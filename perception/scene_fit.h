@@ -58,6 +58,11 @@ struct SceneFitOptions {
   /// (SplitStacked, with fit.distance_threshold, cluster.min_size and min_object_height, before
   /// the fit and the touching split); false keeps every cluster whole.
   bool split_stacked = true;
+  /// Split each fitted cluster (each stacked part) at the concave creases where objects meet
+  /// when several of its convex pieces stand on its plane (SplitConvex, with
+  /// fit.distance_threshold, cluster.min_size and min_object_height) and the pieces' primitives
+  /// explain 5% more of its points than its own (before the touching split).
+  bool split_creases = true;
   /// Skip the meshes (stage 6), e.g. for `primgrasp fit`, which does not need them.
   bool build_meshes = true;
   /// Where the sensor was, in the cloud's frame (m). Not set: FitSceneFile takes the file's PCD

@@ -20,6 +20,7 @@ primgrasp_test(fit_primitives_test SOURCES fit_primitives_test.cc
 primgrasp_test(object_split_test SOURCES object_split_test.cc LIBS primgrasp_perception)
 # Objects standing on other objects split at the top face they stand on.
 primgrasp_test(stack_split_test SOURCES stack_split_test.cc LIBS primgrasp_perception)
+primgrasp_test(convex_split_test SOURCES convex_split_test.cc LIBS primgrasp_perception)
 primgrasp_test(fit_recorded_test SOURCES fit_recorded_test.cc LIBS primgrasp_perception)
 # The whole fit on every kind of shared cloud (world frames, mm, no table) against its truth.
 primgrasp_test(recorded_scenes_test SOURCES recorded_scenes_test.cc LIBS primgrasp_perception)

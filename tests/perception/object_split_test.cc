@@ -83,6 +83,26 @@ TEST(ObjectSplitTest, StandingPrimitivesBecomeObjectsAndTheHandleGoesWithItsMug)
   EXPECT_TRUE(one[0].message.empty());
 }
 
+// A ball beside a can, the ball the can's part: its points below 15 mm hidden (the table band and
+// the can's shadow), so its inliers reach nowhere near the table. Its bottom, a radius below its
+// centre, does: two objects. The same ball 2 cm up (held by something) stays a part.
+TEST(ObjectSplitTest, ABallWhoseFootIsHiddenStandsOnItsBottom) {
+  const auto cluster = [](double lift) {
+    Cluster c = Fitted({
+        {Make("body", model::Cylinder(0.04, 0.1), {0, 0, 0.05}), 0.055},
+        {Make("part1", model::Sphere(0.03), {0.07, 0, 0.03 + lift}), 0.035},
+    });
+    std::vector<int>& ball = c.fit.primitive_inliers[1];
+    ball.erase(std::remove_if(ball.begin(), ball.end(),
+                              [&](int i) { return c.cloud.points[i].z() < 0.015 + lift; }),
+               ball.end());
+    return c;
+  };
+  const Cluster resting = cluster(0), held = cluster(0.02);
+  EXPECT_EQ(SplitTouching(resting.cloud, resting.fit, kTable).size(), 2u);
+  EXPECT_EQ(SplitTouching(held.cloud, held.fit, kTable).size(), 1u);
+}
+
 // A mug alone: its handle stands on nothing, so it stays the mug's part.
 TEST(ObjectSplitTest, AHandleThatDoesNotReachTheTableStaysAPart) {
   const Cluster c = Fitted({

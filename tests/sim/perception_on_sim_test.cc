@@ -4,6 +4,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <array>
 #include <cmath>
 #include <iostream>
@@ -23,14 +24,29 @@
 namespace sim {
 namespace {
 
+// The generated cloud's finite points (the depth image's misses are NaN).
+perception::PointCloud FinitePoints(const GeneratedScene& g) {
+  perception::PointCloud cloud;
+  for (const auto& p : g.cloud.points)
+    if (p.allFinite()) cloud.points.push_back(p);
+  return cloud;
+}
+
+// The fitted object whose body's centre is within 5 mm of the true primitive's, if any.
+const model::SceneObject* ObjectAt(const model::Scene& scene, const model::Primitive& truth) {
+  for (const auto& object : scene.objects) {
+    if ((object.primitives[0].X_WP.translation() - truth.X_WP.translation()).norm() < 0.005)
+      return &object;
+  }
+  return nullptr;
+}
+
 TEST(PerceptionOnSimTest, SupportPlaneIsTheTrueTableTop) {
   constexpr double kAngleTol = 1.0 * M_PI / 180;  // RANSAC on ~2 mm noise over a 0.5 m table
   constexpr double kOffsetTol = 0.003;
   for (int s = 0; s < 2; ++s) {
     const GeneratedScene g = GenerateScene(GeneratorOptions(), 900 + s);
-    perception::PointCloud cloud;
-    for (const auto& p : g.cloud.points)
-      if (p.allFinite()) cloud.points.push_back(p);
+    const perception::PointCloud cloud = FinitePoints(g);
     const perception::CleanResult clean = perception::CleanCloud(cloud);
     // The camera looks down at up to 70 deg, so the table's normal is up to 70 deg from the
     // optical frame's -y: FindSupport's default max_tilt of 45 deg would reject it.
@@ -88,22 +104,12 @@ TEST(PerceptionOnSimTest, ABallTouchingAMugAreTwoObjects) {
     if (o.name.rfind("mug", 0) == 0) mug = &o;
   }
   ASSERT_TRUE(ball && mug) << g.message;
-  perception::PointCloud cloud;
-  for (const auto& p : g.cloud.points)
-    if (p.allFinite()) cloud.points.push_back(p);
+  const perception::PointCloud cloud = FinitePoints(g);
   perception::SceneFitOptions o;
   o.build_meshes = false;
-  // The object whose body's centre is within 5 mm of the true primitive's, if any.
-  const auto find = [](const model::Scene& scene, const model::Primitive& truth) {
-    for (const auto& object : scene.objects) {
-      if ((object.primitives[0].X_WP.translation() - truth.X_WP.translation()).norm() < 0.005)
-        return &object;
-    }
-    return static_cast<const model::SceneObject*>(nullptr);
-  };
   const perception::SceneFitResult split = perception::FitCloud(cloud, o);
-  const model::SceneObject* fitted_ball = find(split.scene, ball->primitives[0]);
-  const model::SceneObject* fitted_mug = find(split.scene, mug->primitives[0]);
+  const model::SceneObject* fitted_ball = ObjectAt(split.scene, ball->primitives[0]);
+  const model::SceneObject* fitted_mug = ObjectAt(split.scene, mug->primitives[0]);
   ASSERT_TRUE(fitted_ball && fitted_mug) << split.message;
   EXPECT_NE(fitted_ball, fitted_mug);
   ASSERT_TRUE(std::holds_alternative<model::Sphere>(fitted_ball->primitives[0].shape));
@@ -115,7 +121,40 @@ TEST(PerceptionOnSimTest, ABallTouchingAMugAreTwoObjects) {
   o.split_touching = false;
   const perception::SceneFitResult merged = perception::FitCloud(cloud, o);
   EXPECT_EQ(merged.scene.objects.size() + 1, split.scene.objects.size());
-  EXPECT_EQ(find(merged.scene, mug->primitives[0]), nullptr);
+  EXPECT_EQ(ObjectAt(merged.scene, mug->primitives[0]), nullptr);
+}
+
+// A mug pressed against a box (the touching scene of seed 102) is one cluster, and one box over
+// both explains it (25 x 10 x 14 cm, 63% of the points on its faces). Split at the crease where
+// the mug meets the box, each is found: the box of its sizes, the mug's cylinder of its radius.
+// Without the crease split the mug is no object of its own.
+TEST(PerceptionOnSimTest, AMugPressedAgainstABoxAreTwoObjects) {
+  GeneratorOptions go;
+  go.scene = "touching";
+  const GeneratedScene g = GenerateScene(go, 102);
+  const model::SceneObject* box = model::FindObject(g.truth_C, "box_1");
+  const model::SceneObject* mug = model::FindObject(g.truth_C, "mug_0");
+  ASSERT_TRUE(box && mug) << g.message;
+  const perception::PointCloud cloud = FinitePoints(g);
+  perception::SceneFitOptions o;
+  o.build_meshes = false;
+  const perception::SceneFitResult split = perception::FitCloud(cloud, o);
+  const model::SceneObject* fitted_box = ObjectAt(split.scene, box->primitives[0]);
+  const model::SceneObject* fitted_mug = ObjectAt(split.scene, mug->primitives[0]);
+  ASSERT_TRUE(fitted_box && fitted_mug) << split.message;
+  ASSERT_TRUE(std::holds_alternative<model::Box>(fitted_box->primitives[0].shape));
+  Eigen::Vector3d fitted_size = std::get<model::Box>(fitted_box->primitives[0].shape).size();
+  Eigen::Vector3d true_size = std::get<model::Box>(box->primitives[0].shape).size();
+  std::sort(fitted_size.data(), fitted_size.data() + 3);
+  std::sort(true_size.data(), true_size.data() + 3);
+  EXPECT_LT((fitted_size - true_size).cwiseAbs().maxCoeff(), 0.003)
+      << fitted_size.transpose() << " vs " << true_size.transpose();
+  ASSERT_TRUE(std::holds_alternative<model::Cylinder>(fitted_mug->primitives[0].shape));
+  EXPECT_NEAR(std::get<model::Cylinder>(fitted_mug->primitives[0].shape).radius(),
+              std::get<model::Cylinder>(mug->primitives[0].shape).radius(), 0.002);
+  o.split_creases = false;
+  const perception::SceneFitResult merged = perception::FitCloud(cloud, o);
+  EXPECT_EQ(ObjectAt(merged.scene, mug->primitives[0]), nullptr) << merged.message;
 }
 
 // A can standing on a box (stacked seed 7): two objects, the can an upright cylinder of its
@@ -128,9 +167,7 @@ TEST(PerceptionOnSimTest, ACanOnABoxIsAnObjectStandingOnTheBox) {
   const model::SceneObject* box = model::FindObject(g.truth_C, "box_0");
   const model::SceneObject* can = model::FindObject(g.truth_C, "cylinder_1");
   ASSERT_TRUE(box && can) << g.message;
-  perception::PointCloud cloud;
-  for (const auto& p : g.cloud.points)
-    if (p.allFinite()) cloud.points.push_back(p);
+  const perception::PointCloud cloud = FinitePoints(g);
   perception::SceneFitOptions o;
   o.build_meshes = false;
   const auto find = [](const model::Scene& scene, const model::Primitive& truth) {
@@ -192,9 +229,7 @@ TEST(PerceptionOnSimTest, ACanOnABoxIsAnObjectStandingOnTheBox) {
 // result is the same on two threads.
 TEST(PerceptionOnSimTest, FitCloudSampledStagesAgreeWithTheFullOnesOnAnyThreads) {
   const GeneratedScene g = GenerateScene(GeneratorOptions(), 901);
-  perception::PointCloud cloud;
-  for (const auto& p : g.cloud.points)
-    if (p.allFinite()) cloud.points.push_back(p);
+  const perception::PointCloud cloud = FinitePoints(g);
   perception::SceneFitOptions o;
   const perception::SceneFitResult one = perception::FitCloud(cloud, o);
   o.threads = 2;
@@ -245,9 +280,7 @@ TEST(PerceptionOnSimTest, FitCloudSampledStagesAgreeWithTheFullOnesOnAnyThreads)
 // way every cloud carries the final cloud's points with their normals.
 TEST(PerceptionOnSimTest, FitCloudsSupportAndClustersCarryTheCloudsNormals) {
   const GeneratedScene g = GenerateScene(GeneratorOptions(), 902);
-  perception::PointCloud cloud;
-  for (const auto& p : g.cloud.points)
-    if (p.allFinite()) cloud.points.push_back(p);
+  const perception::PointCloud cloud = FinitePoints(g);
   for (bool lonely : {false, true}) {
     perception::SceneFitOptions o;
     o.threads = 2;

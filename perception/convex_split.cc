@@ -1,0 +1,187 @@
+#include "perception/convex_split.h"
+
+#include <pcl/kdtree/kdtree_flann.h>
+#include <pcl/point_cloud.h>
+#include <pcl/point_types.h>
+#include <pcl/segmentation/lccp_segmentation.h>
+#include <pcl/segmentation/supervoxel_clustering.h>
+
+#include <Eigen/Geometry>
+#include <algorithm>
+#include <cmath>
+#include <cstdint>
+#include <map>
+#include <stdexcept>
+
+#include "perception/planar_hull.h"
+
+namespace perception {
+namespace {
+
+std::string Bad(const std::string& field, double value, const std::string& rule) {
+  return "ConvexSplitOptions: " + field + " must be " + rule + "; got " + std::to_string(value);
+}
+
+// A convex piece of the cluster.
+struct Piece {
+  std::vector<int> indices;
+  double lowest = INFINITY, highest = -INFINITY;
+  std::vector<Eigen::Vector2d> hull;
+  bool stands = false;
+};
+
+}  // namespace
+
+bool ConvexSplitOptions::IsValid(std::string* error) const {
+  auto fail = [&](const std::string& why) {
+    if (error) *error = why;
+    return false;
+  };
+  const std::pair<const char*, double> lengths[] = {{"voxel", voxel},
+                                                    {"seed", seed},
+                                                    {"stand_distance", stand_distance},
+                                                    {"min_height", min_height}};
+  for (const auto& [name, v] : lengths)
+    if (!std::isfinite(v) || v <= 0) return fail(Bad(name, v, "finite and > 0"));
+  if (!(concavity_tolerance > 0 && concavity_tolerance < M_PI / 2))
+    return fail(Bad("concavity_tolerance", concavity_tolerance, "in (0, pi/2)"));
+  if (min_points < 1) return fail(Bad("min_points", min_points, ">= 1"));
+  return true;
+}
+
+std::vector<ConvexPart> SplitConvex(const PointCloud& cluster, const Eigen::Vector4d& support,
+                                    const ConvexSplitOptions& options) {
+  std::string error;
+  if (!options.IsValid(&error)) throw std::invalid_argument(error);
+  if (!support.allFinite() || std::abs(support.head<3>().norm() - 1.0) > 1e-6)
+    throw std::invalid_argument("SplitConvex: the support must be finite with a unit normal");
+  const size_t n = cluster.size();
+  if (!cluster.has_normals() || n < 2 * static_cast<size_t>(options.min_points)) return {};
+  if (cluster.normals.size() != n)
+    throw std::invalid_argument("SplitConvex: the cluster's normals are not one per point");
+
+  auto cloud = std::make_shared<pcl::PointCloud<pcl::PointXYZ>>();
+  auto normals = std::make_shared<pcl::PointCloud<pcl::Normal>>();
+  cloud->reserve(n);
+  normals->reserve(n);
+  for (size_t i = 0; i < n; ++i) {
+    const Eigen::Vector3f& p = cluster.points[i];
+    Eigen::Vector3f nn = cluster.normals[i];
+    if (!nn.allFinite()) nn = support.head<3>().cast<float>();  // faces nowhere: up
+    cloud->push_back(pcl::PointXYZ(p.x(), p.y(), p.z()));
+    normals->push_back(pcl::Normal(nn.x(), nn.y(), nn.z()));
+  }
+
+  pcl::SupervoxelClustering<pcl::PointXYZ> super(static_cast<float>(options.voxel),
+                                                 static_cast<float>(options.seed));
+  super.setUseSingleCameraTransform(false);
+  super.setInputCloud(cloud);
+  super.setNormalCloud(normals);
+  super.setColorImportance(0.0f);
+  super.setSpatialImportance(1.0f);
+  super.setNormalImportance(4.0f);
+  std::map<std::uint32_t, pcl::Supervoxel<pcl::PointXYZ>::Ptr> supervoxels;
+  super.extract(supervoxels);
+  if (supervoxels.size() < 2) return {};
+  std::multimap<std::uint32_t, std::uint32_t> adjacency;
+  super.getSupervoxelAdjacency(adjacency);
+
+  pcl::LCCPSegmentation<pcl::PointXYZ> lccp;
+  lccp.setConcavityToleranceThreshold(
+      static_cast<float>(options.concavity_tolerance * 180.0 / M_PI));
+  lccp.setSanityCheck(true);
+  lccp.setSmoothnessCheck(true, static_cast<float>(options.voxel), static_cast<float>(options.seed),
+                          0.1f);
+  lccp.setKFactor(options.extended_convexity ? 1 : 0);
+  lccp.setInputSupervoxels(supervoxels, adjacency);
+  lccp.setMinSegmentSize(3);
+  lccp.segment();
+  pcl::PointCloud<pcl::PointXYZL>::Ptr labelled = super.getLabeledCloud();
+  lccp.relabelCloud(*labelled);
+  if (labelled->size() != n) return {};
+
+  // The pieces, in the order of their first point; unlabelled points (label 0) are in none.
+  const Eigen::Vector3d up = support.head<3>();
+  const Eigen::Vector3d u = up.unitOrthogonal(), v = up.cross(u);
+  std::map<std::uint32_t, int> piece_of;
+  std::vector<Piece> pieces;
+  double lowest = INFINITY;
+  for (size_t i = 0; i < n; ++i) {
+    const double h = Height(support, cluster.points[i]);
+    lowest = std::min(lowest, h);
+    const std::uint32_t label = (*labelled)[i].label;
+    if (label == 0) continue;
+    auto [it, added] = piece_of.emplace(label, static_cast<int>(pieces.size()));
+    if (added) pieces.emplace_back();
+    Piece& piece = pieces[it->second];
+    piece.indices.push_back(static_cast<int>(i));
+    piece.lowest = std::min(piece.lowest, h);
+    piece.highest = std::max(piece.highest, h);
+  }
+  auto projected = [&](int i) {
+    const Eigen::Vector3d p = cluster.points[i].cast<double>();
+    return Eigen::Vector2d(u.dot(p), v.dot(p));
+  };
+  std::vector<int> standing;
+  for (size_t k = 0; k < pieces.size(); ++k) {
+    Piece& piece = pieces[k];
+    piece.stands = static_cast<int>(piece.indices.size()) >= options.min_points &&
+                   piece.lowest <= lowest + options.stand_distance &&
+                   piece.highest >= options.min_height;
+    if (!piece.stands) continue;
+    std::vector<Eigen::Vector2d> q;
+    for (int i : piece.indices) q.push_back(projected(i));
+    piece.hull = ConvexHull2(std::move(q));
+    standing.push_back(static_cast<int>(k));
+  }
+  // A piece whose outline lies inside a larger standing piece's is part of it (an inner wall).
+  for (int a : standing) {
+    for (int b : standing) {
+      if (a == b || !pieces[b].stands || pieces[b].indices.size() <= pieces[a].indices.size())
+        continue;
+      size_t inside = 0;
+      for (int i : pieces[a].indices) inside += InsideHull(pieces[b].hull, projected(i), 0.0);
+      if (inside * 2 > pieces[a].indices.size()) {
+        pieces[a].stands = false;
+        break;
+      }
+    }
+  }
+  standing.erase(
+      std::remove_if(standing.begin(), standing.end(), [&](int k) { return !pieces[k].stands; }),
+      standing.end());
+  if (standing.size() < 2) return {};
+
+  // Every point to the standing piece of the point nearest it.
+  auto seeds = std::make_shared<pcl::PointCloud<pcl::PointXYZ>>();
+  std::vector<int> seed_part;
+  for (size_t s = 0; s < standing.size(); ++s) {
+    for (int i : pieces[standing[s]].indices) {
+      seeds->push_back((*cloud)[i]);
+      seed_part.push_back(static_cast<int>(s));
+    }
+  }
+  pcl::KdTreeFLANN<pcl::PointXYZ> tree;
+  tree.setInputCloud(seeds);
+  std::vector<int> part_of(n, -1);
+  for (size_t s = 0; s < standing.size(); ++s)
+    for (int i : pieces[standing[s]].indices) part_of[i] = static_cast<int>(s);
+  std::vector<int> nearest(1);
+  std::vector<float> d2(1);
+  for (size_t i = 0; i < n; ++i) {
+    if (part_of[i] >= 0) continue;
+    if (tree.nearestKSearch((*cloud)[i], 1, nearest, d2) == 1) part_of[i] = seed_part[nearest[0]];
+  }
+  std::vector<ConvexPart> out(standing.size());
+  for (size_t i = 0; i < n; ++i)
+    if (part_of[i] >= 0) out[part_of[i]].indices.push_back(static_cast<int>(i));
+  std::sort(out.begin(), out.end(),
+            [](const ConvexPart& a, const ConvexPart& b) { return a.indices[0] < b.indices[0]; });
+  for (size_t s = 0; s < out.size(); ++s) {
+    out[s].message = "split at a crease, convex piece " + std::to_string(s + 1) + " of " +
+                     std::to_string(out.size()) + " standing side by side";
+  }
+  return out;
+}
+
+}  // namespace perception
