@@ -25,9 +25,10 @@ struct Cluster {
   double extent = 0;
 };
 
-// The longest edge of the bounding box aligned with the cluster's principal axes: unlike an
-// axis-aligned box it does not change when the object turns.
-double Extent(const PointCloud& cloud, const std::vector<int>& indices) {
+}  // namespace
+}  // namespace internal
+
+double ClusterExtent(const PointCloud& cloud, const std::vector<int>& indices) {
   Eigen::Vector3d mean = Eigen::Vector3d::Zero();
   for (int i : indices) mean += cloud.points[i].cast<double>();
   mean /= static_cast<double>(indices.size());
@@ -47,6 +48,9 @@ double Extent(const PointCloud& cloud, const std::vector<int>& indices) {
   }
   return (hi - lo).maxCoeff();
 }
+
+namespace internal {
+namespace {
 
 // A cell of EuclideanClusters' grid.
 struct CellKey {
@@ -238,7 +242,7 @@ ClusterResult ClusterObjects(const PointCloud& above, const ClusterOptions& opti
     c.indices = f;  // ascending
     for (int i : c.indices) c.centroid_x += above.points[i].x();
     c.centroid_x /= static_cast<double>(c.indices.size());
-    c.extent = internal::Extent(above, c.indices);
+    c.extent = ClusterExtent(above, c.indices);
     const bool too_many = c.indices.size() > static_cast<size_t>(options.max_size);
     const bool too_large = c.extent > options.max_object_extent;
     c.on_border = options.view_bounds &&
@@ -272,6 +276,7 @@ ClusterResult ClusterObjects(const PointCloud& above, const ClusterOptions& opti
     if (c.on_border) reason += std::string(reason.empty() ? "" : "; ") + "cut by the image border";
     r.obstacle_reasons.push_back(reason);
     r.obstacle_cut_only.push_back(why.empty() && c.on_border);
+    r.obstacle_on_border.push_back(c.on_border);
   }
   r.view_bounds = options.view_bounds;
   r.message = std::to_string(above.size()) + " points -> " + std::to_string(r.objects.size()) +

@@ -73,11 +73,18 @@ struct ClusterResult {
   /// Per obstacle: true when the image border is all that makes it one (it is small enough to
   /// grasp, but may be larger than it looks).
   std::vector<bool> obstacle_cut_only;
+  /// Per obstacle: true when it touches the image border (ClusterOptions::view_bounds).
+  std::vector<bool> obstacle_on_border;
   /// The view bounds the border rule used (ClusterOptions::view_bounds), if any.
   std::optional<Eigen::Vector4d> view_bounds;
   /// One line for people: counts of objects, obstacles and dropped noise points.
   std::string message;
 };
+
+/// The longest edge of the bounding box of cloud's points `indices` aligned with their principal
+/// axes (m): unlike an axis-aligned box it does not change when the object turns. The size
+/// ClusterOptions::max_object_extent bounds.
+double ClusterExtent(const PointCloud& cloud, const std::vector<int>& indices);
 
 /// Euclidean clustering of `above` (e.g. SupportResult::above). Objects and obstacles are each
 /// ordered by point count, largest first; ties by centroid x ascending, then by the first point's

@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <iterator>
 #include <limits>
 #include <memory>
 #include <sstream>
@@ -222,6 +223,9 @@ size_t Explained(const FitResult& fit) {
 // one object is as well explained whole as in pieces; one large primitive over several objects
 // explains 60-85% of their points, their own primitives 90% and more.
 constexpr double kCreaseGain = 0.05;
+// The share of a piece's points its primitives explain for a piece of a cluster too large to
+// grasp to be an object (the objects of touching scenes: 90% and more).
+constexpr double kOwnShare = 0.85;
 std::vector<Entry> SplitAtCreases(const Entry& e, const FitOptions& fit,
                                   ConvexSplitOptions convex) {
   const size_t n = e.object.cloud.size();
@@ -673,6 +677,45 @@ SceneFitResult FitAtOrigin(const PointCloud& input, const SceneFitOptions& optio
       for (Entry& p : pieces[i]) next.push_back(std::move(p));
     }
     entries = std::move(next);
+    // A cluster too large to be one object may be several in a row: those of its standing
+    // convex pieces that are small enough and whose primitives explain kOwnShare of their points
+    // are objects (after the clusters'), the rest stays an obstacle. Not at the image border,
+    // where a piece may be larger than it looks.
+    const size_t obstacles = r.clusters.obstacles.size();
+    std::vector<std::vector<Entry>> found(obstacles);
+    model::ParallelFor(static_cast<int>(obstacles), options.threads, [&](int i) {
+      if (r.clusters.obstacle_on_border[i]) return;
+      Entry whole;
+      whole.object.cloud = r.clusters.obstacles[i];
+      whole.indices = r.clusters.obstacle_indices[i];
+      whole.source = "obstacle " + std::to_string(i + 1);
+      whole.plane = plane;
+      for (ConvexPart& part : SplitConvex(whole.object.cloud, *plane, convex)) {
+        if (static_cast<int>(part.indices.size()) > options.cluster.max_size ||
+            ClusterExtent(whole.object.cloud, part.indices) > options.cluster.max_object_extent)
+          continue;
+        Entry p = PartOf(whole, part.indices);
+        p.object.fit = FitPrimitives(p.object.cloud, p.plane, fit);
+        if (Explained(p.object.fit) < kOwnShare * p.object.cloud.size()) continue;
+        p.object.fit.message =
+            whole.source + " (too large to grasp), " + part.message + ": " + p.object.fit.message;
+        found[i].push_back(std::move(p));
+      }
+    });
+    for (size_t i = 0; i < obstacles; ++i) {
+      if (found[i].empty()) continue;
+      std::vector<int>& obstacle = r.clusters.obstacle_indices[i];
+      std::vector<int> taken;
+      for (Entry& p : found[i]) {
+        taken.insert(taken.end(), p.indices.begin(), p.indices.end());
+        entries.push_back(std::move(p));
+      }
+      std::sort(taken.begin(), taken.end());
+      std::vector<int> rest;
+      std::set_difference(obstacle.begin(), obstacle.end(), taken.begin(), taken.end(),
+                          std::back_inserter(rest));
+      obstacle = std::move(rest);
+    }
   }
   // Objects that touch: one object for each primitive of an entry that stands on its plane,
   // each fitted again on its points.

@@ -157,6 +157,31 @@ TEST(PerceptionOnSimTest, AMugPressedAgainstABoxAreTwoObjects) {
   EXPECT_EQ(ObjectAt(merged.scene, mug->primitives[0]), nullptr) << merged.message;
 }
 
+// Four objects touching in a row (the touching scene of seed 906) make one cluster 37 cm long,
+// too large to grasp: an obstacle. Its convex pieces that are small enough and well explained
+// by their primitives are objects: the mug is found, a cylinder of its radius. Without the
+// crease split the scene has no object.
+TEST(PerceptionOnSimTest, AMugInARowOfTouchingObjectsTooLongToGraspIsFound) {
+  GeneratorOptions go;
+  go.scene = "touching";
+  const GeneratedScene g = GenerateScene(go, 906);
+  const model::SceneObject* mug = model::FindObject(g.truth_C, "mug_3");
+  ASSERT_TRUE(mug) << g.message;
+  const perception::PointCloud cloud = FinitePoints(g);
+  perception::SceneFitOptions o;
+  o.build_meshes = false;
+  const perception::SceneFitResult split = perception::FitCloud(cloud, o);
+  const model::SceneObject* fitted_mug = ObjectAt(split.scene, mug->primitives[0]);
+  ASSERT_TRUE(fitted_mug) << split.message;
+  ASSERT_TRUE(std::holds_alternative<model::Cylinder>(fitted_mug->primitives[0].shape));
+  EXPECT_NEAR(std::get<model::Cylinder>(fitted_mug->primitives[0].shape).radius(),
+              std::get<model::Cylinder>(mug->primitives[0].shape).radius(), 0.002);
+  EXPECT_NE(split.message.find("too large to grasp), split at a crease"), std::string::npos)
+      << split.message;
+  o.split_creases = false;
+  EXPECT_TRUE(perception::FitCloud(cloud, o).scene.objects.empty());
+}
+
 // A can standing on a box (stacked seed 7): two objects, the can an upright cylinder of its
 // radius whose bottom is on the box's top face, not through the box on the table, resting on the
 // box. Without the split, the can is no object of its own.
