@@ -18,8 +18,8 @@
 namespace perception {
 namespace {
 
-std::string Bad(const std::string& field, double value, const std::string& rule) {
-  return "ConvexSplitOptions: " + field + " must be " + rule + "; got " + std::to_string(value);
+std::string Bad(const std::string& field, const std::string& value, const std::string& rule) {
+  return "ConvexSplitOptions: " + field + " must be " + rule + "; got " + value;
 }
 
 // A convex piece of the cluster.
@@ -42,10 +42,10 @@ bool ConvexSplitOptions::IsValid(std::string* error) const {
                                                     {"stand_distance", stand_distance},
                                                     {"min_height", min_height}};
   for (const auto& [name, v] : lengths)
-    if (!std::isfinite(v) || v <= 0) return fail(Bad(name, v, "finite and > 0"));
+    if (!std::isfinite(v) || v <= 0) return fail(Bad(name, std::to_string(v), "finite and > 0"));
   if (!(concavity_tolerance > 0 && concavity_tolerance < M_PI / 2))
-    return fail(Bad("concavity_tolerance", concavity_tolerance, "in (0, pi/2)"));
-  if (min_points < 1) return fail(Bad("min_points", min_points, ">= 1"));
+    return fail(Bad("concavity_tolerance", std::to_string(concavity_tolerance), "in (0, pi/2)"));
+  if (min_points < 1) return fail(Bad("min_points", std::to_string(min_points), ">= 1"));
   return true;
 }
 
@@ -134,19 +134,22 @@ std::vector<ConvexPart> SplitConvex(const PointCloud& cluster, const Eigen::Vect
     piece.hull = ConvexHull2(std::move(q));
     standing.push_back(static_cast<int>(k));
   }
-  // A piece whose outline lies inside a larger standing piece's is part of it (an inner wall).
+  // A piece whose outline lies inside a larger standing piece's is part of it (an inner wall);
+  // decided on the pieces standing before this rule, so the order does not matter.
+  std::vector<bool> inner(pieces.size(), false);
   for (int a : standing) {
     for (int b : standing) {
-      if (a == b || !pieces[b].stands || pieces[b].indices.size() <= pieces[a].indices.size())
-        continue;
+      if (a == b || pieces[b].indices.size() <= pieces[a].indices.size()) continue;
       size_t inside = 0;
       for (int i : pieces[a].indices) inside += InsideHull(pieces[b].hull, projected(i), 0.0);
       if (inside * 2 > pieces[a].indices.size()) {
-        pieces[a].stands = false;
+        inner[a] = true;
         break;
       }
     }
   }
+  for (size_t k = 0; k < pieces.size(); ++k)
+    if (inner[k]) pieces[k].stands = false;
   standing.erase(
       std::remove_if(standing.begin(), standing.end(), [&](int k) { return !pieces[k].stands; }),
       standing.end());

@@ -6,6 +6,7 @@
 /// crease where two objects meet is concave; the faces of one box, the side and top of a can meet
 /// at convex edges.
 #include <Eigen/Core>
+#include <cmath>
 #include <string>
 #include <vector>
 

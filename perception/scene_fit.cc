@@ -17,6 +17,7 @@
 #include "model/stopwatch.h"
 #include "perception/convex_split.h"
 #include "perception/object_split.h"
+#include "perception/planar_hull.h"
 #include "perception/stack_split.h"
 
 namespace perception {
@@ -223,9 +224,6 @@ size_t Explained(const FitResult& fit) {
 // one object is as well explained whole as in pieces; one large primitive over several objects
 // explains 60-85% of their points, their own primitives 90% and more.
 constexpr double kCreaseGain = 0.05;
-// The share of a piece's points its primitives explain for a piece of a cluster too large to
-// grasp to be an object (the objects of touching scenes: 90% and more).
-constexpr double kOwnShare = 0.85;
 std::vector<Entry> SplitAtCreases(const Entry& e, const FitOptions& fit,
                                   ConvexSplitOptions convex) {
   const size_t n = e.object.cloud.size();
@@ -679,12 +677,20 @@ SceneFitResult FitAtOrigin(const PointCloud& input, const SceneFitOptions& optio
     entries = std::move(next);
     // A cluster too large to be one object may be several in a row: those of its standing
     // convex pieces that are small enough and whose primitives explain kOwnShare of their points
-    // are objects (after the clusters'), the rest stays an obstacle. Not at the image border,
-    // where a piece may be larger than it looks.
+    // (the objects of touching scenes: 90% and more) are objects, after the clusters', and the
+    // rest stays an obstacle. Not at the image border, where a piece may be larger than it looks
+    // (and where the stack split took the clouds of the obstacles the border alone makes), and
+    // not for an obstacle that does not reach down to the support (a shelf board, an arm).
+    constexpr double kOwnShare = 0.85;
+    constexpr double kOnSupport = 0.02;
     const size_t obstacles = r.clusters.obstacles.size();
     std::vector<std::vector<Entry>> found(obstacles);
     model::ParallelFor(static_cast<int>(obstacles), options.threads, [&](int i) {
-      if (r.clusters.obstacle_on_border[i]) return;
+      if (r.clusters.obstacle_on_border[i] || r.clusters.obstacles[i].empty()) return;
+      double lowest = std::numeric_limits<double>::infinity();
+      for (const auto& p : r.clusters.obstacles[i].points)
+        lowest = std::min(lowest, Height(*plane, p));
+      if (lowest > kOnSupport) return;
       Entry whole;
       whole.object.cloud = r.clusters.obstacles[i];
       whole.indices = r.clusters.obstacle_indices[i];
@@ -714,6 +720,8 @@ SceneFitResult FitAtOrigin(const PointCloud& input, const SceneFitOptions& optio
       std::vector<int> rest;
       std::set_difference(obstacle.begin(), obstacle.end(), taken.begin(), taken.end(),
                           std::back_inserter(rest));
+      msg << "obstacle " << i + 1 << ": " << found[i].size() << " objects split off at creases, "
+          << rest.size() << " points stay an obstacle\n";
       obstacle = std::move(rest);
     }
   }

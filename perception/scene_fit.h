@@ -61,7 +61,9 @@ struct SceneFitOptions {
   /// Split each fitted cluster (each stacked part) at the concave creases where objects meet
   /// when several of its convex pieces stand on its plane (SplitConvex, with
   /// fit.distance_threshold, cluster.min_size and min_object_height) and the pieces' primitives
-  /// explain 5% more of its points than its own (before the touching split).
+  /// explain 5% more of its points than its own (before the touching split); and take from
+  /// each obstacle too large to grasp, off the image border and on the support, its standing
+  /// convex pieces within the object bounds whose primitives explain 85% of their points.
   bool split_creases = true;
   /// Skip the meshes (stage 6), e.g. for `primgrasp fit`, which does not need them.
   bool build_meshes = true;

@@ -178,6 +178,12 @@ TEST(PerceptionOnSimTest, AMugInARowOfTouchingObjectsTooLongToGraspIsFound) {
               std::get<model::Cylinder>(mug->primitives[0].shape).radius(), 0.002);
   EXPECT_NE(split.message.find("too large to grasp), split at a crease"), std::string::npos)
       << split.message;
+  // What the objects took is no longer the obstacle's.
+  std::vector<bool> in_object(split.support.above_indices.size(), false);
+  for (const auto& indices : split.clusters.object_indices)
+    for (int k : indices) in_object[k] = true;
+  for (const auto& indices : split.clusters.obstacle_indices)
+    for (int k : indices) EXPECT_FALSE(in_object[k]) << "point " << k;
   o.split_creases = false;
   EXPECT_TRUE(perception::FitCloud(cloud, o).scene.objects.empty());
 }
