@@ -101,8 +101,6 @@ std::vector<ConvexPart> SplitConvex(const PointCloud& cluster, const Eigen::Vect
   if (labelled->size() != n) return {};
 
   // The pieces, in the order of their first point; unlabelled points (label 0) are in none.
-  const Eigen::Vector3d up = support.head<3>();
-  const Eigen::Vector3d u = up.unitOrthogonal(), v = up.cross(u);
   std::map<std::uint32_t, int> piece_of;
   std::vector<Piece> pieces;
   double lowest = INFINITY;
@@ -118,10 +116,8 @@ std::vector<ConvexPart> SplitConvex(const PointCloud& cluster, const Eigen::Vect
     piece.lowest = std::min(piece.lowest, h);
     piece.highest = std::max(piece.highest, h);
   }
-  auto projected = [&](int i) {
-    const Eigen::Vector3d p = cluster.points[i].cast<double>();
-    return Eigen::Vector2d(u.dot(p), v.dot(p));
-  };
+  const PlaneCoordinates across(support.head<3>());
+  auto projected = [&](int i) { return across(cluster.points[i]); };
   std::vector<int> standing;
   for (size_t k = 0; k < pieces.size(); ++k) {
     Piece& piece = pieces[k];

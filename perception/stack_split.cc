@@ -146,11 +146,8 @@ class Splitter {
   bool SplitAtAFace(const std::vector<int>& subset, const Eigen::Vector4d& plane, int level,
                     std::vector<StackPart>* out) const {
     const Eigen::Vector3d n = plane.head<3>();
-    const Eigen::Vector3d u = n.unitOrthogonal(), v = n.cross(u);
-    auto in_plane = [&](int i) {
-      const Eigen::Vector3d q = cluster_.points[i].cast<double>();
-      return Eigen::Vector2d(q.dot(u), q.dot(v));
-    };
+    const PlaneCoordinates across(n);
+    auto in_plane = [&](int i) { return across(cluster_.points[i]); };
     const Eigen::Vector3f up = n.cast<float>();
     const float cos_face = static_cast<float>(std::cos(options_.face_angle));
     const double fd = options_.face_distance;

@@ -38,11 +38,7 @@ struct Candidate {
 std::pair<size_t, size_t> CountFeet(const PointCloud& cloud, const Candidate& c,
                                     const std::vector<bool>& on_a_plane, const SupportOptions& o) {
   const Eigen::Vector3d n = c.plane.head<3>();
-  const Eigen::Vector3d u = n.unitOrthogonal(), v = n.cross(u);
-  auto in_plane = [&](const Eigen::Vector3f& p) {
-    const Eigen::Vector3d q = p.cast<double>();
-    return Eigen::Vector2d(q.dot(u), q.dot(v));
-  };
+  const PlaneCoordinates in_plane(n);
   std::vector<Eigen::Vector2d> projected;
   projected.reserve(c.inliers.size());
   for (int i : c.inliers) projected.push_back(in_plane(cloud.points[i]));
