@@ -1,6 +1,8 @@
 #include "perception/clean_cloud.h"
 
+#include <pcl/common/centroid.h>
 #include <pcl/common/common.h>
+#include <pcl/common/eigen.h>
 #include <pcl/features/normal_3d.h>
 #include <pcl/filters/statistical_outlier_removal.h>
 #include <pcl/filters/voxel_grid.h>
@@ -276,6 +278,14 @@ std::string Bad(const std::string& field, double value, const std::string& rule)
 }  // namespace
 }  // namespace internal
 
+namespace {
+// Normals with a widening radius: a neighbourhood is a line when its covariance's middle
+// eigenvalue is under kLineRatio of the largest (a uniform disc's ratio is 1, a scan row's with
+// millimetres of noise under 0.1); the radius then grows by kWidenStep.
+constexpr float kLineRatio = 0.1f;
+constexpr double kWidenStep = 1.5;
+}  // namespace
+
 struct CloudNeighbours::Impl {
   internal::Cloud::Ptr cloud;
   // Built on first use (Tree()), once, whichever thread asks: the outlier statistics build it as
@@ -312,7 +322,8 @@ void CloudNeighbours::CheckIndices(const std::vector<int>& indices, const char* 
 }
 
 std::vector<Eigen::Vector3f> CloudNeighbours::Normals(const std::vector<int>& indices,
-                                                      double radius, int k, int threads) const {
+                                                      double radius, int k, int threads,
+                                                      double max_radius) const {
   if (!std::isfinite(radius) || radius <= 0) {
     throw std::invalid_argument("CloudNeighbours::Normals: radius must be finite and > 0; got " +
                                 std::to_string(radius));
@@ -321,8 +332,48 @@ std::vector<Eigen::Vector3f> CloudNeighbours::Normals(const std::vector<int>& in
     throw std::invalid_argument(
         "CloudNeighbours::Normals: k must be 0 (use the radius) or >= 3; got " + std::to_string(k));
   }
+  if (!(max_radius >= 0) || !std::isfinite(max_radius)) {
+    throw std::invalid_argument(
+        "CloudNeighbours::Normals: max_radius must be finite and >= 0; got " +
+        std::to_string(max_radius));
+  }
   CheckIndices(indices, "Normals");
   std::vector<Eigen::Vector3f> out(indices.size(), Eigen::Vector3f::Zero());
+  if (k == 0 && max_radius > radius) {
+    // PCA as pcl::NormalEstimation does it (mean and covariance, then pcl::eigen33), with the
+    // radius widened where the neighbours lie along a line or are too few.
+    const int chunks = internal::Chunks(indices.size(), threads);
+    model::ParallelFor(chunks, threads, [&](int c) {
+      const size_t begin = indices.size() * c / chunks, end = indices.size() * (c + 1) / chunks;
+      pcl::Indices found;
+      std::vector<float> d2;
+      for (size_t j = begin; j < end; ++j) {
+        const pcl::PointXYZ& q = (*impl_->cloud)[indices[j]];
+        for (double r = radius;; r = std::min(max_radius, r * kWidenStep)) {
+          Eigen::Vector3f v = Eigen::Vector3f::Zero();
+          bool line = true;
+          if (impl_->Tree()->radiusSearch(q, r, found, d2) >= 3) {
+            Eigen::Matrix3f cov;
+            Eigen::Vector4f mean;
+            if (pcl::computeMeanAndCovarianceMatrix(*impl_->cloud, found, cov, mean) >= 3) {
+              Eigen::Matrix3f vectors;
+              Eigen::Vector3f values;
+              pcl::eigen33(cov, vectors, values);  // ascending
+              line = !(values[1] >= kLineRatio * values[2]);
+              v = vectors.col(0);
+            }
+          }
+          if ((!line || r >= max_radius) && v.allFinite() && v.squaredNorm() >= 0.5f) {
+            v.normalize();
+            if (v.dot(-points_[indices[j]]) < 0) v = -v;
+            out[j] = v;
+          }
+          if (!line || r >= max_radius) break;
+        }
+      }
+    });
+    return out;
+  }
   // Contiguous chunks, one NormalEstimation each over the shared (read-only) tree.
   const int chunks = internal::Chunks(indices.size(), threads);
   model::ParallelFor(chunks, threads, [&](int c) {
@@ -436,6 +487,8 @@ bool CleanOptions::IsValid(std::string* error) const {
     e = Bad("normal_radius", normal_radius, "finite and > 0");
   } else if (normal_k < 0 || normal_k == 1 || normal_k == 2) {
     e = Bad("normal_k", normal_k, "0 (use normal_radius) or >= 3");
+  } else if (!std::isfinite(normal_max_radius) || normal_max_radius < 0) {
+    e = Bad("normal_max_radius", normal_max_radius, "finite and >= 0");
   }
   if (e.empty()) return true;
   if (error != nullptr) *error = e;
@@ -505,8 +558,8 @@ CleanResult CleanCloud(const PointCloud& cloud, const CleanOptions& options) {
   }
   std::vector<int> all(points.size());
   for (size_t i = 0; i < all.size(); ++i) all[i] = static_cast<int>(i);
-  const std::vector<Eigen::Vector3f> normals =
-      CloudNeighbours(points).Normals(all, options.normal_radius, options.normal_k);
+  const std::vector<Eigen::Vector3f> normals = CloudNeighbours(points).Normals(
+      all, options.normal_radius, options.normal_k, 1, options.normal_max_radius);
   r.cloud.points.reserve(points.size());
   r.cloud.normals.reserve(points.size());
   r.seconds_normals = watch.Lap();

@@ -29,13 +29,19 @@ struct CleanOptions {
   /// when normal_k > 0 (then normal_radius is ignored). Oriented toward the sensor origin.
   double normal_radius = 0.015;
   int normal_k = 0;
+  /// With normal_k = 0: where the neighbours within normal_radius lie along a line or are fewer
+  /// than three, the radius grows by 1.5 times at a time up to this (CloudNeighbours::Normals).
+  /// A scan's rows can lie farther apart than normal_radius on a surface seen at a grazing angle,
+  /// and a row alone gives no normal. 0 (or <= normal_radius): off. FitCloud leaves it off for
+  /// camera images, whose neighbourhoods are image patches.
+  double normal_max_radius = 0.06;
   /// False: skip the normals (CleanResult::cloud.normals stays empty), for a caller that
   /// estimates them itself where it needs them (FitCloud, with CloudNeighbours).
   bool estimate_normals = true;
 
   /// False (with the field and the bad value in `error`, if not null) unless every length is
   /// finite, 0 <= min_range < max_range, voxel_size >= 0, outlier_mean_k >= 0 (>= 2 to be used),
-  /// outlier_stddev > 0, normal_radius > 0 and normal_k >= 0 (0, or >= 3).
+  /// outlier_stddev > 0, normal_radius > 0, normal_k >= 0 (0, or >= 3) and normal_max_radius >= 0.
   bool IsValid(std::string* error) const;
 };
 
@@ -73,8 +79,11 @@ class CloudNeighbours {
   /// Throws std::invalid_argument unless radius is finite and > 0, k is 0 or >= 3 and every index
   /// is a point's.
   /// `threads` (>= 1) split the indices; the result does not depend on it.
+  /// `max_radius` > radius (with k = 0): a point whose neighbours within `radius` lie along a line
+  /// (a laser scan's row, its next rows farther than `radius`) or are fewer than three takes them
+  /// from a radius 1.5 times larger, up to max_radius (CleanOptions::normal_max_radius).
   std::vector<Eigen::Vector3f> Normals(const std::vector<int>& indices, double radius, int k = 0,
-                                       int threads = 1) const;
+                                       int threads = 1, double max_radius = 0) const;
   /// The mean distance of each of points `indices` to its k >= 1 nearest other points (what
   /// pcl::StatisticalOutlierRemoval compares); 0 when the cloud has no other point. Found on a
   /// grid of cubes where the 27 cells around a point settle it, by the tree elsewhere: the same

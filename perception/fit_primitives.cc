@@ -1261,6 +1261,27 @@ std::string Invalid(const Model& m, const Vector3d& centroid, double span, const
   return why.str();
 }
 
+// A cylinder whose inliers cover less of its circumference than this and bow less than the
+// distance threshold is a flat patch.
+constexpr double kFlatArc = 30 * M_PI / 180;
+
+// The angle (rad) of the arc about a cylinder's axis that points `idx` cover: 2 pi less the
+// widest gap between their directions from the axis.
+double ArcCovered(const Model& m, const Points& pts, const std::vector<int>& idx) {
+  if (idx.size() < 2) return 0;
+  const Vector3d e1 = m.a.unitOrthogonal(), e2 = m.a.cross(e1);
+  std::vector<double> angle;
+  angle.reserve(idx.size());
+  for (int i : idx) {
+    const Vector3d d = pts.p[i] - m.c;
+    angle.push_back(std::atan2(d.dot(e2), d.dot(e1)));
+  }
+  std::sort(angle.begin(), angle.end());
+  double gap = angle.front() + 2 * M_PI - angle.back();
+  for (size_t k = 1; k < angle.size(); ++k) gap = std::max(gap, angle[k] - angle[k - 1]);
+  return 2 * M_PI - gap;
+}
+
 struct Scored {
   Model model;
   std::string source;
@@ -1413,6 +1434,18 @@ std::vector<Scored> Hypotheses(const Points& pts, const std::vector<int>& idx,
       if (static_cast<int>(s.inliers.size()) < o.min_inliers || fraction < o.min_inlier_fraction) {
         std::ostringstream why;
         why << s.inliers.size() << " inliers (" << fraction * 100 << "%) are too few";
+        s.invalid = why.str();
+      }
+    }
+    if (s.invalid.empty() && s.model.type == Type::kCylinder) {
+      // A flat patch (a few scan rows on a large face) fits a cylinder of any large radius: its
+      // points cover a narrow arc that bows less than the distance threshold.
+      const double arc = ArcCovered(s.model, pts, s.inliers);
+      const double bow = s.model.r * (1 - std::cos(arc / 2));
+      if (arc < kFlatArc && bow < o.distance_threshold) {
+        std::ostringstream why;
+        why << "flat: its inliers cover " << arc * 180 / M_PI << " deg of its radius " << s.model.r
+            << " m and bow " << bow * 1000 << " mm";
         s.invalid = why.str();
       }
     }
@@ -1622,6 +1655,28 @@ FitResult FitPrimitives(const PointCloud& object,
     pts.p.push_back(object.points[i].cast<double>());
     pts.n.push_back(object.normals[i].cast<double>().normalized());
   }
+  {
+    // Points along a line (a scan's row cut off a large face) fit a cylinder of any radius
+    // through the line, or a strip: no shape to grasp. The line's width: twice the standard
+    // deviation across it, under the distance threshold and a tenth of its length.
+    Vector3d mean = Vector3d::Zero();
+    for (const Vector3d& p : pts.p) mean += p;
+    mean /= static_cast<double>(n);
+    Matrix3d cov = Matrix3d::Zero();
+    for (const Vector3d& p : pts.p) cov += (p - mean) * (p - mean).transpose();
+    cov /= static_cast<double>(n);
+    const Vector3d values = Eigen::SelfAdjointEigenSolver<Matrix3d>(cov).eigenvalues();
+    const double width = 2 * std::sqrt(std::max(0.0, values[1]));
+    const double length = 2 * std::sqrt(std::max(0.0, values[2]));
+    if (width < options.distance_threshold && width < 0.1 * length) {
+      std::ostringstream why;
+      why << "no shape to fit: the " << n << " points lie along a line (a scan's row; 2 sigma "
+          << length * 1000 << " mm along it, " << width * 1000 << " mm across)";
+      result.message = why.str();
+      result.leftover = Iota(n);
+      return result;
+    }
+  }
   if (options.normal_radius > 0 || options.normal_k > 0) {
     auto cloud = std::make_shared<pcl::PointCloud<pcl::PointXYZ>>();
     cloud->resize(n);
@@ -1662,7 +1717,33 @@ FitResult FitPrimitives(const PointCloud& object,
       if (floor > object_floor + options.distance_threshold) o.support_snap_distance = 0;
     }
     std::vector<Scored> h = Hypotheses(pts, work, support_plane, k == 0, o, &rng);
-    const int best = Best(h);
+    // A box's hidden faces are bounded to what was seen (the mixed-depth pixels past them stay
+    // with it rather than forming a part). Bounded thinner than min_radius, it is a surface patch
+    // (a lying cone's side seen edge-on, a sliver beside a body), not a solid: the next best
+    // wins. With none, a part is left over, and so is a body on a support (a resting object's
+    // box reaches down to it: a patch is a face of something else, a few scan rows on a large
+    // box's top); a body without a support is kept as the patch it looks like (a cone seen
+    // end-on shows only its base disc).
+    int best = -1;
+    std::optional<Model> bounded;
+    for (;;) {
+      best = Best(h);
+      if (best < 0 || h[best].model.type != Type::kBox) break;
+      bounded = h[best].model;
+      BoundHiddenFaces(&*bounded, pts, work, support_plane, o);
+      if (2 * bounded->half.minCoeff() >= o.min_radius) break;
+      const Scored patch = h[best];
+      std::ostringstream why;
+      why << "a surface patch: " << 2000 * bounded->half.minCoeff()
+          << " mm thin with its hidden faces bounded";
+      h[best].invalid = why.str();
+      h[best].score = kInf;
+      if (k == 0 && !support_plane && Best(h) < 0) {
+        h[best] = patch;
+        break;
+      }
+      bounded.reset();
+    }
     const int lowest = LowestScore(h, [](const Scored&) { return true; });
     if (k == 0) {
       for (size_t j = 0; j < h.size(); ++j) {
@@ -1700,12 +1781,10 @@ FitResult FitPrimitives(const PointCloud& object,
           << " points";
       break;
     }
-    // What the winner explains (for the leftover parts) is what it explained when it won; a
-    // box's hidden faces are then bounded for its reported size (the mixed-depth pixels past
-    // them stay with it rather than forming a part).
+    // What the winner explains (for the leftover parts) is what it explained when it won; a box
+    // is reported with its hidden faces bounded.
     const Model selected = h[best].model;
-    if (h[best].model.type == Type::kBox)
-      BoundHiddenFaces(&h[best].model, pts, work, support_plane, o);
+    if (bounded) h[best].model = *bounded;
     if (k > 0) ReachBody(&h[best].model, body, pts, work, o);
     if (k > 0) ExtendOverBody(&h[best].model, body, pts, Iota(n), o);
     if (h[best].model.type == Type::kBox || k > 0) Score(&h[best], pts, work, o);

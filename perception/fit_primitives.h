@@ -48,7 +48,9 @@ struct FitOptions {
   int refine_rounds = 3;
   /// Sphere, cylinder and cone (base) radii outside [min_radius, max_radius] are invalid, and so
   /// is any primitive longer than max_extent; so is a sphere or cylinder whose radius exceeds the
-  /// diagonal of its points' bounding box (a curved stand-in for a flat patch).
+  /// diagonal of its points' bounding box (a curved stand-in for a flat patch). A box thinner than
+  /// min_radius with its hidden faces bounded is a surface patch: the next best hypothesis wins
+  /// (with none, only a body without a support stays the patch).
   double min_radius = 0.004;
   double max_radius = 0.25;
   double max_extent = 0.6;

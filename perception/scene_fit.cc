@@ -339,6 +339,23 @@ SceneFitResult FitAtOrigin(const PointCloud& input, const SceneFitOptions& optio
   model::Stopwatch watch;
   auto neighbours = std::make_unique<CloudNeighbours>(points);
   size_t n = points.size();
+  // The median distance to the nearest neighbour of up to 1000 points, and whether it is over 1.5
+  // voxels: a sparse cloud (a laser scan) rather than one the voxel grid thinned.
+  const double dense = std::max(options.clean.voxel_size, 1e-3);
+  auto median_spacing = [&] {
+    std::vector<int> probe;
+    for (size_t i = 0; i < n; i += std::max<size_t>(1, n / 1000))
+      probe.push_back(static_cast<int>(i));
+    std::vector<double> d = neighbours->MeanNeighbourDistances(probe, 1, 1);
+    std::nth_element(d.begin(), d.begin() + d.size() / 2, d.end());
+    return d[d.size() / 2];
+  };
+  std::optional<double> spacing;
+  if (!r.camera_image && n > 1) spacing = median_spacing();
+  // Only a sparse cloud's rows can lie farther apart than the normals' radius (a camera image's
+  // neighbourhoods are patches of its pixel grid): there the radius may widen.
+  const double normal_max_radius =
+      spacing && *spacing > 1.5 * dense ? options.clean.normal_max_radius : 0.0;
   // A sample (every stride-th point) for the cloud-wide statistics and for stage 3: RANSAC's cost
   // grows with the points it scores, and a plane needs far fewer than a frame has.
   const size_t stride =
@@ -361,8 +378,8 @@ SceneFitResult FitAtOrigin(const PointCloud& input, const SceneFitOptions& optio
   SupportResult on_sample;
   auto support_on_sample = [&](int threads) {
     model::Stopwatch lap;
-    const std::vector<Eigen::Vector3f> sample_normals =
-        neighbours->Normals(sample, options.clean.normal_radius, options.clean.normal_k, threads);
+    const std::vector<Eigen::Vector3f> sample_normals = neighbours->Normals(
+        sample, options.clean.normal_radius, options.clean.normal_k, threads, normal_max_radius);
     for (size_t j = 0; j < sample.size(); ++j) {
       if (sample_normals[j].isZero()) continue;
       sample_cloud.points.push_back(points[sample[j]]);
@@ -466,21 +483,14 @@ SceneFitResult FitAtOrigin(const PointCloud& input, const SceneFitOptions& optio
   const std::string sampled = up_rule + "; RANSAC on " + std::to_string(sample_cloud.size()) +
                               " of " + std::to_string(n) + " points: " + on_sample.message;
   // A sparse cloud (a laser scan) samples an object with fewer points than a camera's voxel grid
-  // does: the noise-cluster bound scales with the area a point stands for, from the median
-  // distance to the nearest neighbour of up to 1000 points, when that is over 1.5 voxels.
+  // does: the noise-cluster bound scales with the area a point stands for (the median spacing,
+  // after the outliers are out).
   int min_cluster = options.cluster.min_size;
   if (n > 1) {
-    std::vector<int> probe;
-    for (size_t i = 0; i < n; i += std::max<size_t>(1, n / 1000))
-      probe.push_back(static_cast<int>(i));
-    std::vector<double> d = neighbours->MeanNeighbourDistances(probe, 1, 1);
-    std::nth_element(d.begin(), d.begin() + d.size() / 2, d.end());
-    const double spacing = d[d.size() / 2];
-    const double dense = std::max(options.clean.voxel_size, 1e-3);
-    if (spacing > 1.5 * dense) {
-      min_cluster =
-          std::max(10, static_cast<int>(std::lround(options.cluster.min_size * (dense / spacing) *
-                                                    (dense / spacing))));
+    const double d = median_spacing();
+    if (d > 1.5 * dense) {
+      min_cluster = std::max(
+          10, static_cast<int>(std::lround(options.cluster.min_size * (dense / d) * (dense / d))));
     }
   }
   auto split_and_cluster = [&](const PointCloud& cloud) {
@@ -515,7 +525,7 @@ SceneFitResult FitAtOrigin(const PointCloud& input, const SceneFitOptions& optio
     model::ParallelFor(2, options.threads, [&](int task) {
       if (task == 0) {
         estimated = neighbours->Normals(off, options.clean.normal_radius, options.clean.normal_k,
-                                        options.threads);
+                                        options.threads, normal_max_radius);
         r.clean.seconds_normals += watch.Lap();
       } else {
         split_and_cluster(bare);

@@ -125,6 +125,50 @@ TEST(CloudNeighboursTest, SubsetStatisticsAreTheWholeCloudsOnAnyThreads) {
   EXPECT_TRUE(CloudNeighbours({}).Normals({}, 0.015).empty());
 }
 
+// A sparse scan's rows on a flat face, 25 mm apart (more than the 15 mm radius), 3 mm between
+// returns along a row, +-1 mm of range noise: alone, a row gives a line and no normal; widened,
+// the neighbourhood spans the rows and gives the face's.
+TEST(CloudNeighboursTest, ScanRowsFartherApartThanTheRadiusGetTheirFacesNormal) {
+  std::vector<Eigen::Vector3f> points;
+  uint32_t state = 7;
+  for (int r = 0; r < 9; ++r) {
+    for (int i = 0; i < 60; ++i) {
+      state = state * 1664525u + 1013904223u;
+      const float noise = 0.002f * (static_cast<float>(state >> 8) / 16777216.f - 0.5f);
+      points.emplace_back(-0.09f + 0.003f * i, -0.1f + 0.025f * r, 1.f + noise);
+    }
+  }
+  const CloudNeighbours nb(points);
+  std::vector<int> all(points.size());
+  for (size_t i = 0; i < all.size(); ++i) all[i] = static_cast<int>(i);
+  auto within = [&](const std::vector<Eigen::Vector3f>& normals) {
+    int good = 0;
+    for (const auto& n : normals) good += !n.isZero() && -n.z() > std::cos(5 * M_PI / 180);
+    return good;
+  };
+  const int n = static_cast<int>(points.size());
+  const auto widened = nb.Normals(all, 0.015, 0, 1, 0.06);
+  EXPECT_GE(within(widened), n * 95 / 100);
+  EXPECT_EQ(widened, nb.Normals(all, 0.015, 0, 2, 0.06));
+  EXPECT_LT(within(nb.Normals(all, 0.015)), n / 2);  // the rows alone
+  // A surface whose neighbourhoods are patches keeps PCL's normals (a point with too few
+  // neighbours for one may now get one).
+  const Plane pl = MakePlane(12);
+  const CloudNeighbours dense(pl.cloud.points);
+  std::vector<int> some;
+  for (int i = 0; i < static_cast<int>(pl.cloud.size()); i += 11) some.push_back(i);
+  const auto a = dense.Normals(some, 0.015), b = dense.Normals(some, 0.015, 0, 1, 0.06);
+  int kept = 0;
+  for (size_t j = 0; j < some.size(); ++j) {
+    if (a[j].isZero()) continue;
+    EXPECT_TRUE(a[j].isApprox(b[j], 1e-4f))
+        << j << ": " << a[j].transpose() << " vs " << b[j].transpose();
+    ++kept;
+  }
+  EXPECT_GT(kept, static_cast<int>(some.size()) * 9 / 10);
+  EXPECT_THROW_MESSAGE(nb.Normals({0}, 0.015, 0, 1, -1), "max_radius");
+}
+
 // The mean distances are the kd-tree's to the bit, wherever a point is: on dense surfaces (the
 // grid's blocks settle them), alone far out or in a sparse patch (the blocks cannot: the tree
 // does), on a duplicate. Reference: every squared distance in float as FLANN's L2_Simple sums it,
@@ -240,7 +284,7 @@ TEST(CleanCloudTest, InvalidOptionsNameTheField) {
     const char* field;
     CleanOptions options;
   };
-  std::vector<Case> cases(7);
+  std::vector<Case> cases(8);
   cases[0] = {"min_range", {}};
   cases[0].options.min_range = -1;
   cases[1] = {"max_range", {}};
@@ -256,6 +300,8 @@ TEST(CleanCloudTest, InvalidOptionsNameTheField) {
   cases[5].options.normal_radius = 0;
   cases[6] = {"normal_k", {}};
   cases[6].options.normal_k = 2;
+  cases[7] = {"normal_max_radius", {}};
+  cases[7].options.normal_max_radius = -0.01;
   EXPECT_TRUE(CleanOptions{}.IsValid(nullptr));
   for (const auto& c : cases) {
     std::string error;

@@ -6,6 +6,7 @@
 #include <cmath>
 #include <cstdio>
 #include <iterator>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -448,6 +449,52 @@ TEST(FitPrimitivesTest, EveryHypothesisIsReportedWithAReason) {
   }
   EXPECT_EQ(winners, 1);
   for (bool t : types) EXPECT_TRUE(t);
+}
+
+// Rows of a sparse scan cut off a large flat face: one row (a line), or a few parallel rows (a
+// strip a few centimetres wide), in front of the sensor, their normals facing it.
+PointCloud ScanRows(int rows, double row_gap) {
+  PointCloud c;
+  uint32_t state = 12345;
+  auto jitter = [&state] {  // +-1 mm, a fixed sequence
+    state = state * 1664525u + 1013904223u;
+    return 0.002 * (static_cast<double>(state >> 8) / 16777216.0 - 0.5);
+  };
+  for (int r = 0; r < rows; ++r) {
+    for (int i = 0; i < 50; ++i) {
+      c.points.emplace_back(static_cast<float>(-0.1 + 0.004 * i), static_cast<float>(r * row_gap),
+                            static_cast<float>(1.0 + jitter()));
+      c.normals.emplace_back(0.f, 0.f, -1.f);
+    }
+  }
+  return c;
+}
+
+TEST(FitPrimitivesTest, AScanRowIsNoShape) {
+  const FitResult r = FitPrimitives(ScanRows(1, 0), std::nullopt);
+  EXPECT_TRUE(r.primitives.empty());
+  EXPECT_EQ(r.leftover.size(), 50u);
+  EXPECT_NE(r.message.find("along a line"), std::string::npos) << r.message;
+}
+
+// Two or three rows 12 mm apart fit a cylinder of any large radius through them, or a strip; the
+// fit gives no cylinder (it must bow by more than the noise) and, on a support 28 cm below (the
+// rows on a large box's front), no box thinner than 4 mm either.
+TEST(FitPrimitivesTest, AFewScanRowsOnAFaceAreNoCylinderAndNoSheet) {
+  const Eigen::Vector4d support(0, -1, 0, 0.3);  // y = 0.3 m, up -y as in the optical frame
+  for (int rows : {2, 3}) {
+    for (const auto& plane : {std::optional<Eigen::Vector4d>(), std::optional(support)}) {
+      SCOPED_TRACE(std::to_string(rows) + (plane ? " rows on a support" : " rows"));
+      const FitResult r = FitPrimitives(ScanRows(rows, 0.012), plane);
+      for (const auto& p : r.primitives) {
+        EXPECT_FALSE(std::holds_alternative<model::Cylinder>(p.shape)) << r.message;
+        const auto* b = std::get_if<model::Box>(&p.shape);
+        if (b && plane) {
+          EXPECT_GE(b->size().minCoeff(), FitOptions{}.min_radius) << r.message;
+        }
+      }
+    }
+  }
 }
 
 TEST(FitPrimitivesTest, TooFewPointsOrBadInputAreHandled) {

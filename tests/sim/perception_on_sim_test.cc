@@ -9,6 +9,7 @@
 #include <cmath>
 #include <iostream>
 #include <map>
+#include <memory>
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -191,6 +192,48 @@ TEST(PerceptionOnSimTest, AMugInARowOfTouchingObjectsTooLongToGraspIsFound) {
 // A can standing on a box (stacked seed 7): two objects, the can an upright cylinder of its
 // radius whose bottom is on the box's top face, not through the box on the table, resting on the
 // box. Without the split, the can is no object of its own.
+// A laser scan seen at 28 deg elevation from 1.4 m with rows 0.49 deg apart (the laser scene of
+// seed 1105): on the table the rows lie 26 mm apart, farther than the normals' 15 mm radius, so
+// a row alone gives no normal. Widened to span the rows, the normals find the table, and the
+// box, the lying can and the cone standing on it are found; with the radius kept, the table's
+// points have no normal that RANSAC takes and no object is found.
+TEST(PerceptionOnSimTest, ALaserScanWithRowsFartherApartThanTheNormalsRadiusFindsItsTable) {
+  GeneratorOptions go;
+  go.scene = "laser";
+  const GeneratedScene g = GenerateScene(go, 1105);
+  const model::SceneObject* table = nullptr;
+  for (const auto& obstacle : g.truth_C.obstacles)
+    if (obstacle.name == "table") table = &obstacle;
+  const model::SceneObject* can = model::FindObject(g.truth_C, "lying_cylinder_1");
+  const model::SceneObject* box = model::FindObject(g.truth_C, "box_2");
+  ASSERT_TRUE(table && can && box) << g.message;
+  const perception::PointCloud cloud = FinitePoints(g);
+  perception::SceneFitOptions o;
+  o.build_meshes = false;
+  const perception::SceneFitResult r = perception::FitCloud(cloud, o);
+  ASSERT_TRUE(r.support.found) << r.message;
+  const Eigen::Vector3d up = table->primitives[0].X_WP.linear().col(2);
+  EXPECT_GT(std::abs(r.support.plane.head<3>().dot(up)), std::cos(2 * M_PI / 180)) << r.message;
+  const model::SceneObject* fitted_can = ObjectAt(r.scene, can->primitives[0]);
+  ASSERT_TRUE(fitted_can) << r.message;
+  ASSERT_TRUE(std::holds_alternative<model::Cylinder>(fitted_can->primitives[0].shape));
+  EXPECT_NEAR(std::get<model::Cylinder>(fitted_can->primitives[0].shape).radius(),
+              std::get<model::Cylinder>(can->primitives[0].shape).radius(), 0.002);
+  EXPECT_EQ(r.scene.objects.size(), 3u) << r.message;
+  for (const auto& object : r.scene.objects) {
+    bool matched = false;
+    for (const auto& t : g.truth_C.objects) {
+      matched |=
+          (object.primitives[0].X_WP.translation() - t.primitives[0].X_WP.translation()).norm() <
+          0.05;
+    }
+    EXPECT_TRUE(matched) << object.name << " is no true object\n" << r.message;
+  }
+  o.clean.normal_max_radius = 0;
+  const perception::SceneFitResult rows = perception::FitCloud(cloud, o);
+  EXPECT_TRUE(rows.scene.objects.empty()) << rows.message;
+}
+
 TEST(PerceptionOnSimTest, ACanOnABoxIsAnObjectStandingOnTheBox) {
   GeneratorOptions go;
   go.scene = "stacked";
