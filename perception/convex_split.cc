@@ -11,6 +11,8 @@
 #include <cmath>
 #include <cstdint>
 #include <map>
+#include <optional>
+#include <set>
 #include <stdexcept>
 
 #include "perception/planar_hull.h"
@@ -29,6 +31,46 @@ struct Piece {
   std::vector<Eigen::Vector2d> hull;
   bool stands = false;
 };
+
+// Segments of this many supervoxels or fewer join their largest neighbour (LCCP's own rule).
+constexpr size_t kMinSegmentSupervoxels = 3;
+
+// LCCP's merge of small segments, independent of the order its graph keeps: each segment is
+// named by its smallest supervoxel label; the small segment of the smallest name whose largest
+// neighbour (of the smallest name among equals) is no smaller joins it, until none is left that
+// has a neighbour.
+void MergeSmallSegments(const std::multimap<std::uint32_t, std::uint32_t>& adjacency,
+                        std::map<std::uint32_t, std::uint32_t>* segment_of) {
+  std::map<std::uint32_t, std::uint32_t> name;  // LCCP's segment label -> smallest supervoxel
+  for (const auto& [sv, seg] : *segment_of) name.emplace(seg, sv);  // ascending sv: first wins
+  for (auto& [sv, seg] : *segment_of) seg = name[seg];
+  for (;;) {
+    std::map<std::uint32_t, size_t> size;
+    for (const auto& [sv, seg] : *segment_of) ++size[seg];
+    std::map<std::uint32_t, std::set<std::uint32_t>> neighbours;
+    for (const auto& [a, b] : adjacency) {
+      const auto ia = segment_of->find(a), ib = segment_of->find(b);
+      if (ia == segment_of->end() || ib == segment_of->end() || ia->second == ib->second) continue;
+      neighbours[ia->second].insert(ib->second);
+      neighbours[ib->second].insert(ia->second);
+    }
+    std::optional<std::pair<std::uint32_t, std::uint32_t>> merge;  // small segment -> target
+    for (const auto& [seg, count] : size) {
+      if (count > kMinSegmentSupervoxels || neighbours[seg].empty()) continue;
+      std::uint32_t target = 0;
+      size_t most = 0;
+      for (std::uint32_t other : neighbours[seg]) {
+        if (size[other] > most) most = size[other], target = other;
+      }
+      if (most < count) continue;  // its smaller neighbours join it instead
+      merge.emplace(seg, target);
+      break;
+    }
+    if (!merge) return;
+    for (auto& [sv, seg] : *segment_of)
+      if (seg == merge->first) seg = merge->second;
+  }
+}
 
 }  // namespace
 
@@ -94,11 +136,20 @@ std::vector<ConvexPart> SplitConvex(const PointCloud& cluster, const Eigen::Vect
                           0.1f);
   lccp.setKFactor(options.extended_convexity ? 1 : 0);
   lccp.setInputSupervoxels(supervoxels, adjacency);
-  lccp.setMinSegmentSize(3);
+  // LCCP keeps its supervoxels in a graph ordered by memory address: its segment labels, and the
+  // merge of small segments that follows them, depend on the heap's layout. The convex grouping
+  // itself does not; the merge is done here, in the supervoxels' label order.
+  lccp.setMinSegmentSize(0);
   lccp.segment();
+  std::map<std::uint32_t, std::uint32_t> segment_of;  // supervoxel label -> segment
+  lccp.getSupervoxelToSegmentMap(segment_of);
+  MergeSmallSegments(adjacency, &segment_of);
   pcl::PointCloud<pcl::PointXYZL>::Ptr labelled = super.getLabeledCloud();
-  lccp.relabelCloud(*labelled);
   if (labelled->size() != n) return {};
+  for (auto& p : *labelled) {
+    const auto it = segment_of.find(p.label);
+    p.label = it == segment_of.end() ? 0 : it->second;
+  }
 
   // The pieces, in the order of their first point; unlabelled points (label 0) are in none.
   std::map<std::uint32_t, int> piece_of;

@@ -234,6 +234,35 @@ TEST(PerceptionOnSimTest, ALaserScanWithRowsFartherApartThanTheNormalsRadiusFind
   EXPECT_TRUE(rows.scene.objects.empty()) << rows.message;
 }
 
+// PCL's LCCP keeps its supervoxel graph in address order, and its merge of small segments
+// follows that order: the same cloud could split into other pieces when the heap was laid out
+// otherwise (other threads, other allocations before). The world-frame scene of seed 403 (a cone
+// beside a large box) took three different fits under three glibc malloc settings. Here the heap
+// is laid out four ways before the fit; the scenes must be the same.
+TEST(PerceptionOnSimTest, TheCreaseSplitDoesNotDependOnTheHeapsLayout) {
+  GeneratorOptions go;
+  go.scene = "world_frame";
+  const GeneratedScene g = GenerateScene(go, 403);
+  const perception::PointCloud cloud = FinitePoints(g);
+  perception::SceneFitOptions o;
+  o.build_meshes = false;
+  o.threads = 1;
+  std::string first;
+  for (int layout = 0; layout < 4; ++layout) {
+    // Blocks of many sizes, every other one freed: the free lists the fit allocates from differ.
+    std::vector<std::unique_ptr<char[]>> held;
+    for (int k = 0; k < 400 * layout; ++k) held.emplace_back(new char[16 + (k * 53) % 700]);
+    for (size_t k = 0; k < held.size(); k += 2) held[k].reset();
+    const std::string yaml = model::SceneToYaml(perception::FitCloud(cloud, o).scene);
+    if (layout == 0) {
+      first = yaml;
+      ASSERT_FALSE(first.empty());
+    } else {
+      EXPECT_EQ(yaml, first) << "heap layout " << layout;
+    }
+  }
+}
+
 TEST(PerceptionOnSimTest, ACanOnABoxIsAnObjectStandingOnTheBox) {
   GeneratorOptions go;
   go.scene = "stacked";
