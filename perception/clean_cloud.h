@@ -76,8 +76,8 @@ class CloudNeighbours {
   /// The unit normals of points `indices`, in that order: PCA of each point's neighbours
   /// (pcl::NormalEstimation) within `radius`, or of its k nearest when k > 0, facing the sensor
   /// origin (nhat_C · (0 - p_CQ) >= 0); a zero vector where the neighbourhood gives none.
-  /// Throws std::invalid_argument unless radius is finite and > 0, k is 0 or >= 3 and every index
-  /// is a point's.
+  /// Throws std::invalid_argument unless radius is finite and > 0, k is 0 or >= 3, max_radius is
+  /// finite and >= 0 and every index is a point's.
   /// `threads` (>= 1) split the indices; the result does not depend on it.
   /// `max_radius` > radius (with k = 0): a point whose neighbours within `radius` lie along a line
   /// (a laser scan's row, its next rows farther than `radius`) or are fewer than three takes them

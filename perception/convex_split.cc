@@ -60,7 +60,10 @@ void MergeSmallSegments(const std::multimap<std::uint32_t, std::uint32_t>& adjac
       std::uint32_t target = 0;
       size_t most = 0;
       for (std::uint32_t other : neighbours[seg]) {
-        if (size[other] > most) most = size[other], target = other;
+        if (size[other] > most) {
+          most = size[other];
+          target = other;
+        }
       }
       if (most < count) continue;  // its smaller neighbours join it instead
       merge.emplace(seg, target);

@@ -1726,6 +1726,7 @@ FitResult FitPrimitives(const PointCloud& object,
     // end-on shows only its base disc).
     int best = -1;
     std::optional<Model> bounded;
+    bool patch_kept = false;
     for (;;) {
       best = Best(h);
       if (best < 0 || h[best].model.type != Type::kBox) break;
@@ -1740,6 +1741,7 @@ FitResult FitPrimitives(const PointCloud& object,
       h[best].score = kInf;
       if (k == 0 && !support_plane && Best(h) < 0) {
         h[best] = patch;
+        patch_kept = true;
         break;
       }
       bounded.reset();
@@ -1798,7 +1800,7 @@ FitResult FitPrimitives(const PointCloud& object,
     std::sort(inl.begin(), inl.end());
     msg << (k == 0 ? "" : "; ") << name << ": " << model::ToString(prim.shape) << " from "
         << s.source << ", " << inl.size() << "/" << work.size() << " inliers, rms " << s.rms * 1000
-        << " mm";
+        << " mm" << (patch_kept ? " (a surface patch: no other hypothesis is valid)" : "");
     result.primitives.push_back(std::move(prim));
     result.primitive_inliers.push_back(std::move(inl));
 

@@ -148,8 +148,9 @@ struct FitResult {
 /// hypothesis (a resting box stands on a face). Then the largest leftover part is fitted the same
 /// way, and so on.
 ///
-/// Deterministic: identical input and options give identical output. Too few points, or no
-/// valid hypothesis, is not an error: no primitives, and `message` says why. Throws
+/// Deterministic: identical input and options give identical output. Too few points, points
+/// along a line (a scan's row: no shape), or no valid hypothesis is not an error: no
+/// primitives, and `message` says why. Throws
 /// std::invalid_argument for invalid options, a non-empty cloud without one normal per point, or
 /// a support plane that is not finite with a unit normal.
 FitResult FitPrimitives(const PointCloud& object,

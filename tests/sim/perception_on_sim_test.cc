@@ -189,9 +189,6 @@ TEST(PerceptionOnSimTest, AMugInARowOfTouchingObjectsTooLongToGraspIsFound) {
   EXPECT_TRUE(perception::FitCloud(cloud, o).scene.objects.empty());
 }
 
-// A can standing on a box (stacked seed 7): two objects, the can an upright cylinder of its
-// radius whose bottom is on the box's top face, not through the box on the table, resting on the
-// box. Without the split, the can is no object of its own.
 // A laser scan seen at 28 deg elevation from 1.4 m with rows 0.49 deg apart (the laser scene of
 // seed 1105): on the table the rows lie 26 mm apart, farther than the normals' 15 mm radius, so
 // a row alone gives no normal. Widened to span the rows, the normals find the table, and the
@@ -234,11 +231,10 @@ TEST(PerceptionOnSimTest, ALaserScanWithRowsFartherApartThanTheNormalsRadiusFind
   EXPECT_TRUE(rows.scene.objects.empty()) << rows.message;
 }
 
-// PCL's LCCP keeps its supervoxel graph in address order, and its merge of small segments
-// follows that order: the same cloud could split into other pieces when the heap was laid out
-// otherwise (other threads, other allocations before). The world-frame scene of seed 403 (a cone
-// beside a large box) took three different fits under three glibc malloc settings. Here the heap
-// is laid out four ways before the fit; the scenes must be the same.
+// PCL's LCCP keeps its supervoxel graph in address order, and its own merge of small segments
+// follows that order; the crease split merges them in label order instead. The world-frame scene
+// of seed 403 (a cone beside a large box) is split at a crease; with the heap laid out four ways
+// before the fit, the scenes must be the same.
 TEST(PerceptionOnSimTest, TheCreaseSplitDoesNotDependOnTheHeapsLayout) {
   GeneratorOptions go;
   go.scene = "world_frame";
@@ -263,6 +259,9 @@ TEST(PerceptionOnSimTest, TheCreaseSplitDoesNotDependOnTheHeapsLayout) {
   }
 }
 
+// A can standing on a box (stacked seed 7): two objects, the can an upright cylinder of its
+// radius whose bottom is on the box's top face, not through the box on the table, resting on the
+// box. Without the split, the can is no object of its own.
 TEST(PerceptionOnSimTest, ACanOnABoxIsAnObjectStandingOnTheBox) {
   GeneratorOptions go;
   go.scene = "stacked";
