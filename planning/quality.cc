@@ -220,14 +220,23 @@ struct HullOut {
   Wrench normal = Wrench::Zero();
   double volume = 0;
   int facets = 0;
+  // Where the ray from the origin along `ray` leaves the hull (RayExit()), when asked.
+  double ray_exit = 0;
 };
 
-int RunQhull(qhT* qh, int n, coordT* coords, char* command, FILE* err,
-             bool want_volume, double* min_distance, double* normal,
-             double* volume, int* facets) {
+// The largest s with s * dir on the inner side of every facet (normal . x <= d), for an origin
+// inside: the smallest d / (normal . dir) over the facets the ray goes toward.
+double RayExitOf(double d, double along, double best) {
+  return along > 0 ? std::min(best, d / along) : best;
+}
+
+int RunQhull(qhT* qh, int n, coordT* coords, char* command, FILE* err, bool want_volume,
+             double* min_distance, double* normal, double* volume, int* facets, const Wrench* ray,
+             double* ray_exit) {
   int exitcode = qh_new_qhull(qh, 6, n, coords, False, command, nullptr, err);
   if (exitcode != 0) return exitcode;
   double best = HUGE_VAL;
+  double exit = HUGE_VAL;
   int count = 0;
   facetT* facet;
   FORALLfacets {
@@ -238,7 +247,13 @@ int RunQhull(qhT* qh, int n, coordT* coords, char* command, FILE* err,
       best = -facet->offset;
       for (int k = 0; k < 6; ++k) normal[k] = facet->normal[k];
     }
+    if (ray) {
+      double along = 0;
+      for (int k = 0; k < 6; ++k) along += facet->normal[k] * (*ray)[k];
+      exit = RayExitOf(-facet->offset, along, exit);
+    }
   }
+  if (ray) *ray_exit = exit;
   *min_distance = best;
   *facets = count;
   if (want_volume) {
@@ -265,7 +280,8 @@ std::string QhullMessage(const std::string& text, int exitcode) {
   return first.empty() ? "qhull exit code " + std::to_string(exitcode) : first;
 }
 
-HullOut Qhull(const WrenchMatrix& W, const char* options, bool want_volume) {
+HullOut Qhull(const WrenchMatrix& W, const char* options, bool want_volume,
+              const Wrench* ray = nullptr) {
   HullOut out;
   std::vector<coordT> coords(W.data(), W.data() + W.size());
   std::string cmd = std::string("qhull ") + options;
@@ -283,9 +299,9 @@ HullOut Qhull(const WrenchMatrix& W, const char* options, bool want_volume) {
   qhT* qh = &qh_struct;
   qh_zero(qh, err);
   double normal[6] = {0, 0, 0, 0, 0, 0};
-  out.exitcode = RunQhull(qh, static_cast<int>(W.cols()), coords.data(),
-                          command.data(), err, want_volume, &out.min_distance,
-                          normal, &out.volume, &out.facets);
+  out.exitcode =
+      RunQhull(qh, static_cast<int>(W.cols()), coords.data(), command.data(), err, want_volume,
+               &out.min_distance, normal, &out.volume, &out.facets, ray, &out.ray_exit);
   qh_freeqhull(qh, !qh_ALL);
   int curlong = 0, totlong = 0;
   qh_memfreeshort(qh, &curlong, &totlong);
@@ -612,6 +628,15 @@ class ExpandingPolytope {
     return true;
   }
 
+  // After CompleteHull(): the largest s with s * dir in the hull (the origin inside it).
+  double RayExit(const Wrench& dir) const {
+    double exit = HUGE_VAL;
+    for (const Facet& f : facets_) {
+      if (f.alive) exit = RayExitOf(f.d, f.n.dot(dir), exit);
+    }
+    return exit;
+  }
+
   const std::string& failure() const { return failure_; }
   int vertices() const { return vertices_; }
   int facets_made() const { return static_cast<int>(facets_.size()); }
@@ -871,9 +896,18 @@ QualityResult NoClosure(QualityResult r, const std::string& reason) {
   r.force_closure = false;
   r.epsilon = 0;
   r.volume = 0;
+  r.lift = 0;
   r.weakest.setZero();
   r.reason = reason;
   return r;
+}
+
+// The wrench [u; 0] of QualityOptions::lift_direction u (unit), if asked for.
+std::optional<Wrench> LiftWrench(const QualityOptions& options) {
+  if (!options.lift_direction) return std::nullopt;
+  Wrench d = Wrench::Zero();
+  d.head<3>() = options.lift_direction->normalized();
+  return d;
 }
 
 void CheckOptions(const QualityOptions& options) {
@@ -885,9 +919,9 @@ void CheckOptions(const QualityOptions& options) {
 // The volume of the hull of W, cheapest first: qhull without merging ('Q0'),
 // which reports a precision error rather than a wrong hull when the input is
 // too degenerate for it; then qhull's default merging.
-HullOut VolumeHull(const WrenchMatrix& W) {
-  HullOut out = Qhull(W, "Q0", true);
-  if (out.exitcode != 0) out = Qhull(W, "", true);
+HullOut VolumeHull(const WrenchMatrix& W, const Wrench* ray = nullptr) {
+  HullOut out = Qhull(W, "Q0", true, ray);
+  if (out.exitcode != 0) out = Qhull(W, "", true, ray);
   return out;
 }
 
@@ -1009,6 +1043,8 @@ bool QualityOptions::IsValid(std::string* error) const {
   } else if (torque_scale &&
              !(std::isfinite(*torque_scale) && *torque_scale > 0)) {
     why = "torque_scale must be finite and > 0; got " + Num(*torque_scale);
+  } else if (lift_direction && !(lift_direction->allFinite() && lift_direction->norm() > 0)) {
+    why = "lift_direction must be finite and non-zero; got " + Vec(*lift_direction);
   }
   if (error) *error = why;
   return why.empty();
@@ -1137,7 +1173,9 @@ QualityResult EvaluateQualityReference(const std::vector<Contact>& contacts,
   for (size_t i = 0; i < contacts.size(); ++i)
     r.wrench_contacts.push_back(static_cast<int>(i));
   const double scale = W.colwise().norm().maxCoeff();
-  const internal::HullOut hull = internal::Qhull(W, "", options.compute_volume);
+  const std::optional<Wrench> lift = internal::LiftWrench(options);
+  const internal::HullOut hull =
+      internal::Qhull(W, "", options.compute_volume, lift ? &*lift : nullptr);
   r.method = "reference: qhull of " + std::to_string(W.cols()) + " wrenches";
   if (hull.exitcode != 0)
     return internal::NoClosure(r, "qhull failed: " + hull.message);
@@ -1152,6 +1190,7 @@ QualityResult EvaluateQualityReference(const std::vector<Contact>& contacts,
   r.epsilon = hull.min_distance;
   r.weakest = hull.normal;
   r.volume = hull.volume;
+  if (lift) r.lift = hull.ray_exit;
   return r;
 }
 
@@ -1195,19 +1234,24 @@ QualityResult EvaluateQuality(const std::vector<Contact>& contacts,
   r.force_closure = true;
   r.epsilon = epsilon;
   r.weakest = normal;
-  if (options.compute_volume) {
+  const std::optional<Wrench> lift = internal::LiftWrench(options);
+  if (options.compute_volume || lift) {
+    // The volume and the lift both need the whole hull.
+    const char* what = options.compute_volume ? "volume" : "lift";
     double volume = 0;
     if (polytope.CompleteHull(&volume)) {
-      r.volume = volume;
-      r.method += "; volume from the completed hull, " +
+      if (options.compute_volume) r.volume = volume;
+      if (lift) r.lift = polytope.RayExit(*lift);
+      r.method += std::string("; ") + what + " from the completed hull, " +
                   std::to_string(polytope.vertices()) + " vertices";
     } else {
-      const internal::HullOut hull = internal::VolumeHull(W);
+      const internal::HullOut hull = internal::VolumeHull(W, lift ? &*lift : nullptr);
       if (hull.exitcode != 0) {
-        r.method += "; volume failed: " + hull.message;
+        r.method += std::string("; ") + what + " failed: " + hull.message;
       } else {
-        r.volume = hull.volume;
-        r.method += "; volume by qhull (" + polytope.failure() + "), " +
+        if (options.compute_volume) r.volume = hull.volume;
+        if (lift) r.lift = hull.ray_exit;
+        r.method += std::string("; ") + what + " by qhull (" + polytope.failure() + "), " +
                     std::to_string(hull.facets) + " facets";
       }
     }

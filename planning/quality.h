@@ -75,6 +75,9 @@ struct QualityOptions {
   /// (within round-off), the hull much smaller for contacts lying flat on a
   /// face. EvaluateQualityReference() never reduces.
   bool reduce_contacts = true;
+  /// A force direction in W (normalised; e.g. against gravity): asks for QualityResult::lift,
+  /// which needs the whole hull as the volume does. Unset: lift is 0.
+  std::optional<Eigen::Vector3d> lift_direction;
   /// True when every field is valid; otherwise false with the reason in *error
   /// (if not null).
   bool IsValid(std::string* error) const;
@@ -91,6 +94,12 @@ struct QualityResult {
   /// Unit outward normal of the nearest facet (force part, torque / rho part);
   /// zero without force closure.
   Wrench weakest = Wrench::Zero();
+  /// The largest force along QualityOptions::lift_direction u that the contacts apply with no
+  /// torque about c, per newton of their total normal force: max s with [s u; 0] in the GWS,
+  /// whose points are the wrenches of contact forces within the (polyhedral) cones whose normal
+  /// components sum to 1 N. With u against gravity and c the centre of mass, a grip of G newtons
+  /// holds a weight of at most G * lift. 0 without force closure or when not asked for.
+  double lift = 0;
   /// Why there is no force closure (empty when there is).
   std::string reason;
   /// How the result was computed, e.g. "fast: expanding polytope, 18 of 56

@@ -469,6 +469,7 @@ TEST(QualityTest, CoincidentContactsMergeWithoutChangingTheHull) {
 TEST(QualityTest, FastPathMatchesReferenceOnRandomGrasps) {
   std::mt19937 rng(7);
   std::uniform_real_distribution<double> mu_dist(0.05, 1.2);
+  std::normal_distribution<double> gauss;
   int closures = 0, fallbacks = 0;
   for (int trial = 0; trial < 150; ++trial) {
     const int n = 3 + trial % 8;  // 3..10 contacts, as a Barrett grasp gives
@@ -477,6 +478,8 @@ TEST(QualityTest, FastPathMatchesReferenceOnRandomGrasps) {
     const std::vector<Contact> cs = RandomGrasp(rng, n, mu);
     QualityOptions o;
     o.edges = (trial % 5 == 0) ? 4 + trial % 9 : 8;
+    o.lift_direction = Vector3d(gauss(rng), gauss(rng), gauss(rng));
+    if (trial % 3 == 0) o.compute_volume = false;  // the lift completes the hull itself
     const QualityResult fast = EvaluateQuality(cs, o);
     const QualityResult ref = EvaluateQualityReference(cs, o);
     const std::string info = "trial " + std::to_string(trial) + "\nfast:\n" +
@@ -489,6 +492,8 @@ TEST(QualityTest, FastPathMatchesReferenceOnRandomGrasps) {
         << info;
     EXPECT_NEAR(fast.volume, ref.volume, kFastVsReferenceRel * ref.volume)
         << info;
+    EXPECT_GT(ref.lift, 0) << info;  // inside a closure's hull the ray leaves at a positive s
+    EXPECT_NEAR(fast.lift, ref.lift, kFastVsReferenceRel * ref.lift) << info;
     // The fast path's weakest direction attains the exact minimum of the
     // support (ties may pick another facet than qhull's).
     Vector3d c = Vector3d::Zero();
@@ -508,6 +513,53 @@ uint64_t Bits(double x) {
   uint64_t b = 0;
   std::memcpy(&b, &x, sizeof b);
   return b;
+}
+
+TEST(QualityTest, LiftOfAPinchIsTheFriction) {
+  // Contacts across a box's four sides at the centre's height: with the friction tangent t1 = z
+  // (FrictionTangents), an edge of each cone points up, and a grip shared among them lifts mu per
+  // newton with the torques balanced. Two of them alone cannot resist a torque about their line:
+  // no closure, no lift.
+  for (double mu : {0.2, 0.5, 1.0}) {
+    const std::vector<Contact> cs = {{Vector3d(0.04, 0, 0), Vector3d(-1, 0, 0), mu},
+                                     {Vector3d(-0.04, 0, 0), Vector3d(1, 0, 0), mu}};
+    QualityOptions o = UnitFrame();
+    o.torque_scale = 0.04;
+    o.lift_direction = Vector3d(0, 0, 2);  // normalised
+    std::vector<Contact> four = cs;
+    four.push_back({Vector3d(0, 0.04, 0), Vector3d(0, -1, 0), mu});
+    four.push_back({Vector3d(0, -0.04, 0), Vector3d(0, 1, 0), mu});
+    for (const QualityResult& r : {EvaluateQuality(four, o), EvaluateQualityReference(four, o)}) {
+      ASSERT_TRUE(r.force_closure) << r.ToString();
+      EXPECT_NEAR(r.lift, mu, kAnalyticTol) << r.ToString();
+    }
+    EXPECT_EQ(EvaluateQuality(cs, o).lift, 0);  // no closure, no lift
+  }
+}
+
+TEST(QualityTest, LiftOfAStandingConesSideIsMuCosMinusSin) {
+  // Three contacts at 120° on the side of an upright cone of half-angle a, at the centre's
+  // height: a contact pressing with N pushes it down by N sin a and friction lifts it by at most
+  // mu N cos a along the slope; the m-edge cone reaches cos(pi / m) of that friction at worst.
+  const double a = 11 * M_PI / 180, mu = 0.3, r = 0.03;
+  for (int edges : {8, 64}) {
+    std::vector<Contact> cs;
+    for (int k = 0; k < 3; ++k) {
+      const double phi = 2 * M_PI * k / 3 + 0.1;
+      const Vector3d radial(std::cos(phi), std::sin(phi), 0);
+      cs.push_back({r * radial, -std::cos(a) * radial - std::sin(a) * Vector3d::UnitZ(), mu});
+    }
+    QualityOptions o = UnitFrame(edges);
+    o.torque_scale = r;
+    o.lift_direction = Vector3d::UnitZ();
+    const QualityResult q = EvaluateQuality(cs, o);
+    ASSERT_TRUE(q.force_closure) << q.ToString();
+    const double exact = mu * std::cos(a) - std::sin(a);
+    EXPECT_LE(q.lift, exact + kAnalyticTol) << q.ToString();
+    EXPECT_GE(q.lift, mu * std::cos(M_PI / edges) * std::cos(a) - std::sin(a) - kAnalyticTol)
+        << q.ToString();
+    EXPECT_NEAR(EvaluateQualityReference(cs, o).lift, q.lift, kFastVsReferenceRel * q.lift);
+  }
 }
 
 TEST(QualityTest, AbsDeterminantIsEigensBitForBit) {
