@@ -56,8 +56,13 @@ void AddPlanSettings(CLI::App* sub, PlanSettings* s) {
       ->check(CLI::PositiveNumber)
       ->capture_default_str();
   sub->add_flag("!--no-volume", s->plan.volume,
-                "Skip the 6-D wrench-hull volume (most of the plan's time); grasps.json then has "
-                "volume 0 and ties in epsilon keep generation order");
+                "Skip the 6-D wrench-hull volume and lift (most of the plan's time); grasps.json "
+                "then has volume and lift 0 and ties in epsilon keep generation order");
+  sub->add_option("--object-density", s->plan.object_density,
+                  "The objects' density (kg/m^3) for their weight: with a parallel jaw, the "
+                  "grasps that hold it (grasps.json holds_weight) rank first; 0: no weight")
+      ->check(CLI::NonNegativeNumber)
+      ->capture_default_str();
   sub->add_flag("!--no-support", s->plan.support,
                 "Only the paper's rules, even when the scene has a table (no support rules)");
 }

@@ -61,6 +61,17 @@ nlohmann::ordered_json GraspsJson(const GraspsFileInfo& info,
     o["stats"] = stats;
     o["graspable"] = plan.graspable;
     if (!plan.graspable) o["reason"] = plan.reason;
+    o["weight"] = Clean(plan.weight, 1e-9);
+    if (std::isfinite(plan.grip)) {
+      o["grip"] = Clean(plan.grip, 1e-9);
+    } else {
+      o["grip"] = nullptr;
+    }
+    if (plan.up_W) {
+      o["up"] = CleanVec(*plan.up_W, 1e-12);
+    } else {
+      o["up"] = nullptr;
+    }
     if (!plan.checks.empty()) o["checked_on"] = plan.checked_on;
     o["grasps"] = nlohmann::ordered_json::array();
     int rank = 1;
@@ -71,6 +82,16 @@ nlohmann::ordered_json GraspsJson(const GraspsFileInfo& info,
       j["epsilon"] = Clean(g.quality.epsilon, 1e-12);
       j["volume"] = Clean(g.quality.volume, 1e-15);
       j["force_closure"] = g.quality.force_closure;
+      if (plan.up_W) {
+        j["lift"] = Clean(g.quality.lift, 1e-12);
+      } else {
+        j["lift"] = nullptr;
+      }
+      if (planning::WeightKnown(plan)) {
+        j["holds_weight"] = planning::HoldsWeight(plan, g.quality);
+      } else {
+        j["holds_weight"] = nullptr;
+      }
       j["primitive"] = g.candidate.primitive;
       j["rule"] = g.candidate.rule;
       j["preshape"] = g.candidate.preshape;

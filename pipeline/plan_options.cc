@@ -20,6 +20,8 @@ planning::PlannerOptions MakePlannerOptions(const PlanOptions& s) {
   if (s.rotations) options.generation.rotations = s.rotations;
   if (s.flips) options.generation.flips = s.flips;
   options.tester.compute_volume = s.volume;
+  options.tester.compute_lift = s.volume;  // both need the whole hull: --no-volume skips it
+  options.object_density = s.object_density;
   options.threads = s.threads > 0 ? s.threads : std::max(1u, std::thread::hardware_concurrency());
   std::string error;
   if (!options.IsValid(&error)) throw std::invalid_argument(error);

@@ -24,6 +24,8 @@ struct PlanOptions {
   bool volume = true;  ///< Compute the 6-D hull volume of every force-closure grasp.
   /// Use the support rules when the scene has a table (docs/planner.md, "Objects on a table").
   bool support = true;
+  /// kg/m³: the objects' density, for their weight (PlannerOptions::object_density).
+  double object_density = 500;
   /// Told each object's planning progress; empty: nobody.
   ProgressCallback progress;
 };

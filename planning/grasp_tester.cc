@@ -100,7 +100,8 @@ struct Trace {
 std::optional<ObstaclesLeftOut> LeftOut(const GraspScene& scene, const GraspScene& smaller) {
   if (!internal::SameMesh(scene.object_W, smaller.object_W) ||
       scene.object_material != smaller.object_material || scene.center_W != smaller.center_W ||
-      scene.torque_scale != smaller.torque_scale || scene.arm != smaller.arm) {
+      scene.torque_scale != smaller.torque_scale || scene.up_W != smaller.up_W ||
+      scene.arm != smaller.arm) {
     return std::nullopt;
   }
   ObstaclesLeftOut out;
@@ -971,6 +972,7 @@ GraspResult GraspTester::Run(const GraspCandidate& candidate, internal::Trace* t
       q.center = scene_.center_W;
       q.torque_scale = scene_.torque_scale;
       q.compute_volume = options_.compute_volume;
+      if (options_.compute_lift) q.lift_direction = scene_.up_W;
       std::vector<Contact> cs;
       for (const auto& c : r.contacts) cs.push_back(c.contact);
       r.quality = EvaluateQuality(cs, q);

@@ -42,6 +42,9 @@ struct TesterOptions {
   double max_step = 5e-3;
   int friction_edges = 8;      ///< Friction-cone edges for the quality measure.
   bool compute_volume = true;  ///< Also the 6-D hull volume (used to break epsilon ties).
+  /// Also the lift along the scene's up_W when it has one (QualityResult::lift; the whole hull, as
+  /// the volume needs).
+  bool compute_lift = true;
   /// Threads (>= 1) to build the object's two bounding-volume trees side by side (they do not
   /// depend on it); the planner passes its own count.
   int threads = 1;
@@ -95,6 +98,9 @@ struct GraspScene {
   std::string object_material = "plastic";  ///< For the friction table.
   Eigen::Vector3d center_W = Eigen::Vector3d::Zero();  ///< Torque reference point c.
   double torque_scale = 0.1;                     ///< ρ, m: largest distance from c to the surface.
+  /// The direction against gravity (unit) when known, e.g. the support's normal: each grasp's
+  /// QualityResult::lift is measured along it (TesterOptions::compute_lift).
+  std::optional<Eigen::Vector3d> up_W;
   std::vector<model::TriangleMesh> obstacles_W;  ///< Never grasped; never to be passed through.
   /// Occupied cells (e.g. an OctoMap of a cloud's other objects and table, with the unknown space
   /// behind them), collided with like obstacles. Empty: none.

@@ -105,6 +105,17 @@ double HandSpan(const hand::HandModel& hand) {
   return span;
 }
 
+double JawGrip(const hand::HandModel& hand) {
+  if (!hand.parallel_jaw()) return std::numeric_limits<double>::infinity();
+  double grip = 0;
+  for (const auto& finger : hand.fingers()) {
+    const double effort = hand.joints()[finger.proximal_joint].effort;
+    if (!(effort > 0)) return std::numeric_limits<double>::infinity();
+    grip += effort;
+  }
+  return grip;
+}
+
 double MostFriction(const hand::HandModel& hand, const std::string& object_material) {
   double mu = 0;
   for (const auto& link : hand.links()) {

@@ -41,6 +41,12 @@ struct Graspability {
 /// for a hand with fewer than two fingers.
 double HandSpan(const hand::HandModel& hand);
 
+/// The force a parallel jaw's fingers press an object with together, N: the sum of its fingers'
+/// URDF efforts (Franka: 2 × 20 N), the force `simulate` drives each with. Infinity for a hand
+/// with revolute fingers (a contact's force depends on where along the finger it lies) or a
+/// finger whose effort is 0 (not given): the grip is then not known.
+double JawGrip(const hand::HandModel& hand);
+
 /// The most friction the hand's contact links have with `object_material` (the friction table,
 /// friction.h). Throws std::invalid_argument for an unknown material.
 double MostFriction(const hand::HandModel& hand, const std::string& object_material);

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <atomic>
 #include <chrono>
+#include <cmath>
 #include <memory>
 #include <numeric>
 #include <sstream>
@@ -13,6 +14,9 @@
 
 namespace planning {
 
+// m/s², the gravity `simulate` applies: an object's weight per kg.
+constexpr double kGravity = 9.81;
+
 bool PlannerOptions::IsValid(std::string* error) const {
   if (!generation.IsValid(error) || !tester.IsValid(error)) return false;
   std::ostringstream os;
@@ -20,8 +24,20 @@ bool PlannerOptions::IsValid(std::string* error) const {
   if (!(standoff_margin >= 0) || !std::isfinite(standoff_margin)) {
     os << "standoff_margin must be finite and >= 0; got " << standoff_margin;
   }
+  if (!(object_density >= 0) || !std::isfinite(object_density)) {
+    os << "object_density must be finite and >= 0; got " << object_density;
+  }
   if (error) *error = os.str();
   return os.str().empty();
+}
+
+bool WeightKnown(const ObjectPlan& plan) {
+  return plan.up_W && std::isfinite(plan.grip) && plan.weight > 0;
+}
+
+bool HoldsWeight(const ObjectPlan& plan, const QualityResult& quality) {
+  if (!WeightKnown(plan)) return true;
+  return quality.force_closure && quality.lift * plan.grip >= kWeightMargin * plan.weight;
 }
 
 bool RanksBefore(const GraspResult& a, int index_a, const GraspResult& b, int index_b) {
@@ -40,6 +56,8 @@ ObjectPlan PlanObject(const std::string& name, const std::vector<model::Primitiv
   plan.object = name;
   TesterOptions tester_options = options.tester;
   tester_options.threads = std::max(1, options.threads);
+  if (!scene.up_W && options.generation.support) scene.up_W = options.generation.support->nhat_W;
+  plan.up_W = scene.up_W;
   const GraspTester tester(hand, std::move(scene), tester_options);
   GenerationOptions gen = options.generation;
   if (hand.parallel_jaw()) {
@@ -103,6 +121,14 @@ ObjectPlan PlanObject(const std::string& name, const std::vector<model::Primitiv
   }
   std::sort(order.begin(), order.end(),
             [&](int a, int b) { return RanksBefore(results[a], a, results[b], b); });
+  double volume = 0;
+  for (const auto& p : primitives) volume += model::Volume(p);
+  plan.weight = options.object_density * volume * kGravity;
+  plan.grip = JawGrip(hand);
+  if (options.ranking.weight) {
+    std::stable_partition(order.begin(), order.end(),
+                          [&](int i) { return HoldsWeight(plan, results[i].quality); });
+  }
   if (!primitives.empty()) {
     const Graspability g = AssessGraspability(primitives, HandSpan(hand),
                                               MostFriction(hand, tester.scene().object_material),
@@ -182,6 +208,7 @@ void CrossCheckAndRank(const hand::HandModel& hand, GraspScene other, const std:
   TesterOptions tester_options = options.tester;
   tester_options.threads = std::max(1, options.threads);
   tester_options.compute_volume = false;  // the check's epsilon is all the ranking uses
+  tester_options.compute_lift = false;
   // When the bare scene is the check's with obstacles left out (as a cloud's plan makes it), a
   // check whose run did not rest on those obstacles is its own bare check (GraspTester::Test).
   std::optional<ObstaclesLeftOut> left_out;
@@ -239,6 +266,8 @@ void CrossCheckAndRank(const hand::HandModel& hand, GraspScene other, const std:
     checks[rest[k]].holding_friction = HoldingFriction(ContactsOf(plan->ranked[rest[k]]), mu_cap);
     if (!agree) check(rest[k]);
   });
+  std::vector<char> weight_held(n);
+  for (int i = 0; i < n; ++i) weight_held[i] = HoldsWeight(*plan, plan->ranked[i].quality);
   std::vector<int> order(n);
   std::iota(order.begin(), order.end(), 0);
   std::sort(order.begin(), order.end(), [&](int a, int b) {
@@ -248,6 +277,7 @@ void CrossCheckAndRank(const hand::HandModel& hand, GraspScene other, const std:
     if (key.check && ca.quality.force_closure != cb.quality.force_closure) {
       return ca.quality.force_closure;
     }
+    if (key.weight && weight_held[a] != weight_held[b]) return weight_held[a] > weight_held[b];
     if (key.bare && ca.bare_force_closure != cb.bare_force_closure) return ca.bare_force_closure;
     if (key.critical && ca.critical_contacts != cb.critical_contacts) {
       return ca.critical_contacts < cb.critical_contacts;

@@ -27,6 +27,9 @@ struct PlannerOptions {
   double standoff_margin = 0.025;  ///< m beyond the open hand's reach: the start is clear of it.
   int threads = 1;                 ///< >= 1.
   RankingKeys ranking;             ///< The keys CrossCheckAndRank orders by (all by default).
+  /// kg/m³: the object's density, for its weight (the primitives' volume; graspability's `weight`
+  /// rule); 500 as `simulate` assumes; 0 turns the rule off.
+  double object_density = 500;
   bool IsValid(std::string* error) const;
 };
 
@@ -92,10 +95,18 @@ struct ObjectPlan {
   /// Evaluated grasps, best first; none when the object is not graspable.
   std::vector<GraspResult> ranked;
   /// AssessGraspability of the object's primitives, with the most friction the hand's contact links
-  /// have with its material (MostFriction) and the hand's span (HandSpan): false, with the reason,
+  /// have with its material (MostFriction), the hand's span (HandSpan) and grip (HandGrip), and the
+  /// weight of the primitives' volume at PlannerOptions::object_density: false, with the reason,
   /// for an object this hand cannot hold with these materials (graspability.h).
   bool graspable = true;
   std::string reason;
+  /// N: the weight of the primitives' volume at PlannerOptions::object_density, and the hand's
+  /// grip (JawGrip; infinity when not known).
+  double weight = 0;
+  double grip = std::numeric_limits<double>::infinity();
+  /// The direction against gravity the grasps' lift is measured along (GraspScene::up_W, or the
+  /// support's normal); unset: none is known and every lift is 0.
+  std::optional<Eigen::Vector3d> up_W;
   PlanStats stats;
   /// After CrossCheckAndRank: what the checks ran on, and one check per grasp of `ranked`.
   std::string checked_on;
@@ -103,9 +114,11 @@ struct ObjectPlan {
 };
 
 /// Plans one object. `primitives` generate the candidates; `scene` holds the mesh they are tested
-/// on and the obstacles. An object that is not graspable (ObjectPlan::graspable) is still planned
-/// (its stats count every candidate), but its `ranked` is left empty: no first grasp that cannot
-/// hold. `progress`, if given, is called from worker threads with (done, total).
+/// on and the obstacles (its up_W, when unset, is the support's normal). The grasps that hold the
+/// object's weight (HoldsWeight) come first, each group ranked by RanksBefore. An object that is
+/// not graspable (ObjectPlan::graspable) is still planned (its stats count every candidate), but
+/// its `ranked` is left empty: no first grasp that cannot hold. `progress`, if given, is called
+/// from worker threads with (done, total).
 ObjectPlan PlanObject(const std::string& name, const std::vector<model::Primitive>& primitives,
                       const hand::HandModel& hand, GraspScene scene, const PlannerOptions& options,
                       const std::function<void(int, int)>& progress = nullptr);
@@ -115,7 +128,8 @@ ObjectPlan PlanObject(const std::string& name, const std::vector<model::Primitiv
 /// object, e.g. its fitted primitives, with the same obstacles), and when none of them holds
 /// there too (the two models disagree about the object) every other evaluated grasp as well;
 /// records the checks under the name `checked_on`, and re-ranks by
-/// 1. force closure on the check (true first), and among those that hold there, force closure of
+/// 1. force closure on the check (true first), among those that hold there the grasps that hold the
+///    object's weight (HoldsWeight; true first), and force closure of
 ///    the check re-executed in `bare` (`other` with only the obstacles known for certain, e.g.
 ///    the table; true first: a closure that does not rest on the uncertain ones; when no bare
 ///    scene is given, e.g. `other` has no uncertain obstacles, the check's closure stands for it),
@@ -146,6 +160,21 @@ double HoldingFriction(const std::vector<Contact>& contacts, double mu_max,
 /// How many of `contacts` a force closure depends on: the contacts whose removal (each alone, the
 /// others kept) leaves no force closure. 0 when `contacts` have none; at most contacts.size().
 int CriticalContacts(const std::vector<Contact>& contacts);
+
+/// A grasp holds its object's weight when its lift (QualityResult::lift, along the scene's up)
+/// times the hand's grip is at least this many times the weight: `simulate` lifts and shakes at up
+/// to 1.32 g, and the plan's model is not the object. Chosen on the physics of seeds 801–820 with
+/// the Franka Hand (top-1 grasps dropped at 0.2–1.45 times their weight, held from 1.8).
+constexpr double kWeightMargin = 1.5;
+
+/// Whether a grasp of quality `quality` holds `plan`'s object's weight: force closure and
+/// lift × grip ≥ kWeightMargin × weight. True whatever the grasp when the grip (a hand with
+/// revolute fingers), the weight (density 0) or the up (no support) is not known: the rule then
+/// orders nothing.
+bool HoldsWeight(const ObjectPlan& plan, const QualityResult& quality);
+
+/// Whether HoldsWeight can tell: `plan` has an up, a finite grip and a weight above 0.
+bool WeightKnown(const ObjectPlan& plan);
 
 /// Epsilon, then volume, descending; ties by generation order (the `index` of each result).
 bool RanksBefore(const GraspResult& a, int index_a, const GraspResult& b, int index_b);

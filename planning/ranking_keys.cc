@@ -9,7 +9,8 @@ namespace planning {
 
 RankingKeys RankingKeysWithout(const std::string& without) {
   RankingKeys keys;
-  const std::array<std::pair<const char*, bool*>, 6> names{{{"check", &keys.check},
+  const std::array<std::pair<const char*, bool*>, 7> names{{{"check", &keys.check},
+                                                            {"weight", &keys.weight},
                                                             {"bare", &keys.bare},
                                                             {"critical", &keys.critical},
                                                             {"epsilon", &keys.epsilon},
@@ -24,8 +25,8 @@ RankingKeys RankingKeysWithout(const std::string& without) {
     }
     if (key == nullptr) {
       throw std::invalid_argument("ranking_without: unknown key \"" + name +
-                                  "\" (the keys: check, bare, critical, epsilon, friction, "
-                                  "shifted)");
+                                  "\" (the keys: check, weight, bare, critical, epsilon, "
+                                  "friction, shifted)");
     }
     if (!*key) throw std::invalid_argument("ranking_without: \"" + name + "\" given twice");
     *key = false;

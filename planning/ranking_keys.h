@@ -12,6 +12,9 @@ namespace planning {
 /// it only no longer orders.
 struct RankingKeys {
   bool check = true;     ///< "check": force closure on the check (the other model), held first.
+  /// "weight": among those, the grasps that hold the object's weight with the jaw's grip
+  /// (HoldsWeight) first; also the first key of PlanObject's own order.
+  bool weight = true;
   bool bare = true;      ///< "bare": among those, force closure of the bare check, held first.
   bool critical = true;  ///< "critical": the check's critical contacts, ascending.
   bool epsilon = true;   ///< "epsilon": the worse of the two epsilons, descending.

@@ -7,7 +7,8 @@
 # and among those without, and of every simulated grasp held without force closure on the truth
 # and by epsilon bin with it.
 # Usage: scripts/sim_physics.sh [FIRST [LAST [OUT [TOP]]]]   (default 1 10 out/sim_physics 1)
-# Environment: PRIMGRASP_BIN (default build/primgrasp), TALLY_ONLY=1 (only count OUT again),
+# Environment: PRIMGRASP_BIN (default build/primgrasp), PLAN_ARGS (more `plan` options, e.g.
+# "--ranking-without weight"), TALLY_ONLY=1 (only count OUT again),
 # SIMULATE_ARGS (more options of `simulate`, e.g. "--gear-hold 0 --close-freely"), RESIMULATE=1
 # (keep OUT's scenes and plans; run `simulate` again), HAND (a bundled hand, e.g. franka, or a hand
 # folder: --hand for every plan, evaluate and simulate).
@@ -25,8 +26,9 @@ for seed in $(seq "$first" "$last"); do
   d="$out/$seed"
   if [ -z "${RESIMULATE:-}" ]; then
     "$bin" generate --seed "$seed" --objects 1-3 --out "$d/scene" > /dev/null
+    # shellcheck disable=SC2086 # PLAN_ARGS is a list of options
     "$bin" plan "$d/scene/cloud.pcd" "${hand[@]}" --out "$d/plan" --seed "$seed" --no-pictures \
-      --reproducible > "$d/plan.txt" 2>&1 || { echo "seed $seed: plan failed: $(tail -1 "$d/plan.txt")"; continue; }
+      --reproducible ${PLAN_ARGS:-} > "$d/plan.txt" 2>&1 || { echo "seed $seed: plan failed: $(tail -1 "$d/plan.txt")"; continue; }
     "$bin" evaluate "$d/plan/grasps.json" --model "$d/scene/truth.yaml" "${hand[@]}" --json \
       > "$d/evaluate.json"
   fi

@@ -609,7 +609,7 @@ TEST(PlannerTest, RankingKeysAreLeftOutByName) {
   EXPECT_TRUE(two.check && two.bare && two.epsilon && two.friction);
   EXPECT_FALSE(two.critical || two.shifted);
   EXPECT_THROW_MESSAGE(RankingKeysWithout("critical,volume"),
-                       "unknown key \"volume\" \\(the keys: check, bare");
+                       "unknown key \"volume\" \\(the keys: check, weight, bare");
   EXPECT_THROW_MESSAGE(RankingKeysWithout("bare,bare"), "\"bare\" given twice");
   EXPECT_THROW_MESSAGE(RankingKeysWithout("bare,"), "a trailing comma");
   EXPECT_THROW_MESSAGE(RankingKeysWithout(",bare"), "unknown key \"\"");

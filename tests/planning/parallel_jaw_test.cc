@@ -3,6 +3,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <set>
 #include <string>
@@ -103,10 +104,9 @@ TEST(JawPlannerTest, RoundShapesArePinchedOnlyWhereTheirDiameterFits) {
   }
 }
 
-TEST(JawPlannerTest, ABox5cmWideIsPinchedByBothPadsWithForceClosure) {
-  const Eigen::Vector3d size(0.05, 0.03, 0.1);
-  const GraspTester tester(Franka(), BoxScene(size), TesterOptions{});
-  // From above onto the top face, the pads closing along x across the 5 cm width.
+// A box_pinch from 12 cm above the top face of a box of `size` centred at the origin, the jaw
+// opened to 7 cm, its pads closing along x.
+GraspCandidate PinchFromAbove(const Eigen::Vector3d& size) {
   GraspCandidate c;
   c.primitive = "box";
   c.rule = "box_pinch";
@@ -116,6 +116,14 @@ TEST(JawPlannerTest, ABox5cmWideIsPinchedByBothPadsWithForceClosure) {
   c.X_WH_start.linear() =
       model::RotationFromZX(-Eigen::Vector3d::UnitZ(), Eigen::Vector3d::UnitX());
   c.X_WH_start.translation() = c.p_W_target + Eigen::Vector3d(0, 0, 0.12);
+  return c;
+}
+
+TEST(JawPlannerTest, ABox5cmWideIsPinchedByBothPadsWithForceClosure) {
+  const Eigen::Vector3d size(0.05, 0.03, 0.1);
+  const GraspTester tester(Franka(), BoxScene(size), TesterOptions{});
+  // From above onto the top face, the pads closing along x across the 5 cm width.
+  const GraspCandidate c = PinchFromAbove(size);
   // The jaw opens to the candidate's width: each finger 35 mm out.
   const hand::HandState open = tester.OpenState(c);
   EXPECT_NEAR(open.q[Franka().fingers()[0].proximal_joint], 0.035, kTol);
@@ -135,6 +143,89 @@ TEST(JawPlannerTest, ABox5cmWideIsPinchedByBothPadsWithForceClosure) {
   constexpr double kStopTol = 1e-3;  // contact tolerance 0.5 mm, plus the bisection's last step
   for (const auto& f : Franka().fingers()) {
     EXPECT_NEAR(r.closed.q[f.proximal_joint], size.x() / 2, kStopTol);
+  }
+}
+
+TEST(JawPlannerTest, APinchAcrossABoxLiftsTheFrictionPerNewtonOfGrip) {
+  // The pads on the box's +-x faces: an edge of each cone points up (t1 = z), and the two pads'
+  // vertical forces balance about the centre, so a newton of grip lifts mu = 0.3 N.
+  const Eigen::Vector3d size(0.05, 0.03, 0.1);
+  GraspScene scene = BoxScene(size);
+  scene.up_W = Eigen::Vector3d::UnitZ();
+  const GraspTester tester(Franka(), scene, TesterOptions{});
+  const GraspCandidate c = PinchFromAbove(size);
+  const GraspResult r = tester.Test(c);
+  ASSERT_EQ(r.outcome, Outcome::kEvaluated);
+  ASSERT_TRUE(r.quality.force_closure) << r.quality.reason;
+  EXPECT_NEAR(r.quality.lift, 0.3, 1e-9);
+  // Without an up, or without the lift asked for, there is none.
+  EXPECT_EQ(GraspTester(Franka(), BoxScene(size), TesterOptions{}).Test(c).quality.lift, 0);
+  TesterOptions no_lift;
+  no_lift.compute_lift = false;
+  EXPECT_EQ(GraspTester(Franka(), scene, no_lift).Test(c).quality.lift, 0);
+}
+
+TEST(JawPlannerTest, TheGraspsThatHoldTheWeightRankFirst) {
+  // A 6 x 4 x 12 cm plastic box standing on a table (its top at z = -0.06, the box's foot).
+  const Eigen::Vector3d size(0.06, 0.04, 0.12);
+  GraspScene scene = BoxScene(size);
+  Eigen::Isometry3d X_WT = Eigen::Isometry3d::Identity();
+  X_WT.translation().z() = -0.06 - 0.01;
+  scene.obstacles_W.push_back(model::Tessellate(model::Box(1.2, 0.8, 0.02)).Transformed(X_WT));
+  PlannerOptions o;
+  o.tester.compute_volume = true;
+  SupportPlane table;
+  table.p_W = Eigen::Vector3d(0, 0, -0.06);
+  o.generation.support = table;
+  o.object_density = 0;  // no weight: the plain order
+  const std::vector<model::Primitive> box = {Make("box", model::Box(size.x(), size.y(), size.z()))};
+  const ObjectPlan plain = PlanObject("box", box, Franka(), scene, o);
+  EXPECT_DOUBLE_EQ(plain.grip, 40);  // two fingers of 20 N (hand.urdf)
+  ASSERT_TRUE(plain.up_W.has_value());
+  EXPECT_FALSE(WeightKnown(plain));
+  // A density at which some force-closure grasps hold the weight and some do not: the median
+  // grasp's lift x grip / 1.5.
+  std::vector<double> lifts;
+  for (const auto& r : plain.ranked) {
+    if (r.quality.force_closure) lifts.push_back(r.quality.lift);
+  }
+  ASSERT_GE(lifts.size(), 4u);
+  std::sort(lifts.begin(), lifts.end());
+  const double volume = size.prod();
+  const double weight = lifts[lifts.size() / 2] * 40 / kWeightMargin;
+  EXPECT_GT(lifts.front() * 40 / kWeightMargin, 0);
+  ASSERT_LT(lifts.front(), lifts.back());
+  o.object_density = weight / (volume * 9.81);
+  const ObjectPlan heavy = PlanObject("box", box, Franka(), scene, o);
+  EXPECT_NEAR(heavy.weight, weight, 1e-12);
+  ASSERT_TRUE(WeightKnown(heavy));
+  ASSERT_EQ(heavy.ranked.size(), plain.ranked.size());  // the same grasps, reordered
+  int holders = 0;
+  bool seen_other = false;
+  for (const auto& r : heavy.ranked) {
+    const bool holds = HoldsWeight(heavy, r.quality);
+    EXPECT_EQ(holds, r.quality.force_closure && r.quality.lift * 40 >= kWeightMargin * weight);
+    EXPECT_FALSE(holds && seen_other) << "a grasp that holds the weight after one that does not";
+    seen_other = seen_other || !holds;
+    holders += holds;
+  }
+  EXPECT_GT(holders, 0);
+  EXPECT_LT(holders, static_cast<int>(lifts.size()));
+  // Each group keeps the plain order (epsilon, volume, generation).
+  for (size_t i = 1; i < heavy.ranked.size(); ++i) {
+    const auto& a = heavy.ranked[i - 1];
+    const auto& b = heavy.ranked[i];
+    if (HoldsWeight(heavy, a.quality) == HoldsWeight(heavy, b.quality)) {
+      EXPECT_GE(a.quality.epsilon, b.quality.epsilon);
+    }
+  }
+  // Left out of the ranking, the weight orders nothing.
+  o.ranking.weight = false;
+  const ObjectPlan unordered = PlanObject("box", box, Franka(), scene, o);
+  ASSERT_EQ(unordered.ranked.size(), plain.ranked.size());
+  for (size_t i = 0; i < plain.ranked.size(); ++i) {
+    EXPECT_EQ(unordered.ranked[i].candidate.X_WH_start.matrix(),
+              plain.ranked[i].candidate.X_WH_start.matrix());
   }
 }
 
