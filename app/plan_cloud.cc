@@ -62,7 +62,7 @@ void AddCloudPlanSettings(CLI::App* sub, pipeline::CloudPlanOptions* s) {
       ->capture_default_str();
   sub->add_option("--ranking-without", s->ranking_without,
                   "For clouds, with --ranking robust: leave these keys of the ranking out, e.g. "
-                  "critical,shifted (check, bare, critical, epsilon, friction, shifted; "
+                  "critical,shifted (check, weight, bare, critical, epsilon, friction, shifted; "
                   "docs/planner.md), to measure what each earns");
 }
 

@@ -249,6 +249,7 @@ nlohmann::ordered_json BatchOptionsJson(const BatchItemOptions& o) {
                            {"ranking", c.ranking}};
   // Only when set, so that a summary written without it still matches a run that sets none.
   if (!c.ranking_without.empty()) j["ranking_without"] = c.ranking_without;
+  if (p.object_density != PlanOptions{}.object_density) j["object_density"] = p.object_density;
   return j;
 }
 

@@ -183,7 +183,10 @@ planning::ObjectPlan PlanFittedObject(const model::Scene& fitted, const model::S
                                       const planning::PlannerOptions& options,
                                       const CloudPlanOptions& cs, const MeshCache* cache,
                                       const ProgressCallback& progress) {
-  planning::ObjectPlan plan = PlanOne(fitted.objects.at(t), scene, hand, options, progress);
+  // The keys left out apply to the plan's own order too (its weight key).
+  planning::PlannerOptions keyed = options;
+  if (cs.ranking == "robust") keyed.ranking = planning::RankingKeysWithout(cs.ranking_without);
+  planning::ObjectPlan plan = PlanOne(fitted.objects.at(t), scene, hand, keyed, progress);
   if (cs.ranking == "robust") {
     // The same grasps on the object's other model (its primitives if the plan touched the
     // reconstructed mesh, and the other way round), made of the slipperiest material; the same
@@ -216,10 +219,8 @@ planning::ObjectPlan PlanFittedObject(const model::Scene& fitted, const model::S
     bare.obstacle_voxels_built = nullptr;
     // Nothing to leave out (one object, no voxels): the bare check would be the check.
     const bool same = others == 0 && check.obstacle_voxels_W.empty();
-    planning::PlannerOptions ranking = options;
-    ranking.ranking = planning::RankingKeysWithout(cs.ranking_without);
     planning::CrossCheckAndRank(hand, std::move(check),
-                                on_primitives ? "reconstructed" : "primitives", ranking, &plan,
+                                on_primitives ? "reconstructed" : "primitives", keyed, &plan,
                                 same ? std::nullopt : std::make_optional(std::move(bare)));
   }
   return plan;

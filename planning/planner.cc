@@ -57,7 +57,7 @@ ObjectPlan PlanObject(const std::string& name, const std::vector<model::Primitiv
   TesterOptions tester_options = options.tester;
   tester_options.threads = std::max(1, options.threads);
   if (!scene.up_W && options.generation.support) scene.up_W = options.generation.support->nhat_W;
-  plan.up_W = scene.up_W;
+  if (tester_options.compute_lift) plan.up_W = scene.up_W;
   const GraspTester tester(hand, std::move(scene), tester_options);
   GenerationOptions gen = options.generation;
   if (hand.parallel_jaw()) {
@@ -291,7 +291,7 @@ void CrossCheckAndRank(const hand::HandModel& hand, GraspScene other, const std:
     if (key.friction && ca.holding_friction != cb.holding_friction) {
       return ca.holding_friction < cb.holding_friction;
     }
-    return a < b;  // the former rank: the plan's epsilon, then volume, then generation order
+    return a < b;  // the former rank: the plan's weight, epsilon, volume, generation order
   });
   // The leading grasps (up to kShiftedLeaders that hold on the check, bare alike) again on the
   // bare check (the check without a bare scene) from starts kShiftedStart off along the palm's x
@@ -300,7 +300,8 @@ void CrossCheckAndRank(const hand::HandModel& hand, GraspScene other, const std:
   while (options.ranking.shifted && leaders < std::min(n, kShiftedLeaders) &&
          checks[order[leaders]].quality.force_closure &&
          (!options.ranking.bare ||
-          checks[order[leaders]].bare_force_closure == checks[order[0]].bare_force_closure)) {
+          checks[order[leaders]].bare_force_closure == checks[order[0]].bare_force_closure) &&
+         (!options.ranking.weight || weight_held[order[leaders]] == weight_held[order[0]])) {
     ++leaders;
   }
   if (leaders > 1) {

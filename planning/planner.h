@@ -26,9 +26,9 @@ struct PlannerOptions {
   TesterOptions tester;
   double standoff_margin = 0.025;  ///< m beyond the open hand's reach: the start is clear of it.
   int threads = 1;                 ///< >= 1.
-  RankingKeys ranking;             ///< The keys CrossCheckAndRank orders by (all by default).
-  /// kg/m³: the object's density, for its weight (the primitives' volume; graspability's `weight`
-  /// rule); 500 as `simulate` assumes; 0 turns the rule off.
+  RankingKeys ranking;  ///< The keys CrossCheckAndRank (and PlanObject: weight) order by (all).
+  /// kg/m³: the object's density, for its weight (the primitives' volume; HoldsWeight); 500 as
+  /// `simulate` assumes; 0: no weight.
   double object_density = 500;
   bool IsValid(std::string* error) const;
 };
@@ -95,8 +95,7 @@ struct ObjectPlan {
   /// Evaluated grasps, best first; none when the object is not graspable.
   std::vector<GraspResult> ranked;
   /// AssessGraspability of the object's primitives, with the most friction the hand's contact links
-  /// have with its material (MostFriction), the hand's span (HandSpan) and grip (HandGrip), and the
-  /// weight of the primitives' volume at PlannerOptions::object_density: false, with the reason,
+  /// have with its material (MostFriction) and the hand's span (HandSpan): false, with the reason,
   /// for an object this hand cannot hold with these materials (graspability.h).
   bool graspable = true;
   std::string reason;
@@ -105,7 +104,7 @@ struct ObjectPlan {
   double weight = 0;
   double grip = std::numeric_limits<double>::infinity();
   /// The direction against gravity the grasps' lift is measured along (GraspScene::up_W, or the
-  /// support's normal); unset: none is known and every lift is 0.
+  /// support's normal); unset when none is known or the lift is not computed (every lift 0).
   std::optional<Eigen::Vector3d> up_W;
   PlanStats stats;
   /// After CrossCheckAndRank: what the checks ran on, and one check per grasp of `ranked`.
@@ -128,24 +127,24 @@ ObjectPlan PlanObject(const std::string& name, const std::vector<model::Primitiv
 /// object, e.g. its fitted primitives, with the same obstacles), and when none of them holds
 /// there too (the two models disagree about the object) every other evaluated grasp as well;
 /// records the checks under the name `checked_on`, and re-ranks by
-/// 1. force closure on the check (true first), among those that hold there the grasps that hold the
-///    object's weight (HoldsWeight; true first), and force closure of
-///    the check re-executed in `bare` (`other` with only the obstacles known for certain, e.g.
-///    the table; true first: a closure that does not rest on the uncertain ones; when no bare
-///    scene is given, e.g. `other` has no uncertain obstacles, the check's closure stands for it),
+/// 1. force closure on the check (true first), then (in either group) the grasps that hold the
+///    object's weight (HoldsWeight; true first), then among those that hold on the check, force
+///    closure of the check re-executed in `bare` (`other` with only the obstacles known for
+///    certain, e.g. the table; true first: a closure that does not rest on the uncertain ones; when
+///    no bare scene is given, e.g. `other` has no uncertain obstacles, the check's closure stands
+///    for it),
 /// 2. the check's critical contacts (CriticalContacts, ascending: a closure that survives the loss
 ///    of any one contact first; counted for checks of up to kMaxCriticalContacts contacts),
 /// 3. the worse of the two epsilons (descending),
 /// 4. the friction the check's contacts need (CrossCheck::check_friction, ascending),
 /// 5. the friction the plan's contacts need (CrossCheck::holding_friction, ascending),
-/// 6. the former rank (the plan's epsilon, volume, generation order);
+/// 6. the former rank (the plan's weight, epsilon, volume, generation order);
 /// then the leading grasps (up to kShiftedLeaders that hold on the check, all with the first one's
-/// bare closure) are re-executed in `bare` (or `other`, without it) from four starts kShiftedStart
-/// off along the palm's x and y axes, and ordered by how many of those hold (descending; ties keep
-/// the order above).
-/// So a grasp that holds on both models comes before one that holds on one only, and when the
-/// check rejects every grasp, the one nearest to holding comes first.
-/// Each key can be left out (`options.ranking`, RankingKeys): it then no longer orders.
+/// bare closure and weight) are re-executed in `bare` (or `other`, without it) from four starts
+/// kShiftedStart off along the palm's x and y axes, and ordered by how many of those hold
+/// (descending; ties keep the order above). So a grasp that holds on both models comes before one
+/// that holds on one only, and when the check rejects every grasp, the one nearest to holding comes
+/// first. Each key can be left out (`options.ranking`, RankingKeys): it then no longer orders.
 /// Deterministic for any `options.threads`.
 void CrossCheckAndRank(const hand::HandModel& hand, GraspScene other, const std::string& checked_on,
                        const PlannerOptions& options, ObjectPlan* plan,
@@ -164,7 +163,8 @@ int CriticalContacts(const std::vector<Contact>& contacts);
 /// A grasp holds its object's weight when its lift (QualityResult::lift, along the scene's up)
 /// times the hand's grip is at least this many times the weight: `simulate` lifts and shakes at up
 /// to 1.32 g, and the plan's model is not the object. Chosen on the physics of seeds 801–820 with
-/// the Franka Hand (top-1 grasps dropped at 0.2–1.45 times their weight, held from 1.8).
+/// the Franka Hand, ranked without the weight: of the force-closure top-1 grasps, all but one that
+/// held lift 1.77 times their weight or more, and 6 of the 8 that dropped less than 1.5 times.
 constexpr double kWeightMargin = 1.5;
 
 /// Whether a grasp of quality `quality` holds `plan`'s object's weight: force closure and

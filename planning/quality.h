@@ -98,7 +98,8 @@ struct QualityResult {
   /// torque about c, per newton of their total normal force: max s with [s u; 0] in the GWS,
   /// whose points are the wrenches of contact forces within the (polyhedral) cones whose normal
   /// components sum to 1 N. With u against gravity and c the centre of mass, a grip of G newtons
-  /// holds a weight of at most G * lift. 0 without force closure or when not asked for.
+  /// holds a weight of at most G * lift. 0 without force closure, when not asked for, and in the
+  /// rare case that both the completed hull and qhull fail (`method` says so).
   double lift = 0;
   /// Why there is no force closure (empty when there is).
   std::string reason;

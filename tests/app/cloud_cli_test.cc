@@ -58,10 +58,11 @@ double DeepestBelowTable(const nlohmann::json& grasps, const model::Scene& scene
 
 // Robust ranking (the default): each force-closure grasp of a plan from a cloud is checked on the
 // primitives (every grasp when none of those holds there too) and ranked by the check's force
-// closure, the bare check's, the check's critical contacts (fewer first), then the worse epsilon;
-// the leading grasps (up to 5 holding on the check, bare alike) then by how many shifted starts
-// hold (more first); the fields are added, the contract's are all there.
-// With a table: no start pose comes from below it, and the support rules are there.
+// closure, the weight (not known for the Barrett hand: `holds_weight` null), the bare check's, the
+// check's critical contacts (fewer first), then the worse epsilon; the leading grasps (up to 5
+// holding on the check, bare alike) then by how many shifted starts hold (more first); the fields
+// are added, the contract's are all there. With a table: no start pose comes from below it, and the
+// support rules are there.
 void ExpectRobustRankingAndStartsFromAbove(const nlohmann::json& grasps,
                                            const model::Scene& fitted) {
   int support_rules = 0;
