@@ -339,12 +339,22 @@ std::vector<Eigen::Vector3f> CloudNeighbours::Normals(const std::vector<int>& in
   }
   CheckIndices(indices, "Normals");
   std::vector<Eigen::Vector3f> out(indices.size(), Eigen::Vector3f::Zero());
-  if (k == 0 && max_radius > radius) {
-    // PCA as pcl::NormalEstimation does it (mean and covariance, then pcl::eigen33), with the
-    // radius widened where the neighbours lie along a line or are too few.
-    const int chunks = internal::Chunks(indices.size(), threads);
-    model::ParallelFor(chunks, threads, [&](int c) {
-      const size_t begin = indices.size() * c / chunks, end = indices.size() * (c + 1) / chunks;
+  // v as point p's unit normal facing the sensor origin; zero when v gives none.
+  const auto facing_sensor = [](Eigen::Vector3f v, const Eigen::Vector3f& p) -> Eigen::Vector3f {
+    if (!v.allFinite() || v.squaredNorm() < 0.5f) return Eigen::Vector3f::Zero();
+    v.normalize();
+    if (v.dot(-p) < 0) v = -v;
+    return v;
+  };
+  const bool widen = k == 0 && max_radius > radius;
+  // Contiguous chunks over the shared (read-only) tree.
+  const int chunks = internal::Chunks(indices.size(), threads);
+  model::ParallelFor(chunks, threads, [&](int c) {
+    const size_t begin = indices.size() * c / chunks, end = indices.size() * (c + 1) / chunks;
+    if (begin == end) return;
+    if (widen) {
+      // PCA as pcl::NormalEstimation does it (mean and covariance, then pcl::eigen33), with the
+      // radius widened where the neighbours lie along a line or are too few.
       pcl::Indices found;
       std::vector<float> d2;
       for (size_t j = begin; j < end; ++j) {
@@ -363,22 +373,15 @@ std::vector<Eigen::Vector3f> CloudNeighbours::Normals(const std::vector<int>& in
               v = vectors.col(0);
             }
           }
-          if ((!line || r >= max_radius) && v.allFinite() && v.squaredNorm() >= 0.5f) {
-            v.normalize();
-            if (v.dot(-points_[indices[j]]) < 0) v = -v;
-            out[j] = v;
+          if (!line || r >= max_radius) {
+            out[j] = facing_sensor(v, points_[indices[j]]);
+            break;
           }
-          if (!line || r >= max_radius) break;
         }
       }
-    });
-    return out;
-  }
-  // Contiguous chunks, one NormalEstimation each over the shared (read-only) tree.
-  const int chunks = internal::Chunks(indices.size(), threads);
-  model::ParallelFor(chunks, threads, [&](int c) {
-    const size_t begin = indices.size() * c / chunks, end = indices.size() * (c + 1) / chunks;
-    if (begin == end) return;
+      return;
+    }
+    // One NormalEstimation a chunk.
     pcl::NormalEstimation<pcl::PointXYZ, pcl::Normal> ne;
     ne.setInputCloud(impl_->cloud);
     ne.setIndices(std::make_shared<pcl::Indices>(indices.begin() + begin, indices.begin() + end));
@@ -392,13 +395,9 @@ std::vector<Eigen::Vector3f> CloudNeighbours::Normals(const std::vector<int>& in
     pcl::PointCloud<pcl::Normal> normals;
     ne.compute(normals);  // one per index, in order
     for (size_t j = begin; j < end; ++j) {
-      Eigen::Vector3f v = normals[j - begin].getNormalVector3fMap();
-      if (!v.allFinite() || v.squaredNorm() < 0.5f) continue;
-      v.normalize();
-      // NormalEstimation already flips toward the viewpoint; repeat it so the contract holds
-      // even if PCL's behaviour changes.
-      if (v.dot(-points_[indices[j]]) < 0) v = -v;
-      out[j] = v;
+      // NormalEstimation already flips toward the viewpoint; facing_sensor repeats it so the
+      // contract holds even if PCL's behaviour changes.
+      out[j] = facing_sensor(normals[j - begin].getNormalVector3fMap(), points_[indices[j]]);
     }
   });
   return out;

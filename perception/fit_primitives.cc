@@ -1659,9 +1659,7 @@ FitResult FitPrimitives(const PointCloud& object,
     // Points along a line (a scan's row cut off a large face) fit a cylinder of any radius
     // through the line, or a strip: no shape to grasp. The line's width: twice the standard
     // deviation across it, under the distance threshold and a tenth of its length.
-    Vector3d mean = Vector3d::Zero();
-    for (const Vector3d& p : pts.p) mean += p;
-    mean /= static_cast<double>(n);
+    const Vector3d mean = Mean(pts.p, Iota(n));
     Matrix3d cov = Matrix3d::Zero();
     for (const Vector3d& p : pts.p) cov += (p - mean) * (p - mean).transpose();
     cov /= static_cast<double>(n);

@@ -350,12 +350,11 @@ SceneFitResult FitAtOrigin(const PointCloud& input, const SceneFitOptions& optio
     std::nth_element(d.begin(), d.begin() + d.size() / 2, d.end());
     return d[d.size() / 2];
   };
-  std::optional<double> spacing;
+  double spacing = -1;  // median_spacing() of the points, once measured (< 0: not yet)
   if (!r.camera_image && n > 1) spacing = median_spacing();
   // Only a sparse cloud's rows can lie farther apart than the normals' radius (a camera image's
   // neighbourhoods are patches of its pixel grid): there the radius may widen.
-  const double normal_max_radius =
-      spacing && *spacing > 1.5 * dense ? options.clean.normal_max_radius : 0.0;
+  const double normal_max_radius = spacing > 1.5 * dense ? options.clean.normal_max_radius : 0.0;
   // A sample (every stride-th point) for the cloud-wide statistics and for stage 3: RANSAC's cost
   // grows with the points it scores, and a plane needs far fewer than a frame has.
   const size_t stride =
@@ -468,6 +467,7 @@ SceneFitResult FitAtOrigin(const PointCloud& input, const SceneFitOptions& optio
       points = std::move(kept);
       n = points.size();
       neighbours = std::make_unique<CloudNeighbours>(points);
+      spacing = -1;  // of the points before the outliers went
       off.clear();
       for (size_t i = 0; i < n; ++i) {
         if (!on_plane(points[i])) off.push_back(static_cast<int>(i));
@@ -487,7 +487,8 @@ SceneFitResult FitAtOrigin(const PointCloud& input, const SceneFitOptions& optio
   // after the outliers are out).
   int min_cluster = options.cluster.min_size;
   if (n > 1) {
-    const double d = median_spacing();
+    if (spacing < 0) spacing = median_spacing();
+    const double d = spacing;
     if (d > 1.5 * dense) {
       min_cluster = std::max(
           10, static_cast<int>(std::lround(options.cluster.min_size * (dense / d) * (dense / d))));

@@ -9,6 +9,10 @@ namespace {
 
 // Rounds away the last bits of noise so that files are stable to read and diff (0.1 µm, 1e-12).
 double Clean(double v, double quantum) { return std::round(v / quantum) * quantum; }
+// Clean(v, quantum), or null when v is not finite (a quantity that is not known).
+nlohmann::ordered_json FiniteOrNull(double v, double quantum) {
+  return std::isfinite(v) ? nlohmann::ordered_json(Clean(v, quantum)) : nlohmann::ordered_json();
+}
 nlohmann::ordered_json CleanVec(const Eigen::Vector3d& v, double quantum) {
   return {Clean(v.x(), quantum), Clean(v.y(), quantum), Clean(v.z(), quantum)};
 }
@@ -62,16 +66,8 @@ nlohmann::ordered_json GraspsJson(const GraspsFileInfo& info,
     o["graspable"] = plan.graspable;
     if (!plan.graspable) o["reason"] = plan.reason;
     o["weight"] = Clean(plan.weight, 1e-9);
-    if (std::isfinite(plan.grip)) {
-      o["grip"] = Clean(plan.grip, 1e-9);
-    } else {
-      o["grip"] = nullptr;
-    }
-    if (plan.up_W) {
-      o["up"] = CleanVec(*plan.up_W, 1e-12);
-    } else {
-      o["up"] = nullptr;
-    }
+    o["grip"] = FiniteOrNull(plan.grip, 1e-9);
+    o["up"] = plan.up_W ? CleanVec(*plan.up_W, 1e-12) : nlohmann::ordered_json();
     if (!plan.checks.empty()) o["checked_on"] = plan.checked_on;
     o["grasps"] = nlohmann::ordered_json::array();
     int rank = 1;
@@ -82,16 +78,11 @@ nlohmann::ordered_json GraspsJson(const GraspsFileInfo& info,
       j["epsilon"] = Clean(g.quality.epsilon, 1e-12);
       j["volume"] = Clean(g.quality.volume, 1e-15);
       j["force_closure"] = g.quality.force_closure;
-      if (plan.up_W) {
-        j["lift"] = Clean(g.quality.lift, 1e-12);
-      } else {
-        j["lift"] = nullptr;
-      }
-      if (planning::WeightKnown(plan)) {
-        j["holds_weight"] = planning::HoldsWeight(plan, g.quality);
-      } else {
-        j["holds_weight"] = nullptr;
-      }
+      j["lift"] = plan.up_W ? nlohmann::ordered_json(Clean(g.quality.lift, 1e-12))
+                            : nlohmann::ordered_json();
+      j["holds_weight"] = planning::WeightKnown(plan)
+                              ? nlohmann::ordered_json(planning::HoldsWeight(plan, g.quality))
+                              : nlohmann::ordered_json();
       j["primitive"] = g.candidate.primitive;
       j["rule"] = g.candidate.rule;
       j["preshape"] = g.candidate.preshape;
@@ -130,19 +121,12 @@ nlohmann::ordered_json GraspsJson(const GraspsFileInfo& info,
       if (i < plan.checks.size()) {
         const planning::CrossCheck& c = plan.checks[i];
         j["robust_epsilon"] = Clean(c.robust_epsilon, 1e-12);
-        if (std::isfinite(c.holding_friction)) {
-          j["holding_friction"] = Clean(c.holding_friction, 1e-12);
-        } else {
-          j["holding_friction"] = nullptr;
-        }
+        j["holding_friction"] = FiniteOrNull(c.holding_friction, 1e-12);
         if (c.tested) {
           j["check"] = {{"outcome", planning::OutcomeName(c.outcome)},
                         {"force_closure", c.quality.force_closure},
                         {"epsilon", Clean(c.quality.epsilon, 1e-12)}};
-          j["check"]["holding_friction"] =
-              std::isfinite(c.check_friction)
-                  ? nlohmann::ordered_json(Clean(c.check_friction, 1e-12))
-                  : nlohmann::ordered_json(nullptr);
+          j["check"]["holding_friction"] = FiniteOrNull(c.check_friction, 1e-12);
           j["check"]["critical_contacts"] = c.critical_contacts;
           j["check"]["bare_force_closure"] = c.bare_force_closure;
           j["check"]["shifted_holds"] = c.shifted_holds;
