@@ -6,7 +6,8 @@
 # each a whole process (start-up and loading count), on the PCL mug scene and on the generated
 # 3-object frame (`primgrasp generate --seed 11 --objects 1-3`). The commands run alternately,
 # RUNS times each; prints each one's best and median wall time and its ratio to the plain-PCL
-# pipeline's best on the same cloud.
+# pipeline's best on the same cloud; then the start-up alone (`primgrasp --version`, and the
+# plain-PCL program's usage message: loading the libraries each needs).
 #   bench/whole_job.sh [--runs N] [--threads T] [BUILD_DIR]      (default: 5 runs, 2 threads, build)
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -61,3 +62,18 @@ for cloud in "$mug" "$out/frame/cloud.pcd"; do
     printf "  %-30s %8s %8s %8.2f\n" "${c%%|*}" "$best" "$median" "$(awk -v a="$best" -v b="$base" 'BEGIN {print a / b}')"
   done
 done
+
+# The start-up alone: a process that loads its libraries and exits.
+: > "$out/startup_primgrasp.times"
+: > "$out/startup_pcl.times"
+for ((r = 0; r < runs; ++r)); do
+  { seconds "$out/last.log" "$build/primgrasp" --version; echo; } >> "$out/startup_primgrasp.times"
+  { seconds "$out/last.log" sh -c "'$build/pcl_cylinder_pipeline' 2> /dev/null; true"; echo; } \
+    >> "$out/startup_pcl.times"
+done
+echo "start-up alone ($runs runs each)"
+printf "  %-30s %8s %8s\n" "command" "best s" "median s"
+read -r best median < <(summary < "$out/startup_pcl.times")
+printf "  %-30s %8s %8s\n" "pcl_cylinder_pipeline (usage)" "$best" "$median"
+read -r best median < <(summary < "$out/startup_primgrasp.times")
+printf "  %-30s %8s %8s\n" "primgrasp --version" "$best" "$median"

@@ -15,10 +15,14 @@ add_library(primgrasp_perception
   stack_split.cc
   convex_split.cc
   scene_fit.cc
+  pcl_templates.cc
 )
 target_include_directories(primgrasp_perception PUBLIC ${PRIMGRASP_SOURCE_ROOT})
 find_package(octomap REQUIRED)
-target_link_libraries(primgrasp_perception PUBLIC primgrasp_model Eigen3::Eigen PRIVATE ${PCL_LIBRARIES}
-                      ${OCTOMAP_LIBRARIES})
+# Only these of PCL's libraries: the templates of the others are compiled here (pcl_templates.cc,
+# convex_split.cc), so that a program does not load libpcl_features and the rest at every start
+# (docs/perception.md); a reference to one of them is a link error.
+target_link_libraries(primgrasp_perception PUBLIC primgrasp_model Eigen3::Eigen
+                      PRIVATE pcl_common pcl_io pcl_sample_consensus FLANN::FLANN ${OCTOMAP_LIBRARIES})
 target_include_directories(primgrasp_perception SYSTEM PRIVATE ${PCL_INCLUDE_DIRS} ${OCTOMAP_INCLUDE_DIRS})
 target_compile_definitions(primgrasp_perception PRIVATE ${PCL_DEFINITIONS})

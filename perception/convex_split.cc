@@ -1,3 +1,6 @@
+// PCL's supervoxels, LCCP and kd-tree for this file's own point type come from PCL's headers.
+#define PCL_NO_PRECOMPILE
+
 #include "perception/convex_split.h"
 
 #include <pcl/kdtree/kdtree_flann.h>
@@ -16,6 +19,39 @@
 #include <stdexcept>
 
 #include "perception/planar_hull.h"
+
+// The supervoxels' point type. PCL defines its voxel containers' point sums for its own point types
+// inside libpcl_segmentation, which no program of the project loads (pcl_templates.cc); for a point
+// type of one's own, one defines them (octree_pointcloud_adjacency_container.h says so).
+namespace perception {
+#pragma GCC diagnostic push
+#pragma GCC diagnostic ignored "-Wpedantic"  // PCL_ADD_POINT4D's anonymous struct, as in PCL's types
+struct EIGEN_ALIGN16 VoxelPoint {
+  PCL_ADD_POINT4D;
+  PCL_MAKE_ALIGNED_OPERATOR_NEW
+};
+#pragma GCC diagnostic pop
+}  // namespace perception
+POINT_CLOUD_REGISTER_POINT_STRUCT(perception::VoxelPoint, (float, x, x)(float, y, y)(float, z, z))
+
+namespace pcl::octree {
+// A voxel's centroid: the sum of its points (in the order they are added), then over their count.
+template <>
+void OctreePointCloudAdjacencyContainer<perception::VoxelPoint,
+                                        SupervoxelClustering<perception::VoxelPoint>::VoxelData>::
+    addPoint(const perception::VoxelPoint& p) {
+  ++num_points_;
+  data_.xyz_[0] += p.x;
+  data_.xyz_[1] += p.y;
+  data_.xyz_[2] += p.z;
+}
+template <>
+void OctreePointCloudAdjacencyContainer<
+    perception::VoxelPoint,
+    SupervoxelClustering<perception::VoxelPoint>::VoxelData>::computeData() {
+  data_.xyz_ /= static_cast<float>(num_points_);
+}
+}  // namespace pcl::octree
 
 namespace perception {
 namespace {
@@ -105,7 +141,7 @@ std::vector<ConvexPart> SplitConvex(const PointCloud& cluster, const Eigen::Vect
   if (cluster.normals.size() != n)
     throw std::invalid_argument("SplitConvex: the cluster's normals are not one per point");
 
-  auto cloud = std::make_shared<pcl::PointCloud<pcl::PointXYZ>>();
+  auto cloud = std::make_shared<pcl::PointCloud<VoxelPoint>>();
   auto normals = std::make_shared<pcl::PointCloud<pcl::Normal>>();
   cloud->reserve(n);
   normals->reserve(n);
@@ -113,25 +149,28 @@ std::vector<ConvexPart> SplitConvex(const PointCloud& cluster, const Eigen::Vect
     const Eigen::Vector3f& p = cluster.points[i];
     Eigen::Vector3f nn = cluster.normals[i];
     if (!nn.allFinite()) nn = support.head<3>().cast<float>();  // faces nowhere: up
-    cloud->push_back(pcl::PointXYZ(p.x(), p.y(), p.z()));
+    VoxelPoint v;
+    v.getVector3fMap() = p;
+    v.data[3] = 1.0f;  // as pcl::PointXYZ's
+    cloud->push_back(v);
     normals->push_back(pcl::Normal(nn.x(), nn.y(), nn.z()));
   }
 
-  pcl::SupervoxelClustering<pcl::PointXYZ> super(static_cast<float>(options.voxel),
-                                                 static_cast<float>(options.seed));
+  pcl::SupervoxelClustering<VoxelPoint> super(static_cast<float>(options.voxel),
+                                              static_cast<float>(options.seed));
   super.setUseSingleCameraTransform(false);
   super.setInputCloud(cloud);
   super.setNormalCloud(normals);
   super.setColorImportance(0.0f);
   super.setSpatialImportance(1.0f);
   super.setNormalImportance(4.0f);
-  std::map<std::uint32_t, pcl::Supervoxel<pcl::PointXYZ>::Ptr> supervoxels;
+  std::map<std::uint32_t, pcl::Supervoxel<VoxelPoint>::Ptr> supervoxels;
   super.extract(supervoxels);
   if (supervoxels.size() < 2) return {};
   std::multimap<std::uint32_t, std::uint32_t> adjacency;
   super.getSupervoxelAdjacency(adjacency);
 
-  pcl::LCCPSegmentation<pcl::PointXYZ> lccp;
+  pcl::LCCPSegmentation<VoxelPoint> lccp;
   lccp.setConcavityToleranceThreshold(
       static_cast<float>(options.concavity_tolerance * 180.0 / M_PI));
   lccp.setSanityCheck(true);
@@ -206,7 +245,7 @@ std::vector<ConvexPart> SplitConvex(const PointCloud& cluster, const Eigen::Vect
   if (standing.size() < 2) return {};
 
   // Every point to the standing piece of the point nearest it.
-  auto seeds = std::make_shared<pcl::PointCloud<pcl::PointXYZ>>();
+  auto seeds = std::make_shared<pcl::PointCloud<VoxelPoint>>();
   std::vector<int> seed_part;
   for (size_t s = 0; s < standing.size(); ++s) {
     for (int i : pieces[standing[s]].indices) {
@@ -214,7 +253,7 @@ std::vector<ConvexPart> SplitConvex(const PointCloud& cluster, const Eigen::Vect
       seed_part.push_back(static_cast<int>(s));
     }
   }
-  pcl::KdTreeFLANN<pcl::PointXYZ> tree;
+  pcl::KdTreeFLANN<VoxelPoint> tree;
   tree.setInputCloud(seeds);
   std::vector<int> part_of(n, -1);
   for (size_t s = 0; s < standing.size(); ++s)
