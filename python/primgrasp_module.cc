@@ -10,6 +10,7 @@
 #include <unistd.h>
 
 #include <cerrno>
+#include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -27,6 +28,7 @@
 #include "pipeline/plan_cloud.h"
 #include "pipeline/plan_options.h"
 #include "pipeline/plan_scene.h"
+#include "planning/planner.h"
 
 namespace py = pybind11;
 
@@ -75,6 +77,8 @@ struct Grasp {
   Matrix4 pose, start_pose;
   double epsilon = 0, volume = 0;
   bool force_closure = false;
+  std::optional<double> lift;        // per newton of grip along the up; none without an up
+  std::optional<bool> holds_weight;  // none when the weight, the grip or the up is not known
   Eigen::VectorXd dofs;
   std::string preshape, rule, primitive;
   Points contact_positions, contact_normals;
@@ -82,6 +86,11 @@ struct Grasp {
 
 struct Object {
   std::string name;
+  bool graspable = true;
+  std::string reason;          // why not, when not graspable
+  double weight = 0;           // N, at the plan's object density
+  std::optional<double> grip;  // N: a parallel jaw's; none for revolute fingers
+  std::optional<Eigen::Vector3d> up;
   std::vector<Primitive> primitives;
   std::vector<Grasp> grasps;  // best first
 };
@@ -122,9 +131,11 @@ Primitive ToPrimitive(const model::Primitive& p) {
   return out;
 }
 
-Grasp ToGrasp(const planning::GraspResult& g, int rank) {
+Grasp ToGrasp(const planning::ObjectPlan& plan, const planning::GraspResult& g, int rank) {
   Grasp out;
   out.rank = rank;
+  if (plan.up_W) out.lift = g.quality.lift;
+  if (planning::WeightKnown(plan)) out.holds_weight = planning::HoldsWeight(plan, g.quality);
   out.pose = g.X_WH.matrix();
   out.start_pose = g.candidate.X_WH_start.matrix();
   out.epsilon = g.quality.epsilon;
@@ -151,11 +162,16 @@ Result MakeResult(PlanRecord record, const std::vector<int>& targets) {
     const planning::ObjectPlan& plan = record.plans[i];
     Object o;
     o.name = plan.object;
+    o.graspable = plan.graspable;
+    o.reason = plan.reason;
+    o.weight = plan.weight;
+    if (std::isfinite(plan.grip)) o.grip = plan.grip;
+    o.up = plan.up_W;
     for (const auto& p : record.scene.objects[targets[i]].primitives) {
       o.primitives.push_back(ToPrimitive(p));
     }
     for (size_t k = 0; k < plan.ranked.size(); ++k) {
-      o.grasps.push_back(ToGrasp(plan.ranked[k], static_cast<int>(k) + 1));
+      o.grasps.push_back(ToGrasp(plan, plan.ranked[k], static_cast<int>(k) + 1));
     }
     r.objects.push_back(std::move(o));
   }
@@ -170,8 +186,11 @@ struct PlanArgs {
 
 PlanArgs MakePlanArgs(const std::string& object, const std::string& density, int threads,
                       unsigned seed, bool volume, bool support, const std::string& hand_dir,
-                      const std::string& hand_material) {
+                      const std::string& hand_material, double object_density) {
   if (threads < 0) throw py::value_error("threads: expected a whole number >= 0");
+  if (!(object_density >= 0) || !std::isfinite(object_density)) {
+    throw py::value_error("object_density: expected a finite number >= 0 (kg/m^3)");
+  }
   PlanArgs a;
   a.plan.object = object;
   a.plan.density = density;
@@ -181,6 +200,7 @@ PlanArgs MakePlanArgs(const std::string& object, const std::string& density, int
   a.plan.support = support;
   a.hand_dir = hand_dir;
   a.hand_material = hand_material;
+  a.plan.object_density = object_density;
   return a;
 }
 
@@ -349,6 +369,12 @@ PYBIND11_MODULE(primgrasp, m) {
       .def_readonly("epsilon", &Grasp::epsilon)
       .def_readonly("volume", &Grasp::volume)
       .def_readonly("force_closure", &Grasp::force_closure)
+      .def_readonly("lift", &Grasp::lift,
+                    "the most weight the grip holds, per newton of grip, along the object's up "
+                    "(None without a support)")
+      .def_readonly("holds_weight", &Grasp::holds_weight,
+                    "force closure and lift x grip >= 1.5 x weight (None when the grip, the "
+                    "weight or the up is not known: the Barrett hand's grip is not)")
       .def_readonly("dofs", &Grasp::dofs, "the hand's DOF values at the final grasp (rad)")
       .def_readonly("preshape", &Grasp::preshape)
       .def_readonly("rule", &Grasp::rule)
@@ -364,6 +390,12 @@ PYBIND11_MODULE(primgrasp, m) {
 
   py::class_<Object>(m, "Object")
       .def_readonly("name", &Object::name)
+      .def_readonly("graspable", &Object::graspable,
+                    "False when the hand cannot hold it with these materials (then no grasps)")
+      .def_readonly("reason", &Object::reason, "why it is not graspable ('' when it is)")
+      .def_readonly("weight", &Object::weight, "N: its primitives' volume at object_density")
+      .def_readonly("grip", &Object::grip, "N: a parallel jaw's grip; None when not known")
+      .def_readonly("up", &Object::up, "the support's normal the lift is measured along, or None")
       .def_readonly("primitives", &Object::primitives)
       .def_readonly("grasps", &Object::grasps, "best first")
       .def("__repr__", [](const Object& o) {
@@ -406,9 +438,9 @@ PYBIND11_MODULE(primgrasp, m) {
          const std::string& units, double max_range, double voxel_size,
          const std::vector<double>& up, double octree_resolution, const std::string& unknown,
          const std::string& object_mesh, const std::string& ranking,
-         const std::string& ranking_without) {
-        const PlanArgs a =
-            MakePlanArgs(object, density, threads, seed, volume, support, hand, hand_material);
+         const std::string& ranking_without, double object_density) {
+        const PlanArgs a = MakePlanArgs(object, density, threads, seed, volume, support, hand,
+                                        hand_material, object_density);
         pipeline::CloudPlanOptions cs;
         cs.cloud.units = units;
         cs.cloud.max_range = max_range;
@@ -428,7 +460,7 @@ PYBIND11_MODULE(primgrasp, m) {
       py::arg("voxel_size") = 0.003, py::arg("up") = std::vector<double>{},
       py::arg("octree_resolution") = 0.005, py::arg("unknown") = "occupied",
       py::arg("object_mesh") = "reconstructed", py::arg("ranking") = "robust",
-      py::arg("ranking_without") = "",
+      py::arg("ranking_without") = "", py::arg("object_density") = 500.0,
       "Fits a cloud (a PCD/PLY path, or an (N, 3) array of points in metres) and plans its "
       "objects, as `primgrasp plan CLOUD` does. sensor_pose (4x4, points only): the sensor's "
       "pose in the cloud's frame.");
@@ -437,13 +469,13 @@ PYBIND11_MODULE(primgrasp, m) {
       "plan_model",
       [](const std::string& path, int threads, unsigned seed, const std::string& object,
          const std::string& density, bool volume, bool support, const std::string& hand,
-         const std::string& hand_material) {
+         const std::string& hand_material, double object_density) {
         return PlanModelPy(path, MakePlanArgs(object, density, threads, seed, volume, support, hand,
-                                              hand_material));
+                                              hand_material, object_density));
       },
       py::arg("path"), py::arg("threads") = 0, py::arg("seed") = 0u, py::arg("object") = "all",
       py::arg("density") = "default", py::arg("volume") = true, py::arg("support") = true,
-      py::arg("hand") = "", py::arg("hand_material") = "",
+      py::arg("hand") = "", py::arg("hand_material") = "", py::arg("object_density") = 500.0,
       "Plans the objects of a primitive model or world (YAML), as `primgrasp plan MODEL` does.");
 
   m.def("evaluate", &EvaluatePy, py::arg("grasps"), py::arg("truth"), py::arg("threads") = 0,

@@ -85,6 +85,57 @@ def test_plan_model_is_the_cli_plan(tmp_path):
     assert [o.name for o in res.objects] == ["mug"] and res.frame == "world"
 
 
+def test_objects_and_grasps_carry_the_plans_weight_fields(scene):
+    """graspable, reason, weight, grip, up, lift and holds_weight are grasps.json's."""
+    cloud = str(scene / "cloud.pcd")
+    jaw = primgrasp.plan_cloud(cloud, hand="franka", threads=2)
+    barrett = primgrasp.plan_cloud(cloud, threads=2)
+    for res in (jaw, barrett):
+        doc = json.loads(res.to_json(True))
+        for o, jo in zip(res.objects, doc["objects"], strict=True):
+            assert o.graspable == jo["graspable"] and o.reason == jo.get("reason", "")
+            assert o.weight == pytest.approx(jo["weight"], abs=1e-9) and o.weight > 0
+            assert (o.grip is None) == (jo["grip"] is None)
+            np.testing.assert_allclose(o.up, jo["up"], atol=1e-12)
+            assert abs(np.linalg.norm(o.up) - 1) < 1e-9
+            for g, jg in zip(o.grasps, jo["grasps"], strict=True):
+                assert g.lift == pytest.approx(jg["lift"], abs=1e-12)
+                assert g.holds_weight == jg["holds_weight"]
+    # The Franka Hand's two fingers push 20 N each; the Barrett hand's grip is not known.
+    assert jaw.objects[0].grip == pytest.approx(40.0)
+    assert {g.holds_weight for g in jaw.objects[0].grasps} == {True, False}
+    assert barrett.objects[0].grip is None
+    assert all(g.holds_weight is None for g in barrett.objects[0].grasps)
+
+
+def test_object_density_scales_the_weight(scene):
+    cloud = str(scene / "cloud.pcd")
+    base = primgrasp.plan_cloud(cloud, hand="franka", threads=2).objects[0]
+    heavy = primgrasp.plan_cloud(cloud, hand="franka", threads=2, object_density=1000).objects[0]
+    assert heavy.weight == pytest.approx(2 * base.weight, rel=1e-12)
+    weightless = primgrasp.plan_cloud(cloud, hand="franka", threads=2, object_density=0).objects[0]
+    assert weightless.weight == 0 and all(g.holds_weight is None for g in weightless.grasps)
+    with pytest.raises(ValueError, match="object_density"):
+        primgrasp.plan_model(MUG, object_density=-1)
+
+
+def test_an_object_wider_than_the_jaw_is_not_graspable(tmp_path):
+    ball = tmp_path / "ball.yaml"
+    ball.write_text(
+        "units: m\nframe: world\nobjects:\n  - name: ball\n    material: plastic\n"
+        "    primitives:\n      - name: ball\n        type: sphere\n"
+        "        position: [0, 0, 0.1]\n        orientation: [0, 0, 0, 1]\n"
+        "        radius: 0.1\nobstacles: []\n"
+    )
+    obj = primgrasp.plan_model(str(ball), hand="franka", threads=2).objects[0]
+    assert not obj.graspable and obj.grasps == []
+    assert "0.200 m" in obj.reason and "span 0.080 m" in obj.reason
+    # A ball of 20 cm at 500 kg/m^3: 4/3 pi r^3 rho g.
+    assert obj.weight == pytest.approx(4 / 3 * np.pi * 0.1**3 * 500 * 9.81, rel=1e-3)
+    assert obj.up is None
+    assert primgrasp.plan_model(str(ball), threads=2).objects[0].graspable  # the Barrett hand's
+
+
 def test_evaluate_is_the_cli_evaluate(scene, tmp_path):
     cloud = str(scene / "cloud.pcd")
     truth = str(scene / "truth.yaml")
