@@ -19,10 +19,17 @@ add_library(primgrasp_perception
 )
 target_include_directories(primgrasp_perception PUBLIC ${PRIMGRASP_SOURCE_ROOT})
 find_package(octomap REQUIRED)
-# Only these of PCL's libraries: the templates of the others are compiled here (pcl_templates.cc,
-# convex_split.cc), so that a program does not load libpcl_features and the rest at every start
-# (docs/perception.md); a reference to one of them is a link error.
+# Only these of PCL's libraries, as files: the templates of the others are compiled here
+# (pcl_templates.cc, convex_split.cc), so that a program does not load libpcl_features and the rest
+# at every start (docs/perception.md). PCL's imported targets would add their own dependencies
+# (pcl_sample_consensus brings pcl_search, pcl_kdtree and pcl_octree), which a link without
+# --as-needed (clang, or gcc with sanitizers) would load; a reference to another PCL library is a
+# link error.
 target_link_libraries(primgrasp_perception PUBLIC primgrasp_model Eigen3::Eigen
-                      PRIVATE pcl_common pcl_io pcl_sample_consensus FLANN::FLANN ${OCTOMAP_LIBRARIES})
+                      PRIVATE $<TARGET_FILE:pcl_sample_consensus> $<TARGET_FILE:pcl_io>
+                              $<TARGET_FILE:pcl_common> FLANN::FLANN ${OCTOMAP_LIBRARIES})
+# Both define PCL_NO_PRECOMPILE (pcl_templates.cc after some of its includes): never in a unity file.
+set_source_files_properties(pcl_templates.cc convex_split.cc
+                            PROPERTIES SKIP_UNITY_BUILD_INCLUSION ON)
 target_include_directories(primgrasp_perception SYSTEM PRIVATE ${PCL_INCLUDE_DIRS} ${OCTOMAP_INCLUDE_DIRS})
 target_compile_definitions(primgrasp_perception PRIVATE ${PCL_DEFINITIONS})

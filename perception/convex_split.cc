@@ -22,12 +22,17 @@
 
 // The supervoxels' point type. PCL defines its voxel containers' point sums for its own point types
 // inside libpcl_segmentation, which no program of the project loads (pcl_templates.cc); for a point
-// type of one's own, one defines them (octree_pointcloud_adjacency_container.h says so).
+// type of one's own, one defines them (octree_pointcloud_adjacency_container.h says so). Like
+// pcl::PointXYZ, it starts at the origin with w = 1.
 namespace perception {
 #pragma GCC diagnostic push
-#pragma GCC diagnostic ignored "-Wpedantic"  // PCL_ADD_POINT4D's anonymous struct, as in PCL's types
+#pragma GCC diagnostic ignored "-Wpedantic"  // PCL_ADD_POINT4D's anonymous struct, as PCL's types
 struct EIGEN_ALIGN16 VoxelPoint {
   PCL_ADD_POINT4D;
+  VoxelPoint() {
+    x = y = z = 0.0f;
+    data[3] = 1.0f;
+  }
   PCL_MAKE_ALIGNED_OPERATOR_NEW
 };
 #pragma GCC diagnostic pop
@@ -151,7 +156,6 @@ std::vector<ConvexPart> SplitConvex(const PointCloud& cluster, const Eigen::Vect
     if (!nn.allFinite()) nn = support.head<3>().cast<float>();  // faces nowhere: up
     VoxelPoint v;
     v.getVector3fMap() = p;
-    v.data[3] = 1.0f;  // as pcl::PointXYZ's
     cloud->push_back(v);
     normals->push_back(pcl::Normal(nn.x(), nn.y(), nn.z()));
   }

@@ -1,12 +1,12 @@
 // PCL's templates that perception uses for pcl::PointXYZ, instantiated once, here, from PCL's
 // headers (PCL_NO_PRECOMPILE), as PCL's own libraries instantiate them. The other files include
-// PCL's headers as usual and link to these, so no program of the project needs libpcl_segmentation,
-// libpcl_features, libpcl_filters, libpcl_search or libpcl_kdtree: loading them (libpcl_features
-// above all) took most of a process's start-up (docs/perception.md).
+// PCL's headers as usual and link to these, so no program of the project loads libpcl_segmentation,
+// libpcl_features, libpcl_filters, libpcl_search or libpcl_kdtree (docs/perception.md).
 
 // The sample-consensus models and methods that SACSegmentation makes stay in
 // libpcl_sample_consensus (it needs only libpcl_common): their headers come before
-// PCL_NO_PRECOMPILE, so their code is not compiled here (most of this file's compile time).
+// PCL_NO_PRECOMPILE, so that their code is not compiled here. The order matters.
+// clang-format off
 #include <pcl/sample_consensus/lmeds.h>
 #include <pcl/sample_consensus/mlesac.h>
 #include <pcl/sample_consensus/msac.h>
@@ -44,6 +44,7 @@
 #include <pcl/search/kdtree.h>
 #include <pcl/search/organized.h>
 #include <pcl/segmentation/sac_segmentation.h>
+// clang-format on
 
 template class pcl::KdTreeFLANN<pcl::PointXYZ>;
 template class pcl::search::Search<pcl::PointXYZ>;

@@ -189,7 +189,8 @@ PlanArgs MakePlanArgs(const std::string& object, const std::string& density, int
                       const std::string& hand_material, double object_density) {
   if (threads < 0) throw py::value_error("threads: expected a whole number >= 0");
   if (!(object_density >= 0) || !std::isfinite(object_density)) {
-    throw py::value_error("object_density: expected a finite number >= 0 (kg/m^3)");
+    throw py::value_error("object_density: expected a finite number >= 0 (kg/m^3); got " +
+                          std::to_string(object_density));
   }
   PlanArgs a;
   a.plan.object = object;
@@ -373,8 +374,9 @@ PYBIND11_MODULE(primgrasp, m) {
                     "the most weight the grip holds, per newton of grip, along the object's up "
                     "(None without a support)")
       .def_readonly("holds_weight", &Grasp::holds_weight,
-                    "force closure and lift x grip >= 1.5 x weight (None when the grip, the "
-                    "weight or the up is not known: the Barrett hand's grip is not)")
+                    "force closure and lift x grip >= planning::kWeightMargin (1.5) x weight "
+                    "(None when the grip, the weight or the up is not known: the Barrett hand's "
+                    "grip is not)")
       .def_readonly("dofs", &Grasp::dofs, "the hand's DOF values at the final grasp (rad)")
       .def_readonly("preshape", &Grasp::preshape)
       .def_readonly("rule", &Grasp::rule)
@@ -393,7 +395,8 @@ PYBIND11_MODULE(primgrasp, m) {
       .def_readonly("graspable", &Object::graspable,
                     "False when the hand cannot hold it with these materials (then no grasps)")
       .def_readonly("reason", &Object::reason, "why it is not graspable ('' when it is)")
-      .def_readonly("weight", &Object::weight, "N: its primitives' volume at object_density")
+      .def_readonly("weight", &Object::weight,
+                    "N: the weight of its primitives' volume at object_density")
       .def_readonly("grip", &Object::grip, "N: a parallel jaw's grip; None when not known")
       .def_readonly("up", &Object::up, "the support's normal the lift is measured along, or None")
       .def_readonly("primitives", &Object::primitives)

@@ -19,9 +19,10 @@ add_dependencies(view_cli_test primgrasp)
 primgrasp_test(simulate_cli_test SOURCES simulate_cli_test.cc LIBS nlohmann_json::nlohmann_json)
 add_dependencies(simulate_cli_test primgrasp)
 # The programs start without PCL's heavy libraries (docs/perception.md).
-set(_startup_bins $<TARGET_FILE:primgrasp>)
-if(TARGET primgrasp_library)
-  list(APPEND _startup_bins $<TARGET_FILE:primgrasp_library>)
+set(_startup_bins $<TARGET_FILE:primgrasp> $<TARGET_FILE:primgrasp_library>)
+if(TARGET primgrasp_python)
+  list(APPEND _startup_bins $<TARGET_FILE:primgrasp_python>)
 endif()
 add_test(NAME startup_libs_test COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/startup_libs_test.sh
                                         ${_startup_bins})
+set_tests_properties(startup_libs_test PROPERTIES LABELS app)
