@@ -1,11 +1,11 @@
 #include "model/mesh_properties.h"
 
 #include <algorithm>
-#include <map>
-#include <set>
+#include <cstdint>
 #include <sstream>
 #include <stdexcept>
 #include <utility>
+#include <vector>
 
 namespace model {
 
@@ -26,9 +26,10 @@ MeshTopology AnalyzeTopology(const TriangleMesh& mesh) {
       1e-14;  // m^2: (0.1 um)^2, far below any real facet
   MeshTopology t;
   t.triangles = static_cast<int>(mesh.triangles.size());
-  // For each undirected edge (lo, hi): how often it runs lo->hi and hi->lo.
-  std::map<std::pair<int, int>, std::pair<int, int>> uses;
-  std::set<int> used;
+  // Each directed edge as (lo, hi, runs hi->lo), sorted: an undirected edge's uses lie together.
+  std::vector<std::uint64_t> directed;
+  directed.reserve(3 * mesh.triangles.size());
+  std::vector<bool> used(mesh.vertices.size(), false);
   for (int f = 0; f < t.triangles; ++f) {
     const Eigen::Vector3i& tri = mesh.triangles[f];
     if (tri[0] == tri[1] || tri[1] == tri[2] || tri[0] == tri[2]) {
@@ -42,22 +43,31 @@ MeshTopology AnalyzeTopology(const TriangleMesh& mesh) {
     }
     for (int k = 0; k < 3; ++k) {
       const int u = tri[k], v = tri[(k + 1) % 3];
-      used.insert(u);
-      auto& c = uses[{std::min(u, v), std::max(u, v)}];
-      (u < v ? c.first : c.second)++;
+      used[u] = true;
+      const auto lo = static_cast<std::uint64_t>(std::min(u, v));
+      const auto hi = static_cast<std::uint64_t>(std::max(u, v));
+      directed.push_back((lo << 33) | (hi << 1) | (u < v ? 0 : 1));
     }
   }
-  t.vertices = static_cast<int>(used.size());
-  t.edges = static_cast<int>(uses.size());
-  for (const auto& [edge, c] : uses) {
-    const int n = c.first + c.second;
+  std::sort(directed.begin(), directed.end());
+  t.vertices = static_cast<int>(std::count(used.begin(), used.end(), true));
+  for (size_t i = 0; i < directed.size();) {
+    size_t j = i;
+    int forward = 0;
+    while (j < directed.size() && (directed[j] >> 1) == (directed[i] >> 1)) {
+      forward += (directed[j] & 1) == 0;
+      ++j;
+    }
+    const size_t n = j - i;
+    ++t.edges;
     if (n == 1) {
       ++t.boundary_edges;
     } else if (n > 2) {
       ++t.non_manifold_edges;
-    } else if (c.first != 1) {
+    } else if (forward != 1) {
       ++t.misoriented_edges;
     }
+    i = j;
   }
   return t;
 }
