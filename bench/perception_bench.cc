@@ -61,7 +61,8 @@ void BM_CleanMugSceneNormalK8(benchmark::State& state) {
 BENCHMARK(BM_CleanMugSceneNormalK8)->Unit(benchmark::kMillisecond);
 
 // BuildObjectMesh of a synthetic single view (0.8 m, 40° elevation, 3 mm spacing, 1.5 mm axial
-// noise) of a mug: a cylinder r = 40 mm, h = 100 mm with a box handle, on a table.
+// noise) of a mug: a cylinder r = 40 mm, h = 100 mm with a box handle, on a table. Arguments: the
+// cell size (mm), and 1 to simplify the surface (the default), 0 to keep it as extracted.
 void BM_ObjectMeshMug(benchmark::State& state) {
   namespace t = perception::testing;
   const double kPi = 3.14159265358979323846;
@@ -83,6 +84,7 @@ void BM_ObjectMeshMug(benchmark::State& state) {
   plane << X_CW.linear() * Eigen::Vector3d::UnitZ(), X_WC.translation().z();
   perception::ObjectMeshOptions o;
   o.cell_size = state.range(0) * 1e-3;
+  if (state.range(1) == 0) o.simplify_error = 0;
   perception::ObjectMeshResult r;
   for (auto _ : state) {
     r = perception::BuildObjectMesh(cloud, truth_C, plane, o);
@@ -92,7 +94,12 @@ void BM_ObjectMeshMug(benchmark::State& state) {
   state.counters["triangles"] = static_cast<double>(r.mesh_C.triangles.size());
   state.counters["closed"] = r.reconstructed ? 1 : 0;
 }
-BENCHMARK(BM_ObjectMeshMug)->Arg(3)->Arg(4)->Arg(5)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_ObjectMeshMug)
+    ->Args({3, 1})
+    ->Args({4, 0})
+    ->Args({4, 1})
+    ->Args({5, 1})
+    ->Unit(benchmark::kMillisecond);
 
 // BuildObstacleMap of the cleaned PCL mug scene: the mug (the largest cluster) is the target, the
 // table's inliers the support, the rest obstacles.

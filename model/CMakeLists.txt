@@ -8,6 +8,7 @@ add_library(primgrasp_model
   primitive.cc
   scene.cc
   mesh_properties.cc
+  mesh_simplify.cc
   object_meshes.cc
   signed_distance.cc
   data_dir.cc

@@ -14,6 +14,7 @@
 #include <unordered_map>
 
 #include "model/mesh_properties.h"
+#include "model/mesh_simplify.h"
 #include "model/overloaded.h"
 #include "model/scene.h"
 #include "model/signed_distance.h"
@@ -381,6 +382,8 @@ bool ObjectMeshOptions::IsValid(std::string* error) const {
     e = Bad("max_bulge", max_bulge, "finite and >= 0, as max_bulge_inset");
   } else if (fallback_segments < 8) {
     e = Bad("fallback_segments", fallback_segments, ">= 8");
+  } else if (!(std::isfinite(simplify_error) && simplify_error >= 0)) {
+    e = Bad("simplify_error", simplify_error, "finite and >= 0");
   }
   if (e.empty()) return true;
   if (error != nullptr) *error = e;
@@ -622,11 +625,25 @@ ObjectMeshResult BuildObjectMesh(const PointCloud& cluster_C,
        << " cm^3 (a hole in the points let the outside in)";
     return internal::Fallback(primitives_C, options, os.str(), r);
   }
+  const size_t extracted = mesh.triangles.size();
+  std::string kept_whole;  // why the simplification kept the surface as extracted, if it did
+  if (options.simplify_error > 0) {
+    model::SimplifyOptions simplify;
+    simplify.max_error = options.simplify_error;
+    model::SimplifyResult simplified = model::SimplifyMesh(mesh, simplify);
+    if (simplified.collapses == 0) kept_whole = simplified.message;
+    mesh = std::move(simplified.mesh);
+  }
   r.mesh_C = std::move(mesh);
   r.reconstructed = true;
-  r.volume = volume;
+  r.volume = model::SignedVolume(r.mesh_C);
   os << " -> " << r.mesh_C.vertices.size() << " vertices, " << r.mesh_C.triangles.size()
-     << " triangles, volume " << volume * 1e6 << " cm^3";
+     << " triangles";
+  if (r.mesh_C.triangles.size() != extracted) {
+    os << " (of " << extracted << ", simplified within " << options.simplify_error * 1e3 << " mm)";
+  }
+  os << ", volume " << r.volume * 1e6 << " cm^3";
+  if (!kept_whole.empty()) os << " (" << kept_whole << ")";
   if (pieces > 1) os << " (largest of " << pieces << " pieces)";
   if (pulled > 0) os << "; " << pulled << " vertices of rim bulges pulled in";
   r.message = os.str();

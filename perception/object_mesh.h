@@ -44,6 +44,11 @@ struct ObjectMeshOptions {
   /// overshoot at a cap's edge by up to the blend radius). max_bulge <= max_bulge_inset: off.
   double max_bulge_inset = 0.002;
   double max_bulge = 0.015;
+  /// The reconstructed surface is simplified (model::SimplifyMesh) with every kept vertex within
+  /// this distance of the planes of the triangles it replaces: marching tetrahedra make several
+  /// small triangles a grid cell, whose number sets the cost of the collision trees, the
+  /// pictures and the files. 0 keeps the surface as extracted.
+  double simplify_error = 0.0005;
   /// Fewer cloud points than this: no reconstruction, the primitives' tessellation is returned.
   int min_points = 30;
   /// Segments around curved surfaces of the fallback tessellation (model::PrimitivesMesh).
@@ -52,7 +57,7 @@ struct ObjectMeshOptions {
   /// False (with the field and the bad value in `error`, if not null) unless cell_size,
   /// max_mirror_distance and fill_radius are finite and > 0; smoothing and fill_spacing finite and
   /// >= 0; max_grid_vertices >= 1000; blend_radius finite and >= 0; min_points >= 1;
-  /// fallback_segments >= 8.
+  /// fallback_segments >= 8; simplify_error finite and >= 0.
   bool IsValid(std::string* error) const;
 };
 

@@ -1,5 +1,5 @@
 primgrasp_test(model_test SOURCES shapes_test.cc mesh_test.cc pose_test.cc scene_test.cc
-               mesh_properties_test.cc object_meshes_test.cc parallel_for_test.cc signed_distance_test.cc
+               mesh_properties_test.cc mesh_simplify_test.cc object_meshes_test.cc parallel_for_test.cc signed_distance_test.cc
                LIBS primgrasp_model)
 # The OctoMap fill helper (header-only in model/; OctoMap linked for the test only).
 find_package(octomap REQUIRED)

@@ -85,9 +85,18 @@ def test_plan_model_is_the_cli_plan(tmp_path):
     assert [o.name for o in res.objects] == ["mug"] and res.frame == "world"
 
 
-def test_objects_and_grasps_carry_the_plans_weight_fields(scene):
+@pytest.fixture(scope="module")
+def pinch_scene(tmp_path_factory):
+    """A synthetic tabletop whose one object the Franka Hand pinches in ways that hold its weight
+    and in ways that do not."""
+    out = tmp_path_factory.mktemp("pinch_scene")
+    cli("generate", "--seed", "5", "--objects", "1", "--out", str(out))
+    return out
+
+
+def test_objects_and_grasps_carry_the_plans_weight_fields(pinch_scene):
     """graspable, reason, weight, grip, up, lift and holds_weight are grasps.json's."""
-    cloud = str(scene / "cloud.pcd")
+    cloud = str(pinch_scene / "cloud.pcd")
     jaw = primgrasp.plan_cloud(cloud, hand="franka", threads=2)
     barrett = primgrasp.plan_cloud(cloud, threads=2)
     for res in (jaw, barrett):
