@@ -1,6 +1,7 @@
 #include "app/plan_cloud.h"
 
 #include <filesystem>
+#include <future>
 #include <iomanip>
 #include <iostream>
 
@@ -114,17 +115,25 @@ int RunPlanCloud(const std::string& path, const PlanSettings& s,
   PrintPlans(result.plans, s.top);
   std::cout << "\nwrote " << files[2] << "\n";
   std::cout << "wrote " << files[0] << ", " << files[1] << " and the object meshes\n";
+  // The browser view reads back the files written above, so with more than one thread it is
+  // written beside the pictures; the lines keep their order.
+  pipeline::ViewOptions view;
+  view.cloud_path = path;
+  view.units = cs.cloud.units;
+  view.max_points = s.view_points;
+  const bool beside = s.view && s.pictures && pipeline::MakePlannerOptions(s.plan).threads > 1;
+  std::future<std::string> view_line;
+  if (beside) {
+    view_line = std::async(std::launch::async,
+                           [&s, &hand, view] { return WriteViewPage(s.out_dir, hand, view); });
+  }
   if (s.pictures) {
     for (const auto& w : WriteCloudPlanPictures(result, hand, s, s.out_dir)) {
       std::cout << "wrote " << w << "\n";
     }
   }
   if (s.view) {
-    pipeline::ViewOptions view;
-    view.cloud_path = path;
-    view.units = cs.cloud.units;
-    view.max_points = s.view_points;
-    const std::string line = WriteViewPage(s.out_dir, hand, view);
+    const std::string line = beside ? view_line.get() : WriteViewPage(s.out_dir, hand, view);
     std::cout << "wrote " << line << "\n";
   }
   return 0;
