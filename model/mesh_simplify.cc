@@ -242,7 +242,7 @@ class Simplifier {
     for (int end : {c.u, c.v}) {
       ForFaces(end, [&](int f) {
         if (!ok) return;
-        Eigen::Vector3i t = tri_[f];
+        const Eigen::Vector3i& t = tri_[f];
         bool both = false;
         Eigen::Vector3d p[3], q[3];
         for (int k = 0; k < 3; ++k) {
@@ -322,9 +322,7 @@ SimplifyResult SimplifyMesh(const TriangleMesh& mesh, const SimplifyOptions& opt
     r.message = "not simplified (max_error 0)";
     return r;
   }
-  TriangleMesh input = mesh;
-  input.colors.clear();
-  r = internal::Simplifier(input, options).Run();
+  r = internal::Simplifier(mesh, options).Run();  // reads vertices and triangles: no colours
   // A closed mesh's Euler characteristic: V - E + F with E = 3F / 2.
   std::vector<bool> used(mesh.vertices.size(), false);
   for (const auto& t : mesh.triangles) used[t[0]] = used[t[1]] = used[t[2]] = true;
