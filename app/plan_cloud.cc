@@ -61,10 +61,11 @@ void AddCloudPlanSettings(CLI::App* sub, pipeline::CloudPlanOptions* s) {
                   "tested model's alone (mesh)")
       ->check(CLI::IsMember({"robust", "mesh"}))
       ->capture_default_str();
-  sub->add_option("--ranking-without", s->ranking_without,
-                  "For clouds, with --ranking robust: leave these keys of the ranking out, e.g. "
-                  "critical,shifted (check, weight, bare, critical, epsilon, friction, shifted; "
-                  "docs/planner.md), to measure what each earns");
+  sub->add_option(
+      "--ranking-without", s->ranking_without,
+      "For clouds, with --ranking robust: leave these keys of the ranking out, e.g. "
+      "critical,shifted (check, weight, bare, clear, critical, epsilon, friction, shifted; "
+      "docs/planner.md), to measure what each earns");
 }
 
 std::vector<std::string> WriteCloudPlanPictures(const pipeline::CloudPlan& result,

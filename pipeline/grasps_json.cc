@@ -129,6 +129,7 @@ nlohmann::ordered_json GraspsJson(const GraspsFileInfo& info,
           j["check"]["holding_friction"] = FiniteOrNull(c.check_friction, 1e-12);
           j["check"]["critical_contacts"] = c.critical_contacts;
           j["check"]["bare_force_closure"] = c.bare_force_closure;
+          j["check"]["clear"] = c.clear;
           j["check"]["shifted_holds"] = c.shifted_holds;
         } else {
           j["check"] = nullptr;

@@ -212,7 +212,7 @@ void CrossCheckAndRank(const hand::HandModel& hand, GraspScene other, const std:
   // When the bare scene is the check's with obstacles left out (as a cloud's plan makes it), a
   // check whose run did not rest on those obstacles is its own bare check (GraspTester::Test).
   std::optional<ObstaclesLeftOut> left_out;
-  if (bare && options.tester.shortcuts) left_out = LeftOut(other, *bare);
+  if (bare) left_out = LeftOut(other, *bare);
   const GraspTester tester(hand, std::move(other), tester_options);
   std::unique_ptr<const GraspTester> bare_tester;
   if (bare) {
@@ -244,8 +244,10 @@ void CrossCheckAndRank(const hand::HandModel& hand, GraspScene other, const std:
     if (r.quality.force_closure && static_cast<int>(contacts.size()) <= kMaxCriticalContacts) {
       c.critical_contacts = CriticalOfHolding(contacts);
     }
+    c.clear = !left_out || bare_same;
     c.bare_force_closure = r.quality.force_closure;  // without a bare scene, the check's own
-    if (c.bare_force_closure && bare_tester && !bare_same) {
+    const bool same = left_out && bare_same && options.tester.shortcuts;
+    if (c.bare_force_closure && bare_tester && !same) {
       const GraspResult b = bare_tester->Test(g.candidate);
       c.bare_force_closure = b.outcome == Outcome::kEvaluated && b.quality.force_closure;
     }
@@ -279,6 +281,8 @@ void CrossCheckAndRank(const hand::HandModel& hand, GraspScene other, const std:
     }
     if (key.weight && weight_held[a] != weight_held[b]) return weight_held[a] > weight_held[b];
     if (key.bare && ca.bare_force_closure != cb.bare_force_closure) return ca.bare_force_closure;
+    // Clearance orders only grasps that hold on the check (every other counts as clear).
+    if (key.clear && ca.Clear() != cb.Clear()) return ca.Clear();
     if (key.critical && ca.critical_contacts != cb.critical_contacts) {
       return ca.critical_contacts < cb.critical_contacts;
     }
@@ -293,14 +297,15 @@ void CrossCheckAndRank(const hand::HandModel& hand, GraspScene other, const std:
     }
     return a < b;  // the former rank: the plan's weight, epsilon, volume, generation order
   });
-  // The leading grasps (up to kShiftedLeaders that hold on the check, bare alike) again on the
-  // bare check (the check without a bare scene) from starts kShiftedStart off along the palm's x
-  // and y axes: those whose closure survives more of the four shifts first.
+  // The leading grasps (up to kShiftedLeaders that hold on the check, bare and clear alike) again
+  // on the bare check (the check without a bare scene) from starts kShiftedStart off along the
+  // palm's x and y axes: those whose closure survives more of the four shifts first.
   int leaders = 0;
   while (options.ranking.shifted && leaders < std::min(n, kShiftedLeaders) &&
          checks[order[leaders]].quality.force_closure &&
          (!options.ranking.bare ||
           checks[order[leaders]].bare_force_closure == checks[order[0]].bare_force_closure) &&
+         (!options.ranking.clear || checks[order[leaders]].Clear() == checks[order[0]].Clear()) &&
          (!options.ranking.weight || weight_held[order[leaders]] == weight_held[order[0]])) {
     ++leaders;
   }

@@ -69,6 +69,14 @@ struct CrossCheck {
   /// `bare` scene: e.g. the table, not the other objects' meshes nor the voxels); false when the
   /// check does not hold; the check's own closure when no bare scene was given.
   bool bare_force_closure = false;
+  /// Whether the check's run rested on nothing the bare scene leaves out (GraspTester::Test's
+  /// `same_without`): no collision answer of its approach, closing or back-off came from the other
+  /// objects' meshes or the voxels, so the hand meets only its object and the table on its way.
+  /// True when no bare scene was given or the bare scene is not the check's with obstacles left
+  /// out (LeftOut); false when the check was not run.
+  bool clear = false;
+  /// The ranking's `clear` key: `clear` for a grasp that holds on the check, true for any other.
+  bool Clear() const { return clear || !quality.force_closure; }
   /// For the leading grasps only (CrossCheckAndRank): of the bare check (the check without a bare
   /// scene) re-executed from four starts kShiftedStart off along the palm's x and y axes, how many
   /// hold; 0 for the others.

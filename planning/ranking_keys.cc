@@ -9,9 +9,10 @@ namespace planning {
 
 RankingKeys RankingKeysWithout(const std::string& without) {
   RankingKeys keys;
-  const std::array<std::pair<const char*, bool*>, 7> names{{{"check", &keys.check},
+  const std::array<std::pair<const char*, bool*>, 8> names{{{"check", &keys.check},
                                                             {"weight", &keys.weight},
                                                             {"bare", &keys.bare},
+                                                            {"clear", &keys.clear},
                                                             {"critical", &keys.critical},
                                                             {"epsilon", &keys.epsilon},
                                                             {"friction", &keys.friction},
@@ -25,8 +26,8 @@ RankingKeys RankingKeysWithout(const std::string& without) {
     }
     if (key == nullptr) {
       throw std::invalid_argument("ranking_without: unknown key \"" + name +
-                                  "\" (the keys: check, weight, bare, critical, epsilon, "
-                                  "friction, shifted)");
+                                  "\" (the keys: check, weight, bare, clear, critical, "
+                                  "epsilon, friction, shifted)");
     }
     if (!*key) throw std::invalid_argument("ranking_without: \"" + name + "\" given twice");
     *key = false;

@@ -16,6 +16,9 @@ struct RankingKeys {
   /// (HoldsWeight) first; also the first key of PlanObject's own order.
   bool weight = true;
   bool bare = true;      ///< "bare": among those, force closure of the bare check, held first.
+  /// "clear": among those, the grasps whose check met nothing but its object and the bare scene's
+  /// obstacles (CrossCheck::clear) first.
+  bool clear = true;
   bool critical = true;  ///< "critical": the check's critical contacts, ascending.
   bool epsilon = true;   ///< "epsilon": the worse of the two epsilons, descending.
   bool friction = true;  ///< "friction": the friction the check's, then the plan's contacts need.

@@ -1,10 +1,10 @@
 #!/usr/bin/env bash
 # The ranking ablation (issue 17): scripts/sim_to_truth.sh on seeds FIRST..LAST with the robust
 # ranking whole, then with each of its keys left out in turn (`plan --ranking-without KEY`:
-# check, bare, critical, epsilon, friction, shifted; docs/planner.md). The scenes and the plans of
-# their truths are made once (the ranking does not change them). Prints a line per variant: top-1
-# holds on the truth over the fitted objects, over the ceiling's objects, the top-1 force-closure
-# claims that hold, and the top-5 grasps that hold.
+# check, bare, clear, critical, epsilon, friction, shifted; docs/planner.md). The scenes and the
+# plans of their truths are made once (the ranking does not change them). Prints a line per
+# variant: top-1 holds on the truth over the fitted objects, over the ceiling's objects, the top-1
+# force-closure claims that hold, and the top-5 grasps that hold.
 # Usage: scripts/ranking_ablation.sh [FIRST [LAST [OUT]]]   (default 101 120 out/ranking_ablation)
 # Environment: as scripts/sim_to_truth.sh (PRIMGRASP_BIN, PLAN_ARGS, HAND, HAND_MATERIAL), and
 # ALSO: more variants, each a comma-separated list of keys left out together ("bare,shifted").
@@ -15,7 +15,7 @@ first=${1:-101}
 last=${2:-120}
 out=${3:-out/ranking_ablation}
 # shellcheck disable=SC2206  # ALSO is a list of variants on purpose
-variants=(all check bare critical epsilon friction shifted ${ALSO:-})
+variants=(all check bare clear critical epsilon friction shifted ${ALSO:-})
 mkdir -p "$out"
 for v in "${variants[@]}"; do
   d="$out/$v"

@@ -59,10 +59,10 @@ double DeepestBelowTable(const nlohmann::json& grasps, const model::Scene& scene
 // Robust ranking (the default): each force-closure grasp of a plan from a cloud is checked on the
 // primitives (every grasp when none of those holds there too) and ranked by the check's force
 // closure, the weight (not known for the Barrett hand: `holds_weight` null), the bare check's, the
-// check's critical contacts (fewer first), then the worse epsilon; the leading grasps (up to 5
-// holding on the check, bare alike) then by how many shifted starts hold (more first); the fields
-// are added, the contract's are all there. With a table: no start pose comes from below it, and the
-// support rules are there.
+// check's clearance, its critical contacts (fewer first), then the worse epsilon; the leading
+// grasps (up to 5 holding on the check, bare and clear alike) then by how many shifted starts hold
+// (more first); the fields are added, the contract's are all there. With a table: no start pose
+// comes from below it, and the support rules are there.
 void ExpectRobustRankingAndStartsFromAbove(const nlohmann::json& grasps,
                                            const model::Scene& fitted) {
   int support_rules = 0;
@@ -79,13 +79,19 @@ void ExpectRobustRankingAndStartsFromAbove(const nlohmann::json& grasps,
     const auto& list = o["grasps"];
     size_t leaders = 0;
     auto bare = [&](size_t i) { return list[i]["check"]["bare_force_closure"].get<bool>(); };
+    // Clearance orders only the grasps that hold on the check.
+    auto clear = [&](size_t i) {
+      return list[i]["check"]["clear"].get<bool>() ||
+             !list[i]["check"]["force_closure"].get<bool>();
+    };
     while (leaders < std::min<size_t>(5, list.size()) && list[leaders]["check"].is_object() &&
-           list[leaders]["check"]["force_closure"].get<bool>() && bare(leaders) == bare(0)) {
+           list[leaders]["check"]["force_closure"].get<bool>() && bare(leaders) == bare(0) &&
+           clear(leaders) == clear(0)) {
       ++leaders;
     }
-    // (holds, holds bare, -critical, robust); over the leaders, the least of theirs.
-    using Key = std::tuple<bool, bool, int, double>;
-    Key previous{true, true, 0, 1e9};
+    // (holds, holds bare, clear, -critical, robust); over the leaders, the least of theirs.
+    using Key = std::tuple<bool, bool, bool, int, double>;
+    Key previous{true, true, true, 0, 1e9};
     for (size_t i = 0; i < list.size(); ++i) {
       const auto& g = list[i];
       if (g["check"].is_object()) {
@@ -108,7 +114,7 @@ void ExpectRobustRankingAndStartsFromAbove(const nlohmann::json& grasps,
       if (g["force_closure"].get<bool>() || !agree) {
         ASSERT_TRUE(g["check"].is_object());
         EXPECT_LE(robust, g["check"]["epsilon"].get<double>());
-        const Key key{g["check"]["force_closure"].get<bool>(), bare(i),
+        const Key key{g["check"]["force_closure"].get<bool>(), bare(i), clear(i),
                       -g["check"]["critical_contacts"].get<int>(), robust};
         if (i < leaders) {
           previous = i == 0 ? key : std::min(previous, key);
@@ -119,7 +125,7 @@ void ExpectRobustRankingAndStartsFromAbove(const nlohmann::json& grasps,
       } else {
         EXPECT_TRUE(g["check"].is_null());
         EXPECT_EQ(robust, 0);
-        const Key key{false, false, 0, 0};
+        const Key key{false, false, false, 0, 0};
         EXPECT_LE(key, previous);
         previous = key;
       }

@@ -556,6 +556,7 @@ bool KeysRankBefore(const RankingKeys& keys, const CrossCheck& a, const CrossChe
     return a.quality.force_closure;
   }
   if (keys.bare && a.bare_force_closure != b.bare_force_closure) return a.bare_force_closure;
+  if (keys.clear && a.Clear() != b.Clear()) return a.Clear();
   if (keys.critical && a.critical_contacts != b.critical_contacts) {
     return a.critical_contacts < b.critical_contacts;
   }
@@ -566,6 +567,84 @@ bool KeysRankBefore(const RankingKeys& keys, const CrossCheck& a, const CrossChe
     return a.check_friction < b.check_friction;
   }
   return keys.friction && a.holding_friction < b.holding_friction;
+}
+
+// The can with a post 1 cm square beside it, which some fingers meet and still hold the can.
+GraspScene PostedCan() {
+  GraspScene scene = CylinderScene(0.035, 0.15);
+  model::TriangleMesh post = model::Tessellate(model::Box(0.01, 0.01, 0.3));
+  for (auto& v : post.vertices) v += Eigen::Vector3d(0.05, 0.06, 0);
+  scene.obstacles_W.push_back(post);
+  return scene;
+}
+
+// Checked on the can with its post, with the plain can as the bare scene (the post left out), a
+// grasp is clear when its check never met the post: its bare run is then the very same run.
+TEST(PlannerTest, GraspsWhoseCheckMeetsOnlyTheObjectAndTheBareSceneComeFirst) {
+  PlannerOptions options;
+  options.tester.compute_volume = false;
+  const ObjectPlan plan = PlanCan(options);
+  ObjectPlan robust = plan;
+  CrossCheckAndRank(Barrett(), PostedCan(), "plastic", options, &robust,
+                    CylinderScene(0.035, 0.15));
+  const GraspTester check(Barrett(), PostedCan(), options.tester);
+  const GraspTester bare(Barrett(), CylinderScene(0.035, 0.15), options.tester);
+  int clear = 0, met_wall = 0, changed_by_wall = 0;
+  for (size_t i = 0; i < robust.ranked.size(); ++i) {
+    const CrossCheck& c = robust.checks[i];
+    if (!c.tested || c.outcome != Outcome::kEvaluated) continue;
+    const GraspResult r = check.Test(robust.ranked[i].candidate);
+    const GraspResult b = bare.Test(robust.ranked[i].candidate);
+    const bool same = b.outcome == r.outcome && b.dofs == r.dofs &&
+                      b.X_WH.matrix() == r.X_WH.matrix() && b.contacts.size() == r.contacts.size();
+    if (c.clear) {
+      ++clear;
+      EXPECT_TRUE(same) << "rank " << i + 1 << " is clear but the wall changes its run";
+    } else {
+      ++met_wall;
+      changed_by_wall += !same;
+    }
+    // Among the grasps that hold on the check, bare alike, the clear ones come first.
+    if (i > 0 && robust.checks[i - 1].quality.force_closure && c.quality.force_closure &&
+        robust.checks[i - 1].bare_force_closure == c.bare_force_closure && c.clear) {
+      EXPECT_TRUE(robust.checks[i - 1].clear)
+          << "rank " << i + 1 << " is clear after one that is not";
+    }
+  }
+  EXPECT_GT(clear, 0);
+  EXPECT_GT(met_wall, 0);
+  EXPECT_GT(changed_by_wall, 0);
+  // Left out, the key no longer orders, and without a bare scene every grasp is clear.
+  PlannerOptions without = options;
+  without.ranking = RankingKeysWithout("clear");
+  ObjectPlan unordered = plan;
+  CrossCheckAndRank(Barrett(), PostedCan(), "plastic", without, &unordered,
+                    CylinderScene(0.035, 0.15));
+  ASSERT_EQ(unordered.ranked.size(), robust.ranked.size());
+  int moved = 0;
+  for (size_t i = 0; i < robust.ranked.size(); ++i) {
+    EXPECT_EQ(unordered.checks[i].clear,
+              [&] {
+                for (size_t k = 0; k < robust.ranked.size(); ++k) {
+                  if (robust.ranked[k].candidate.X_WH_start.matrix() ==
+                      unordered.ranked[i].candidate.X_WH_start.matrix()) {
+                    return robust.checks[k].clear;
+                  }
+                }
+                return !unordered.checks[i].clear;
+              }())
+        << "rank " << i + 1 << ": the key's value does not depend on whether it orders";
+    moved += unordered.ranked[i].candidate.X_WH_start.matrix() !=
+             robust.ranked[i].candidate.X_WH_start.matrix();
+  }
+  EXPECT_GT(moved, 0);
+  ObjectPlan plain = plan;
+  CrossCheckAndRank(Barrett(), PostedCan(), "plastic", options, &plain);
+  for (const CrossCheck& c : plain.checks) {
+    if (c.tested && c.outcome == Outcome::kEvaluated) {
+      EXPECT_TRUE(c.clear);
+    }
+  }
 }
 
 TEST(PlannerTest, AKeyLeftOutOfTheRankingNoLongerOrders) {
