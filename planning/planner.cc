@@ -282,7 +282,7 @@ void CrossCheckAndRank(const hand::HandModel& hand, GraspScene other, const std:
     if (key.weight && weight_held[a] != weight_held[b]) return weight_held[a] > weight_held[b];
     if (key.bare && ca.bare_force_closure != cb.bare_force_closure) return ca.bare_force_closure;
     // Clearance orders only grasps that hold on the check (every other counts as clear).
-    if (key.clear && ca.Clear() != cb.Clear()) return ca.Clear();
+    if (key.clear && ca.RanksAsClear() != cb.RanksAsClear()) return ca.RanksAsClear();
     if (key.critical && ca.critical_contacts != cb.critical_contacts) {
       return ca.critical_contacts < cb.critical_contacts;
     }
@@ -305,7 +305,8 @@ void CrossCheckAndRank(const hand::HandModel& hand, GraspScene other, const std:
          checks[order[leaders]].quality.force_closure &&
          (!options.ranking.bare ||
           checks[order[leaders]].bare_force_closure == checks[order[0]].bare_force_closure) &&
-         (!options.ranking.clear || checks[order[leaders]].Clear() == checks[order[0]].Clear()) &&
+         (!options.ranking.clear ||
+          checks[order[leaders]].RanksAsClear() == checks[order[0]].RanksAsClear()) &&
          (!options.ranking.weight || weight_held[order[leaders]] == weight_held[order[0]])) {
     ++leaders;
   }

@@ -76,7 +76,7 @@ struct CrossCheck {
   /// out (LeftOut); false when the check was not run.
   bool clear = false;
   /// The ranking's `clear` key: `clear` for a grasp that holds on the check, true for any other.
-  bool Clear() const { return clear || !quality.force_closure; }
+  bool RanksAsClear() const { return clear || !quality.force_closure; }
   /// For the leading grasps only (CrossCheckAndRank): of the bare check (the check without a bare
   /// scene) re-executed from four starts kShiftedStart off along the palm's x and y axes, how many
   /// hold; 0 for the others.

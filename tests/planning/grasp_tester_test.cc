@@ -556,7 +556,7 @@ bool KeysRankBefore(const RankingKeys& keys, const CrossCheck& a, const CrossChe
     return a.quality.force_closure;
   }
   if (keys.bare && a.bare_force_closure != b.bare_force_closure) return a.bare_force_closure;
-  if (keys.clear && a.Clear() != b.Clear()) return a.Clear();
+  if (keys.clear && a.RanksAsClear() != b.RanksAsClear()) return a.RanksAsClear();
   if (keys.critical && a.critical_contacts != b.critical_contacts) {
     return a.critical_contacts < b.critical_contacts;
   }
@@ -589,7 +589,7 @@ TEST(PlannerTest, GraspsWhoseCheckMeetsOnlyTheObjectAndTheBareSceneComeFirst) {
                     CylinderScene(0.035, 0.15));
   const GraspTester check(Barrett(), PostedCan(), options.tester);
   const GraspTester bare(Barrett(), CylinderScene(0.035, 0.15), options.tester);
-  int clear = 0, met_wall = 0, changed_by_wall = 0;
+  int clear = 0, met_post = 0, changed_by_post = 0;
   for (size_t i = 0; i < robust.ranked.size(); ++i) {
     const CrossCheck& c = robust.checks[i];
     if (!c.tested || c.outcome != Outcome::kEvaluated) continue;
@@ -599,10 +599,10 @@ TEST(PlannerTest, GraspsWhoseCheckMeetsOnlyTheObjectAndTheBareSceneComeFirst) {
                       b.X_WH.matrix() == r.X_WH.matrix() && b.contacts.size() == r.contacts.size();
     if (c.clear) {
       ++clear;
-      EXPECT_TRUE(same) << "rank " << i + 1 << " is clear but the wall changes its run";
+      EXPECT_TRUE(same) << "rank " << i + 1 << " is clear but the post changes its run";
     } else {
-      ++met_wall;
-      changed_by_wall += !same;
+      ++met_post;
+      changed_by_post += !same;
     }
     // Among the grasps that hold on the check, bare alike, the clear ones come first.
     if (i > 0 && robust.checks[i - 1].quality.force_closure && c.quality.force_closure &&
@@ -612,8 +612,8 @@ TEST(PlannerTest, GraspsWhoseCheckMeetsOnlyTheObjectAndTheBareSceneComeFirst) {
     }
   }
   EXPECT_GT(clear, 0);
-  EXPECT_GT(met_wall, 0);
-  EXPECT_GT(changed_by_wall, 0);
+  EXPECT_GT(met_post, 0);
+  EXPECT_GT(changed_by_post, 0);
   // Left out, the key no longer orders, and without a bare scene every grasp is clear.
   PlannerOptions without = options;
   without.ranking = RankingKeysWithout("clear");
@@ -622,20 +622,14 @@ TEST(PlannerTest, GraspsWhoseCheckMeetsOnlyTheObjectAndTheBareSceneComeFirst) {
                     CylinderScene(0.035, 0.15));
   ASSERT_EQ(unordered.ranked.size(), robust.ranked.size());
   int moved = 0;
-  for (size_t i = 0; i < robust.ranked.size(); ++i) {
-    EXPECT_EQ(unordered.checks[i].clear,
-              [&] {
-                for (size_t k = 0; k < robust.ranked.size(); ++k) {
-                  if (robust.ranked[k].candidate.X_WH_start.matrix() ==
-                      unordered.ranked[i].candidate.X_WH_start.matrix()) {
-                    return robust.checks[k].clear;
-                  }
-                }
-                return !unordered.checks[i].clear;
-              }())
+  for (size_t i = 0; i < unordered.ranked.size(); ++i) {
+    const auto& start = unordered.ranked[i].candidate.X_WH_start.matrix();
+    size_t k = 0;
+    while (k < robust.ranked.size() && robust.ranked[k].candidate.X_WH_start.matrix() != start) ++k;
+    ASSERT_LT(k, robust.ranked.size()) << "rank " << i + 1 << " is not in the whole ranking";
+    EXPECT_EQ(unordered.checks[i].clear, robust.checks[k].clear)
         << "rank " << i + 1 << ": the key's value does not depend on whether it orders";
-    moved += unordered.ranked[i].candidate.X_WH_start.matrix() !=
-             robust.ranked[i].candidate.X_WH_start.matrix();
+    moved += k != i;
   }
   EXPECT_GT(moved, 0);
   ObjectPlan plain = plan;
