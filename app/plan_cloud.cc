@@ -4,6 +4,8 @@
 #include <future>
 #include <iomanip>
 #include <iostream>
+#include <stdexcept>
+#include <string>
 
 #include "app/cloud_common.h"
 #include "app/cloud_pictures.h"
@@ -12,6 +14,7 @@
 #include "model/parallel_for.h"
 #include "pipeline/plan_files.h"
 #include "planning/planner.h"
+#include "planning/ranking_keys.h"
 
 namespace app {
 namespace {
@@ -62,10 +65,22 @@ void AddCloudPlanSettings(CLI::App* sub, pipeline::CloudPlanOptions* s) {
       ->check(CLI::IsMember({"robust", "mesh"}))
       ->capture_default_str();
   sub->add_option(
-      "--ranking-without", s->ranking_without,
-      "For clouds, with --ranking robust: leave these keys of the ranking out, e.g. "
-      "critical,shifted (check, weight, bare, clear, critical, epsilon, friction, shifted; "
-      "docs/planner.md), to measure what each earns");
+         "--ranking-without", s->ranking_without,
+         "For clouds, with --ranking robust: leave these keys of the ranking out, e.g. "
+         "critical,shifted (check, weight, bare, clear, critical, epsilon, friction, shifted; "
+         "docs/planner.md), to measure what each earns")
+      // Checked when parsed, as the other options' values are, so that a wrong key is refused
+      // for a model too (where the cloud options do not apply).
+      ->check(CLI::Validator(
+          [](std::string& text) {
+            try {
+              planning::RankingKeysWithout(text);
+            } catch (const std::invalid_argument& e) {
+              return std::string(e.what());
+            }
+            return std::string();
+          },
+          "KEY,..."));
 }
 
 std::vector<std::string> WriteCloudPlanPictures(const pipeline::CloudPlan& result,

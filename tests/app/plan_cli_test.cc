@@ -125,6 +125,13 @@ TEST_F(PlanCliTest, BadInputFailsWithTheFileNamedAndWritesNothing) {
   EXPECT_NE(r.exit_code, 0);
   EXPECT_NE(r.err.find("velvet"), std::string::npos) << r.err;
   EXPECT_FALSE(fs::exists(dir_ / "out/grasps.json"));
+
+  // A ranking key is checked for a model too, where the cloud options do not apply.
+  r = Primgrasp("plan '" + kModels + "mug.yaml' --out out --ranking-without critical,bogus");
+  EXPECT_NE(r.exit_code, 0);
+  EXPECT_NE(r.err.find("--ranking-without"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("unknown key \"bogus\""), std::string::npos) << r.err;
+  EXPECT_FALSE(fs::exists(dir_ / "out/grasps.json"));
 }
 
 }  // namespace
