@@ -46,6 +46,7 @@ void AddCloudPlanSettings(CLI::App* sub, pipeline::CloudPlanOptions* s) {
   AddCloudSettings(sub, &s->cloud);
   sub->add_option("--octree-resolution", s->octree_resolution,
                   "Edge of the obstacle octree's voxels (m), for clouds")
+      ->check(CLI::Range(pipeline::kMinOctreeResolution, pipeline::kMaxOctreeResolution))
       ->capture_default_str();
   sub->add_option(
          "--unknown", s->unknown,

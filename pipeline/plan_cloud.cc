@@ -5,6 +5,7 @@
 #include <cmath>
 #include <filesystem>
 #include <limits>
+#include <sstream>
 #include <stdexcept>
 #include <utility>
 
@@ -50,8 +51,8 @@ CloudRun MakeCloudRun(const PlanOptions& s, const CloudPlanOptions& cs) {
   run.map.unknown_occupied = cs.unknown == "occupied";
   run.map.threads = run.planner.threads;
   std::string error;
-  if (!run.map.IsValid(&error)) throw std::invalid_argument("--octree-resolution: " + error);
   if (!cs.IsValid(&error)) throw std::invalid_argument("CloudPlanOptions: " + error);
+  if (!run.map.IsValid(&error)) throw std::invalid_argument(error);
   return run;
 }
 
@@ -153,6 +154,12 @@ bool CloudPlanOptions::IsValid(std::string* error) const {
     if (error != nullptr) *error = message;
     return false;
   };
+  if (!(octree_resolution >= kMinOctreeResolution && octree_resolution <= kMaxOctreeResolution)) {
+    std::ostringstream m;
+    m << "octree_resolution (--octree-resolution) must be in [" << kMinOctreeResolution << ", "
+      << kMaxOctreeResolution << "] m; got " << octree_resolution;
+    return fail(m.str());
+  }
   if (unknown != "occupied" && unknown != "free") {
     return fail("unknown must be \"occupied\" or \"free\"; got \"" + unknown + "\"");
   }

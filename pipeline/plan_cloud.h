@@ -24,9 +24,18 @@
 
 namespace pipeline {
 
+/// The obstacle octree's resolutions a cloud's plan accepts, m. Finer than 2 mm the map's voxels
+/// grow as the cube of 1/resolution (the 640x480 frame of generate --seed 1002: 1.9 GB and 15 s
+/// at 2 mm, more than 8 GB at 1 mm) while the hand's links are centimetres thick; coarser than
+/// 5 cm a voxel is as large as the objects grasped, and the map no longer has the gaps fingers
+/// close through. OctoMap's keys would drop every point of a 1e-9 m map.
+constexpr double kMinOctreeResolution = 0.002;
+constexpr double kMaxOctreeResolution = 0.05;
+
 struct CloudPlanOptions {
   CloudOptions cloud;
-  double octree_resolution = 0.005;  ///< m.
+  /// m, in [kMinOctreeResolution, kMaxOctreeResolution].
+  double octree_resolution = 0.005;
   std::string unknown = "occupied";  ///< What the octree's unknown space behind obstacles is.
   /// m around the target's mesh in which the octree's voxels are collided with (the hand's reach).
   double roi_margin = kDefaultRoiMargin;
@@ -49,11 +58,11 @@ struct CloudPlanOptions {
   /// empty: nobody. CloudPlan::messages holds them too.
   std::function<void(const std::string&)> message;
 
-  /// False (with the field and the bad value in `error`, if not null) unless unknown is
-  /// "occupied" or "free", object_mesh "reconstructed" or "primitives", ranking "robust" or
-  /// "mesh", ranking_without names keys (and only with "robust"), and roi_margin finite and
-  /// >= 0. The octree's resolution and the cloud options are checked where they are used
-  /// (ObstacleMapOptions, MakeFitOptions).
+  /// False (with the field and the bad value in `error`, if not null) unless octree_resolution
+  /// is in [kMinOctreeResolution, kMaxOctreeResolution], unknown is "occupied" or "free",
+  /// object_mesh "reconstructed" or "primitives", ranking "robust" or "mesh", ranking_without
+  /// names keys (and only with "robust"), and roi_margin finite and >= 0. The cloud options are
+  /// checked where they are used (MakeFitOptions).
   bool IsValid(std::string* error) const;
 };
 

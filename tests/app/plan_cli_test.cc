@@ -132,6 +132,11 @@ TEST_F(PlanCliTest, BadInputFailsWithTheFileNamedAndWritesNothing) {
   EXPECT_NE(r.err.find("--ranking-without"), std::string::npos) << r.err;
   EXPECT_NE(r.err.find("unknown key \"bogus\""), std::string::npos) << r.err;
   EXPECT_FALSE(fs::exists(dir_ / "out/grasps.json"));
+  r = Primgrasp("plan '" + kModels + "mug.yaml' --out out --octree-resolution 1e-9");
+  EXPECT_NE(r.exit_code, 0);
+  EXPECT_NE(r.err.find("--octree-resolution: Value 1e-9 not in range 0.002"), std::string::npos)
+      << r.err;
+  EXPECT_FALSE(fs::exists(dir_ / "out/grasps.json"));
 }
 
 }  // namespace

@@ -85,9 +85,14 @@ TEST_F(PlanCloudTest, BadInputThrowsNamingIt) {
   X_WC.translation().x() = std::numeric_limits<double>::quiet_NaN();
   EXPECT_THROW_MESSAGE(pipeline::PlanCloud(points, hand_, options_, cloud_options_, X_WC, "cam"),
                        "cam: X_WC");
-  cloud_options_.octree_resolution = -1;
-  EXPECT_THROW_MESSAGE(pipeline::PlanCloud(cloud_path_, hand_, options_, cloud_options_),
-                       "--octree-resolution");
+  // OctoMap keys 1e-9 m voxels only within 33 um of the origin: the map would hold no point.
+  for (const double resolution :
+       {-1.0, 0.0, 1e-9, 0.001, 5.0, std::numeric_limits<double>::quiet_NaN()}) {
+    cloud_options_.octree_resolution = resolution;
+    EXPECT_THROW_MESSAGE(pipeline::PlanCloud(cloud_path_, hand_, options_, cloud_options_),
+                         "CloudPlanOptions: octree_resolution \\(--octree-resolution\\) must "
+                         "be in \\[0\\.002, 0\\.05\\] m");
+  }
   cloud_options_.octree_resolution = 0.005;
   cloud_options_.ranking = "best";
   EXPECT_THROW_MESSAGE(pipeline::PlanCloud(points, hand_, options_, cloud_options_),
