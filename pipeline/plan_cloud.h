@@ -47,8 +47,9 @@ struct CloudPlanOptions {
   /// "mesh" (by the epsilon on the tested model alone).
   std::string ranking = "robust";
   /// With ranking "robust": the keys of the ranking left out, a comma-separated list of "check",
-  /// "weight", "bare", "critical", "epsilon", "friction", "shifted" (planning::RankingKeys; to
-  /// measure what each earns; "weight" also leaves the plan's own order); empty: none.
+  /// "weight", "bare", "clear", "critical", "epsilon", "friction", "shifted"
+  /// (planning::RankingKeys; to measure what each earns; "weight" also leaves the plan's own
+  /// order); empty: none.
   std::string ranking_without;
   /// The folder the objects' meshes are named in: object i's mesh_path is
   /// <mesh_dir>/<name>.ply, absolute (empty: the current folder). The caller writes them there
